@@ -1,0 +1,68 @@
+# Small research parafoil, 2.2 kg system: coefficient set A of reference/physics.md section 2.2
+# (yuliangzhong/6dof_parafoil_simulation ParamSetup.m), used as published. Scenario payload mass
+# 2.0308 kg reproduces the published system mass and inertia.
+name: research_2kg
+description: Small research parafoil (set A), 2.2 kg system, published coefficients.
+sources:
+  - "reference/physics.md section 2.2 set A (yuliangzhong/6dof_parafoil_simulation ParamSetup.m)"
+  - "reference/physics.md section 3.1 (Lissaman & Brown 1993) for apparent mass"
+geometry:
+  area_m2: 1.5
+  span_m: 1.88
+  chord_m: 0.80
+  thickness_m: 0.075
+  arc_height_m: 0.1
+  rigging_angle_rad: 0.0
+mass:
+  # Published: total I about the c.g. [[1.68,0,0.09],[0,0.80,0],[0.09,0,0.32]] with the aerodynamic
+  # centre at (0,0,-1.2) m and the payload at (0,0,0.1) m from the c.g. Split into canopy and payload
+  # by the moment balance m_c 1.2 = m_p 0.1 (m_c 0.1692 kg, m_p 2.0308 kg), and the canopy's own
+  # inertia is the published total minus the two point masses' parallel-axis terms (0.26396 kg m^2).
+  canopy_mass_kg: 0.1692
+  canopy_inertia_kgm2: [[1.41604, 0.0, 0.09], [0.0, 0.53604, 0.0], [0.09, 0.0, 0.32]]
+  canopy_centre_from_payload_m: [0.0, 0.0, -1.3]
+payload:
+  drag_area_m2: 0.06
+  drag_coefficient: 3.2
+  max_suspended_mass_kg: 3.0
+aerodynamics:
+  CL0: 0.24
+  CL_alpha: 2.14
+  CL_delta_s: 0.2783
+  CD0: 0.12
+  CD_alpha2: 0.33
+  CD_delta_s: 0.43
+  CY_beta: -0.23
+  Cl_beta: 0.0
+  Cl_p: -0.84
+  Cl_r: 0.0
+  Cl_delta_a: -0.005
+  Cm0: 0.1
+  Cm_alpha: -0.72
+  Cm_q: -1.49
+  Cn_beta: 0.0
+  Cn_p: 0.0
+  Cn_r: -0.27
+  Cn_delta_a: 0.0115
+stall:
+  alpha_stall_rad: 1.0
+  alpha_stall_drop_full_brake_rad: 0.6
+  blend_width_rad: 0.05
+  CD_post_stall: 1.0
+controls:
+  toggle_rate_limit_per_s: 4.0
+assumptions:
+  geometry.rigging_angle_rad: "not in set A; 0 (the set's coefficients are taken to be about body axes)"
+  mass.canopy_mass_kg: "derived from the published c.g. positions, see the comment above"
+  mass.canopy_inertia_kgm2: "derived from the published total inertia, see the comment above"
+  payload.max_suspended_mass_kg: "not published; 1.4 x the published system mass"
+  aerodynamics.CY_beta: "set A's magnitude 0.23; sign chosen so the side force opposes sideslip, as in Ghoreyshi's CFD (-0.08, physics.md 2.2 E): with +0.23 in our convention (force = q S CY_beta beta) lateral motion diverges"
+  aerodynamics.Cl_beta: "not in set A; 0"
+  aerodynamics.Cl_r: "not in set A; 0"
+  aerodynamics.Cn_beta: "not in set A; 0"
+  aerodynamics.Cn_p: "not in set A; 0"
+  stall.alpha_stall_rad: "not published; 1.0 rad hands up, above the stalled-glide angle of attack, so releasing the toggles always recovers"
+  stall.alpha_stall_drop_full_brake_rad: "not published; full brakes stall at 0.4 rad"
+  stall.blend_width_rad: "not published; 0.05 rad (3 deg) transition"
+  stall.CD_post_stall: "not published; 1.0, a deflating canopy between flat plate (1.2) and round canopy (0.75)"
+  controls.toggle_rate_limit_per_s: "not published; full travel in 0.25 s, a fast human arm stroke"

@@ -1,0 +1,112 @@
+"""A flight as columns in REP-103 frames: the CSV of ``parafoil-sim-run`` and the debrief plots.
+
+One table serves both the headless runner and the bag tools, so the columns are named once.
+"""
+import csv
+
+import numpy as np
+
+from msg_adapters.frames import enu_state
+
+COLUMNS = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad",
+           "vel_east_mps", "vel_north_mps", "vel_up_mps", "p_radps", "q_radps", "r_radps",
+           "airspeed_mps", "alpha_rad", "beta_rad", "rho_kgpm3", "toggle_left", "toggle_right", "landed",
+           "stall_fraction", "wind_east_mps", "wind_north_mps", "wind_up_mps"]
+
+
+def row(observation):
+    """One CSV row (a list in COLUMNS order) of a model Observation, in ENU / FLU."""
+    s = enu_state(observation)
+    return [s.t_s, *s.position_enu_m, s.roll_rad, s.pitch_rad, s.yaw_rad, *s.velocity_enu_mps,
+            *s.omega_flu_radps, observation.airspeed_mps, observation.alpha_rad, observation.beta_rad,
+            observation.rho_kgpm3, observation.toggles.left, observation.toggles.right,
+            int(observation.landed), observation.stall_fraction, *s.wind_enu_mps]
+
+
+def columns(observations):
+    """{column name: array} of a sequence of Observations."""
+    table = np.array([row(o) for o in observations], dtype=float)
+    return {name: table[:, i] for i, name in enumerate(COLUMNS)}
+
+
+def write_csv(path, observations):
+    with open(path, "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(COLUMNS)
+        for observation in observations:
+            writer.writerow([f"{value:.9g}" for value in row(observation)])
+
+
+def read_csv(path):
+    """{column name: array} of a CSV written by write_csv."""
+    with open(path, newline="") as stream:
+        reader = csv.reader(stream)
+        header = next(reader)
+        table = np.array([[float(v) for v in line] for line in reader])
+    return {name: table[:, i] for i, name in enumerate(header)}
+
+
+def plot_flight(cols, path, title):
+    """Debrief figure: 3-D trajectory, ground track with the landing point, and altitude,
+    airspeed, sink rate and toggles against time (the seed's Figs. 3-5, on one page)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = cols["t_s"]
+    figure = plt.figure(figsize=(15, 8.5))
+    figure.suptitle(title)
+    axis3d = figure.add_subplot(2, 3, 1, projection="3d")
+    axis3d.plot(cols["east_m"], cols["north_m"], cols["up_m"], lw=1.2)
+    axis3d.set_xlabel("east [m]")
+    axis3d.set_ylabel("north [m]")
+    axis3d.set_zlabel("up [m]")
+    axis3d.set_title("trajectory (map, ENU)")
+
+    track = figure.add_subplot(2, 3, 2)
+    track.plot(cols["east_m"], cols["north_m"], lw=1.2)
+    track.plot(cols["east_m"][0], cols["north_m"][0], "go", label="start")
+    landed = np.flatnonzero(cols["landed"] > 0)
+    end = landed[0] if landed.size else -1
+    track.plot(cols["east_m"][end], cols["north_m"][end], "rx" if landed.size else "ko", ms=10,
+               label="landing" if landed.size else "end")
+    track.set_aspect("equal", adjustable="datalim")
+    track.set_xlabel("east [m]")
+    track.set_ylabel("north [m]")
+    track.set_title("ground track")
+    track.legend()
+
+    panels = [("altitude above ground [m]", [("up_m", None)]),
+              ("airspeed [m/s]", [("airspeed_mps", None)]),
+              ("sink rate [m/s]", [("vel_up_mps", -1.0)]),
+              ("toggles [-] (0 up, 1 full brake)", [("toggle_left", None), ("toggle_right", None)])]
+    for i, (label, series) in enumerate(panels):
+        axis = figure.add_subplot(4, 3, [3, 6, 9, 12][i])
+        for name, scale in series:
+            axis.plot(t, cols[name] * (scale or 1.0), lw=1.0, label=name)
+        axis.set_ylabel(label, fontsize=8)
+        axis.grid(alpha=0.3)
+        if len(series) > 1:
+            axis.legend(fontsize=7)
+    axis.set_xlabel("t [s]")
+
+    glide = figure.add_subplot(2, 3, 4)
+    horizontal = np.hypot(cols["vel_east_mps"], cols["vel_north_mps"])
+    glide.plot(t, horizontal, label="horizontal speed [m/s]")
+    glide.plot(t, -cols["vel_up_mps"], label="sink rate [m/s]")
+    glide.set_xlabel("t [s]")
+    glide.legend(fontsize=8)
+    glide.grid(alpha=0.3)
+    glide.set_title("speeds over ground")
+
+    attitude = figure.add_subplot(2, 3, 5)
+    for name in ("roll_rad", "pitch_rad"):
+        attitude.plot(t, np.degrees(cols[name]), label=name.replace("_rad", " [deg]"))
+    attitude.plot(t, np.degrees(np.unwrap(cols["yaw_rad"])), label="yaw [deg] (0 east, ccw)")
+    attitude.set_xlabel("t [s]")
+    attitude.legend(fontsize=8)
+    attitude.grid(alpha=0.3)
+    attitude.set_title("attitude (REP-103)")
+    figure.tight_layout()
+    figure.savefig(path, dpi=90)
+    plt.close(figure)

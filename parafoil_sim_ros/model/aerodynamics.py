@@ -1,0 +1,156 @@
+"""Aerodynamic forces and moments of the canopy and the payload, about the system c.g., FRD.
+
+Canopy (Lingard 1995 style, as used by Gunasinghe et al. 2017 and the coefficient sets of
+reference/physics.md section 2.2)::
+
+    alpha_c = alpha + mu                       (mu: rigging angle, body x to canopy chord)
+    CL = CL0 + CL_alpha alpha_c + CL_delta_s delta_s
+    CD = CD0 + CD_alpha2 alpha_c^2 + CD_delta_s delta_s
+    CY = CY_beta beta
+    Cl = Cl_beta beta + Cl_p p b/2V + Cl_r r b/2V + Cl_delta_a delta_a      (times q S b)
+    Cm = Cm0 + Cm_alpha alpha_c + Cm_q q c/2V                              (times q S c)
+    Cn = Cn_beta beta + Cn_p p b/2V + Cn_r r b/2V + Cn_delta_a delta_a      (times q S b)
+
+Lift is normal to the canopy's air-relative velocity in the body x-z plane, drag opposite to it,
+side force along body y. The canopy's angles come from the air velocity at the canopy's own
+aerodynamic centre (c.g. velocity + omega x r), so the pendulum motion of a canopy several
+metres above the c.g. changes its angle of attack, as it does on a real canopy; the rotary
+derivatives then stand for the canopy's own damping about its centre.
+
+Stall (beyond the seed, which has none): brakes act like a flap and lower the stall angle,
+alpha_stall(delta_s) = alpha_stall - alpha_stall_drop_full_brake * delta_s (flapped wings stall
+earlier; Abbott & von Doenhoff 1959, ch. 8). A smooth fraction
+sigma = (1 + tanh((alpha_c - alpha_stall(delta_s)) / width)) / 2 blends the attached-flow polar
+into a post-stall one: flat-plate lift 2 sin^2(alpha_c) cos(alpha_c) sign(alpha_c) (Hoerner;
+Beard & McLain 2012 eq. 4.10) and a high, constant CD_post_stall. The blend is a function of the
+present state only. A canopy file places the hands-up stall angle above the angle of attack of
+the stalled glide (the steep descent a stalled canopy settles into), so releasing the toggles
+always lets the flow reattach: the stall is recoverable, as a trainer needs.
+
+Payload: a bluff body, drag only, F = -1/2 rho CD S |v| v at the payload's own velocity.
+"""
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from .rotation import cross
+
+# Below this airspeed no aerodynamic force is formed: angles are undefined at zero airspeed.
+MIN_AIRSPEED_MPS = 1e-6
+
+
+class AeroParameters(NamedTuple):
+    """The canopy file's aerodynamic values, flattened for the compiled derivative."""
+
+    area_m2: float
+    span_m: float
+    chord_m: float
+    rigging_angle_rad: float
+    CL0: float
+    CL_alpha: float
+    CL_delta_s: float
+    CD0: float
+    CD_alpha2: float
+    CD_delta_s: float
+    CY_beta: float
+    Cl_beta: float
+    Cl_p: float
+    Cl_r: float
+    Cl_delta_a: float
+    Cm0: float
+    Cm_alpha: float
+    Cm_q: float
+    Cn_beta: float
+    Cn_p: float
+    Cn_r: float
+    Cn_delta_a: float
+    alpha_stall_rad: float
+    alpha_stall_drop_full_brake_rad: float
+    stall_blend_width_rad: float
+    CD_post_stall: float
+    payload_drag_area_m2: float
+    payload_drag_coefficient: float
+
+
+def aero_parameters(canopy):
+    """AeroParameters of a loaded Canopy."""
+    g, a, st, pl = canopy.geometry, canopy.aerodynamics, canopy.stall, canopy.payload
+    coefficients = {name: getattr(a, name) for name in AeroParameters._fields if hasattr(a, name)}
+    return AeroParameters(
+        area_m2=g.area_m2, span_m=g.span_m, chord_m=g.chord_m, rigging_angle_rad=g.rigging_angle_rad,
+        alpha_stall_rad=st.alpha_stall_rad, alpha_stall_drop_full_brake_rad=st.alpha_stall_drop_full_brake_rad,
+        stall_blend_width_rad=st.blend_width_rad, CD_post_stall=st.CD_post_stall,
+        payload_drag_area_m2=pl.drag_area_m2, payload_drag_coefficient=pl.drag_coefficient, **coefficients)
+
+
+@njit(cache=True)
+def stall_fraction(aero, alpha_c_rad, delta_s):
+    """0 in attached flow, 1 in full stall (see module docstring)."""
+    alpha_stall = aero.alpha_stall_rad - aero.alpha_stall_drop_full_brake_rad * delta_s
+    return 0.5 * (1.0 + math.tanh((alpha_c_rad - alpha_stall) / aero.stall_blend_width_rad))
+
+
+@njit(cache=True)
+def air_angles(v_air_frd):
+    """(airspeed [m/s], alpha [rad], beta [rad]) of an air-relative velocity in body axes."""
+    u, v, w = v_air_frd[0], v_air_frd[1], v_air_frd[2]
+    airspeed = math.sqrt(u * u + v * v + w * w)
+    if airspeed < MIN_AIRSPEED_MPS:
+        return airspeed, 0.0, 0.0
+    return airspeed, math.atan2(w, u), math.asin(max(-1.0, min(1.0, v / airspeed)))
+
+
+@njit(cache=True)
+def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, delta_s, delta_a):
+    """Canopy force [N] and moment [N m] about the c.g., FRD.
+
+    v_air_cg_frd : array (3,), air-relative velocity of the c.g. [m/s]
+    omega_frd : array (3,), body rate [rad/s]
+    """
+    v_canopy = v_air_cg_frd + cross(omega_frd, r_canopy_from_cg_m)
+    airspeed, alpha, beta = air_angles(v_canopy)
+    if airspeed < MIN_AIRSPEED_MPS:
+        return np.zeros(3), np.zeros(3)
+    alpha_c = alpha + aero.rigging_angle_rad
+    sigma = stall_fraction(aero, alpha_c, delta_s)
+
+    cl_attached = aero.CL0 + aero.CL_alpha * alpha_c + aero.CL_delta_s * delta_s
+    cd_attached = aero.CD0 + aero.CD_alpha2 * alpha_c ** 2 + aero.CD_delta_s * delta_s
+    sin_a = math.sin(alpha_c)
+    cl_flat_plate = 2.0 * sin_a * abs(sin_a) * math.cos(alpha_c)
+    cl = (1.0 - sigma) * cl_attached + sigma * cl_flat_plate
+    cd = (1.0 - sigma) * cd_attached + sigma * aero.CD_post_stall
+    cy = aero.CY_beta * beta
+
+    u, w = v_canopy[0], v_canopy[2]
+    q_s = 0.5 * rho_kgpm3 * airspeed * airspeed * aero.area_m2
+    uw = math.hypot(u, w)
+    force = -(q_s * cd / airspeed) * v_canopy
+    if uw > MIN_AIRSPEED_MPS:
+        force[0] += q_s * cl * w / uw
+        force[2] -= q_s * cl * u / uw
+    force[1] += q_s * cy
+
+    b, c = aero.span_m, aero.chord_m
+    p, q, r = omega_frd[0], omega_frd[1], omega_frd[2]
+    # Rate terms: q S b C_p (p b / 2V) = 1/2 rho S b^2 V C_p p / 2, finite as V -> 0.
+    rate_scale = 0.25 * rho_kgpm3 * aero.area_m2 * airspeed
+    moment = np.array([
+        q_s * b * (aero.Cl_beta * beta + aero.Cl_delta_a * delta_a)
+        + rate_scale * b * b * (aero.Cl_p * p + aero.Cl_r * r),
+        q_s * c * (aero.Cm0 + aero.Cm_alpha * alpha_c) + rate_scale * c * c * aero.Cm_q * q,
+        q_s * b * (aero.Cn_beta * beta + aero.Cn_delta_a * delta_a)
+        + rate_scale * b * b * (aero.Cn_p * p + aero.Cn_r * r),
+    ])
+    return force, moment + cross(r_canopy_from_cg_m, force)
+
+
+@njit(cache=True)
+def payload_loads(aero, r_payload_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3):
+    """Payload drag force [N] and its moment about the c.g. [N m], FRD."""
+    v_payload = v_air_cg_frd + cross(omega_frd, r_payload_from_cg_m)
+    drag_scale = 0.5 * rho_kgpm3 * aero.payload_drag_coefficient * aero.payload_drag_area_m2
+    force = -drag_scale * math.sqrt(v_payload[0] ** 2 + v_payload[1] ** 2 + v_payload[2] ** 2) * v_payload
+    return force, cross(r_payload_from_cg_m, force)

@@ -1,0 +1,135 @@
+"""Equations of motion of one rigid body (canopy + payload) with apparent mass and inertia.
+
+State vector x, shape (13,) (see ``state.py`` for the slices):
+    p_cg_ned      position of the c.g., earth frame NED [m]
+    q_b2n         unit quaternion body FRD -> NED [-]
+    v_cg_frd      velocity of the c.g. relative to the earth, body axes [m/s]
+    omega_frd     body rate relative to the earth, body axes [rad/s]
+
+Published form followed: Kirchhoff's equations for a rigid body moving in an ideal fluid
+(Lamb, *Hydrodynamics*, 6th ed., 1932, art. 124), the basis Lissaman & Brown (1993,
+AIAA-93-1236) and Barrows (2002) give for parafoil apparent mass. The fluid's kinetic energy
+is T_f = 1/2 u_am' M_a u_am + 1/2 omega' I_a omega, with u_am = v_a + omega x r_am the air
+velocity of the apparent-mass centre r_am (taken at the canopy centre), M_a = rho diag(A, B, C)
+and I_a = rho diag(I_A, I_B, I_C) (mass_properties.lissaman_brown_per_rho). The fluid impulse is
+
+    P = M_a u_am,      H = I_a omega + r_am x P        (about the c.g.)
+
+and the fluid acts on the body with  -(dP/dt + omega x P)  and  -(dH/dt + omega x H + v_a x P)
+(the last term is the Munk moment). With the wind constant over a step, dv_a/dt = dv/dt +
+omega x w_frd. Moving the acceleration terms to the left gives
+
+    [ m 1 + M_a     -M_a S(r)               ] [dv/dt    ]   [ F - omega x (m v + P) - M_a (omega x w)            ]
+    [ S(r) M_a      I + I_a - S(r) M_a S(r) ] [domega/dt] = [ M - omega x (I omega + H) - v_a x P - r x M_a (omega x w) ]
+
+with F, M the other external loads about the c.g.: gravity, canopy aerodynamics, payload drag
+(aerodynamics.py) and, for verification, prescribed constant body-axis loads. The left-hand
+matrix depends only on rho, so it is inverted once per step (generalized_mass).
+Kinematics: dp/dt = C_b2n v;  dq/dt = 1/2 q (x) [0, omega].
+
+The derivative is a pure function compiled with numba: the RK4 kernel calls it four times a
+step, and the compiled form is what makes the model run hundreds of times faster than real time.
+Verification (test/test_equations_of_motion.py): closed-form motion under prescribed loads,
+conservation of body + fluid energy and impulse in torque-free motion, and F/(m + rho C) for
+heave from rest (reference/physics.md section 6).
+"""
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from .aerodynamics import canopy_loads, payload_loads
+from .atmosphere import G0_MPS2
+from .rotation import cross, dcm_body_to_ned, matvec, matvec_transposed, quaternion_rate, skew
+
+
+class StepInputs(NamedTuple):
+    """What the stepper holds constant over one integration step.
+
+    wind_ned_mps : array (3,), wind at the canopy, NED [m/s]
+    rho_kgpm3 : air density [kg/m^3]
+    delta_s, delta_a : symmetric and asymmetric toggle deflection [-]
+    apparent_mass_kg, apparent_inertia_kgm2 : arrays (3,), diag of M_a and I_a at rho
+    mass_matrix_inverse : array (6, 6), inverse of the left-hand matrix at rho
+    aerodynamics_on : False switches canopy and payload aerodynamics off (verification)
+    prescribed_force_frd, prescribed_moment_frd : arrays (3,), constant extra loads [N], [N m]
+    gravity_mps2 : [m/s^2]
+    """
+
+    wind_ned_mps: np.ndarray
+    rho_kgpm3: float
+    delta_s: float
+    delta_a: float
+    apparent_mass_kg: np.ndarray
+    apparent_inertia_kgm2: np.ndarray
+    mass_matrix_inverse: np.ndarray
+    aerodynamics_on: bool = True
+    prescribed_force_frd: np.ndarray = np.zeros(3)
+    prescribed_moment_frd: np.ndarray = np.zeros(3)
+    gravity_mps2: float = G0_MPS2
+
+
+def generalized_mass(mass_props, rho_kgpm3):
+    """(M_a diag (3,), I_a diag (3,), inverse (6, 6)) of the module docstring at density rho."""
+    m_a = rho_kgpm3 * mass_props.apparent_mass_per_rho_m3
+    i_a = rho_kgpm3 * mass_props.apparent_inertia_per_rho_m5
+    s_r = skew(mass_props.r_canopy_from_cg_m)
+    ma_matrix = np.diag(m_a)
+    matrix = np.block([
+        [mass_props.mass_kg * np.eye(3) + ma_matrix, -ma_matrix @ s_r],
+        [s_r @ ma_matrix, mass_props.inertia_kgm2 + np.diag(i_a) - s_r @ ma_matrix @ s_r],
+    ])
+    return m_a, i_a, np.linalg.inv(matrix)
+
+
+def step_inputs(mass_props, rho_kgpm3, wind_ned_mps, delta_s=0.0, delta_a=0.0, **verification):
+    """StepInputs with the generalized mass formed at rho (convenience for tests and trim)."""
+    m_a, i_a, inverse = generalized_mass(mass_props, rho_kgpm3)
+    return StepInputs(np.asarray(wind_ned_mps, float), float(rho_kgpm3), float(delta_s), float(delta_a),
+                      m_a, i_a, inverse, **verification)
+
+
+@njit(cache=True)
+def state_derivative(x, mass_props, aero, inputs):
+    """dx/dt, shape (13,), of the module docstring; pure: no caches, no mutation of x."""
+    q_b2n = x[3:7]
+    v = x[7:10]
+    omega = x[10:13]
+    c_b2n = dcm_body_to_ned(q_b2n)
+    wind_frd = matvec_transposed(c_b2n, inputs.wind_ned_mps)
+    v_air = v - wind_frd
+
+    m = mass_props.mass_kg
+    r_am = mass_props.r_canopy_from_cg_m
+    force = (m * inputs.gravity_mps2) * c_b2n[2] + inputs.prescribed_force_frd  # C_b2n' [0,0,g]
+    moment = inputs.prescribed_moment_frd.copy()
+    if inputs.aerodynamics_on:
+        force_c, moment_c = canopy_loads(aero, r_am, v_air, omega, inputs.rho_kgpm3,
+                                         inputs.delta_s, inputs.delta_a)
+        force_p, moment_p = payload_loads(aero, mass_props.r_payload_from_cg_m, v_air, omega,
+                                          inputs.rho_kgpm3)
+        force += force_c + force_p
+        moment += moment_c + moment_p
+
+    impulse_p = inputs.apparent_mass_kg * (v_air + cross(omega, r_am))
+    impulse_h = inputs.apparent_inertia_kgm2 * omega + cross(r_am, impulse_p)
+    frame_term = inputs.apparent_mass_kg * cross(omega, wind_frd)
+    rhs = np.empty(6)
+    rhs[:3] = force - cross(omega, m * v + impulse_p) - frame_term
+    rhs[3:] = (moment - cross(omega, matvec(mass_props.inertia_kgm2, omega) + impulse_h)
+               - cross(v_air, impulse_p) - cross(r_am, frame_term))
+    accel = matvec(inputs.mass_matrix_inverse, rhs)
+
+    x_dot = np.empty(13)
+    x_dot[0:3] = matvec(c_b2n, v)
+    x_dot[3:7] = quaternion_rate(q_b2n, omega)
+    x_dot[7:13] = accel
+    return x_dot
+
+
+def fluid_kinetic_energy_j(x, mass_props, inputs):
+    """T_f of the module docstring [J], used by the conservation tests."""
+    c_b2n = dcm_body_to_ned(x[3:7])
+    omega = x[10:13]
+    u_am = x[7:10] - c_b2n.T @ inputs.wind_ned_mps + cross(omega, mass_props.r_canopy_from_cg_m)
+    return 0.5 * (u_am @ (inputs.apparent_mass_kg * u_am) + omega @ (inputs.apparent_inertia_kgm2 * omega))

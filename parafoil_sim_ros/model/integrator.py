@@ -1,0 +1,54 @@
+"""Explicit Runge-Kutta stepping of the equations of motion: one compiled kernel, methods
+declared as Butcher tables.
+
+The seed (Gunasinghe et al. 2017) integrates with classic fourth-order Runge-Kutta at a fixed
+h = 0.01 s; that is the default here. Tables follow Hairer, Norsett & Wanner, *Solving ODEs I*,
+section II.1 (classic RK4: Table 1.2, left).
+"""
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from .equations_of_motion import state_derivative
+
+
+class ButcherTable(NamedTuple):
+    """Coefficients of an explicit Runge-Kutta method: a (s, s) strictly lower-triangular, b (s,), c (s,)."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    order: int
+
+
+CLASSIC_RK4 = ButcherTable(
+    a=np.array([[0.0, 0.0, 0.0, 0.0], [0.5, 0.0, 0.0, 0.0], [0.0, 0.5, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]),
+    b=np.array([1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0]),
+    c=np.array([0.0, 0.5, 0.5, 1.0]),
+    order=4,
+)
+
+
+@njit(cache=True)
+def propagate(x, h, a, b, mass_props, aero, inputs):
+    """Advance the state x, shape (13,), by one step h [s] of the explicit Runge-Kutta method
+    with Butcher arrays a, b; the quaternion is renormalised after the step.
+
+    The stepper holds its inputs constant over the step, so the system is autonomous and the
+    table's nodes c are not needed here (the tests check them against a's row sums). The
+    derivative is called directly, not passed in, so the whole step compiles (and caches) as
+    one unit with no Python dispatch between the stages.
+    """
+    stages = np.empty((b.shape[0], x.shape[0]))
+    for i in range(b.shape[0]):
+        x_stage = x.copy()
+        for j in range(i):
+            if a[i, j] != 0.0:
+                x_stage += (h * a[i, j]) * stages[j]
+        stages[i] = state_derivative(x_stage, mass_props, aero, inputs)
+    x_next = x.copy()
+    for i in range(b.shape[0]):
+        x_next += (h * b[i]) * stages[i]
+    x_next[3:7] /= np.sqrt(np.sum(x_next[3:7] ** 2))
+    return x_next

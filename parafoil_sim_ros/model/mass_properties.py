@@ -1,0 +1,82 @@
+"""Rigid mass properties and Lissaman & Brown apparent mass of the canopy-payload system.
+
+The system is one rigid body (seed assumption). Its reference point is the system centre of
+gravity; every vector here is in body axes FRD, measured from that c.g.
+"""
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+
+class MassProperties(NamedTuple):
+    """Mass properties of canopy + payload about the system c.g.
+
+    mass_kg : total rigid mass [kg]
+    inertia_kgm2 : array (3, 3), about the c.g., FRD [kg m^2]
+    r_canopy_from_cg_m : array (3,), c.g. -> canopy aerodynamic and apparent-mass centre [m]
+    r_payload_from_cg_m : array (3,), c.g. -> payload c.g. [m]
+    apparent_mass_per_rho_m3 : array (3,), Lissaman & Brown A, B, C divided by rho [m^3]
+    apparent_inertia_per_rho_m5 : array (3,), I_A, I_B, I_C divided by rho [m^5]
+    """
+
+    mass_kg: float
+    inertia_kgm2: np.ndarray
+    r_canopy_from_cg_m: np.ndarray
+    r_payload_from_cg_m: np.ndarray
+    apparent_mass_per_rho_m3: np.ndarray
+    apparent_inertia_per_rho_m5: np.ndarray
+
+
+def point_mass_inertia(mass_kg, r_m):
+    """Parallel-axis term m (|r|^2 1 - r r^T) of a point mass at r [kg m^2]."""
+    r = np.asarray(r_m, dtype=float)
+    return mass_kg * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+
+
+def lissaman_brown_per_rho(geometry):
+    """Apparent masses A, B, C [m^3] and inertias I_A, I_B, I_C [m^5] per unit air density.
+
+    Lissaman & Brown 1993, AIAA-93-1236, as restated in reference/physics.md section 3.1, with
+    a* = a/b (arc height / span), t* = t/c and AR = b/c. The known bugs of public code are
+    avoided: the relative values a*, t* are used where the formulas want them, a*^2 (not a^3),
+    and 8/3 in floating point.
+    """
+    b, c = geometry.span_m, geometry.chord_m
+    t, a = geometry.thickness_m, geometry.arc_height_m
+    a_rel, t_rel, aspect = a / b, t / c, b / c
+    aspect_factor = aspect / (1.0 + aspect)
+    mass = np.array([
+        0.666 * (1.0 + (8.0 / 3.0) * a_rel ** 2) * t ** 2 * b,
+        0.267 * (t ** 2 + 2.0 * a ** 2 * (1.0 - t_rel ** 2)) * c,
+        0.785 * math.sqrt(1.0 + 2.0 * a_rel ** 2 * (1.0 - t_rel ** 2)) * aspect_factor * b * c ** 2,
+    ])
+    inertia = np.array([
+        0.055 * aspect_factor * b ** 3 * c ** 2,
+        0.0308 * aspect_factor * (1.0 + (math.pi / 6.0) * (1.0 + aspect) * aspect * a_rel ** 2 * t_rel ** 2)
+        * b * c ** 4,
+        0.0555 * (1.0 + 8.0 * a_rel ** 2) * t ** 2 * b ** 3,
+    ])
+    return mass, inertia
+
+
+def system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2=None):
+    """Combine the canopy file's canopy with a payload of the scenario's mass.
+
+    The payload is a rigid body at the origin of the canopy file's rigging vector (its inertia
+    about its own c.g. defaults to zero, a point mass); the canopy is a rigid body of the file's
+    inertia at ``canopy_centre_from_payload_m``. Parallel-axis theorem to the joint c.g.
+    """
+    if not (math.isfinite(payload_mass_kg) and payload_mass_kg > 0):
+        raise ValueError(f"payload_mass_kg must be a finite number > 0, got {payload_mass_kg}")
+    m_canopy = canopy.mass.canopy_mass_kg
+    r_canopy_from_payload = np.array(canopy.mass.canopy_centre_from_payload_m)
+    mass_kg = m_canopy + payload_mass_kg
+    r_cg_from_payload = (m_canopy / mass_kg) * r_canopy_from_payload
+    r_canopy = r_canopy_from_payload - r_cg_from_payload
+    r_payload = -r_cg_from_payload
+    payload_inertia = np.zeros((3, 3)) if payload_inertia_kgm2 is None else np.asarray(payload_inertia_kgm2, float)
+    inertia = (np.array(canopy.mass.canopy_inertia_kgm2) + point_mass_inertia(m_canopy, r_canopy)
+               + payload_inertia + point_mass_inertia(payload_mass_kg, r_payload))
+    apparent_mass, apparent_inertia = lissaman_brown_per_rho(canopy.geometry)
+    return MassProperties(mass_kg, inertia, r_canopy, r_payload, apparent_mass, apparent_inertia)

@@ -1,0 +1,105 @@
+"""Attitude kinematics with unit quaternions (scalar first).
+
+``q_b2n = [w, x, y, z]`` rotates body (FRD) vectors into the earth frame (NED):
+``v_ned = C_b2n(q_b2n) @ v_frd``. Quaternions have no gimbal lock, unlike the seed's
+Euler angles (Gunasinghe et al. 2017 note the singularity at pitch = +-90 deg); Euler
+angles are produced only as outputs.
+
+Formulas: Stevens, Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed.,
+eqs. 1.8-13 (DCM from quaternion) and 1.8-15 (quaternion kinematics).
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def dcm_body_to_ned(q_b2n):
+    """Direction-cosine matrix C_b2n, shape (3, 3), from a unit quaternion, shape (4,)."""
+    w, x, y, z = q_b2n
+    return np.array([
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
+        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
+        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+    ])
+
+
+@njit(cache=True)
+def quaternion_rate(q_b2n, omega_b2n_frd):
+    """dq/dt = 0.5 * q (x) [0, omega], shape (4,) [1/s] (Stevens & Lewis eq. 1.8-15)."""
+    w, x, y, z = q_b2n
+    p, q, r = omega_b2n_frd
+    return 0.5 * np.array([
+        -x * p - y * q - z * r,
+        w * p + y * r - z * q,
+        w * q - x * r + z * p,
+        w * r + x * q - y * p,
+    ])
+
+
+def quaternion_from_euler(roll_rad, pitch_rad, yaw_rad):
+    """Unit quaternion for the aerospace 3-2-1 sequence (yaw about down, then pitch, then roll)."""
+    cr, sr = math.cos(0.5 * roll_rad), math.sin(0.5 * roll_rad)
+    cp, sp = math.cos(0.5 * pitch_rad), math.sin(0.5 * pitch_rad)
+    cy, sy = math.cos(0.5 * yaw_rad), math.sin(0.5 * yaw_rad)
+    return np.array([
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    ])
+
+
+def euler_from_quaternion(q_b2n):
+    """(roll, pitch, yaw) [rad] of the 3-2-1 sequence; pitch is clipped at +-pi/2, never NaN."""
+    w, x, y, z = q_b2n
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return roll, pitch, yaw
+
+
+@njit(cache=True)
+def quaternion_multiply(a, b):
+    """Hamilton product a (x) b of two quaternions, shape (4,)."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array([
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    ])
+
+
+@njit(cache=True)
+def skew(r):
+    """Cross-product matrix S(r) with S(r) @ v == np.cross(r, v)."""
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+@njit(cache=True)
+def cross(a, b):
+    """a x b for 3-vectors."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+@njit(cache=True)
+def matvec(a, v):
+    """a @ v for a small dense matrix (no BLAS call; a 3x3 or 6x6 product is cheaper inline)."""
+    out = np.zeros(a.shape[0])
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            out[i] += a[i, j] * v[j]
+    return out
+
+
+@njit(cache=True)
+def matvec_transposed(a, v):
+    """a.T @ v for a small dense matrix, e.g. C_b2n' v_ned = v_frd."""
+    out = np.zeros(a.shape[1])
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            out[j] += a[i, j] * v[i]
+    return out

@@ -1,0 +1,223 @@
+"""The stepper: one fixed-step frame runs the models in order (JSBSim's FGFDMExec picture).
+
+    Toggles      command -> rate-limited positions -> delta_s, delta_a      (toggles.py)
+    Atmosphere   altitude -> rho, p, T                                     (atmosphere.py)
+    Wind         mean + shear + turbulence at the canopy                   (wind.py)
+    MassBalance  rho -> apparent mass, 6x6 generalized mass inverse        (equations_of_motion.py)
+    Propagate    RK4 of the equations of motion with the loads above       (integrator.py,
+                 aerodynamics.py, equations_of_motion.py)
+    Checks       quaternion renormalised; NaN -> SimulationDiverged; ground contact
+
+Inputs that come from the first four models are held over the step (zero-order hold), as a
+100 Hz frame-based simulator does. The physics depends only on the number of steps taken and
+the commands given at each, never on wall-clock time.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import fsolve
+
+from .aerodynamics import aero_parameters, air_angles, stall_fraction
+from .atmosphere import atmosphere_by_name
+from .equations_of_motion import StepInputs, generalized_mass, state_derivative, step_inputs
+from .integrator import CLASSIC_RK4, propagate
+from .mass_properties import system_mass_properties
+from .rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler
+from .state import OMEGA, POSITION, QUATERNION, VELOCITY, make_state, normalized
+from .toggles import TogglePositions, check_toggle, rate_limited
+from .wind import WindField
+
+DEFAULT_STEP_S = 0.01
+# The generalized mass is re-inverted when rho has changed by more than this fraction since the
+# last inversion (about every metre of altitude in the ISA): apparent mass tracks rho to 1e-4.
+RHO_REFACTOR_TOLERANCE = 1e-4
+TRIM_TOLERANCE = 1e-9
+
+
+class SimulationDiverged(RuntimeError):
+    """The step that produced a non-finite state; the simulator keeps its last finite state."""
+
+    def __init__(self, step_index, t_s, bad_entries):
+        super().__init__(f"state became non-finite at step {step_index} (t = {t_s:.2f} s) in {bad_entries}; "
+                         "the last finite state is kept")
+        self.step_index = step_index
+        self.t_s = t_s
+
+
+@dataclass(frozen=True)
+class Touchdown:
+    t_s: float
+    vertical_speed_mps: float
+    horizontal_speed_mps: float
+
+
+@dataclass(frozen=True)
+class Observation:
+    """Everything an output needs after one step; vectors in NED / FRD as in the model."""
+
+    step_index: int
+    t_s: float
+    x: np.ndarray
+    toggles: TogglePositions
+    airspeed_mps: float
+    alpha_rad: float
+    beta_rad: float
+    stall_fraction: float
+    v_air_frd_mps: np.ndarray
+    wind_ned_mps: np.ndarray
+    rho_kgpm3: float
+    pressure_pa: float
+    temperature_k: float
+    landed: bool
+    touchdown: Touchdown = None
+
+    @property
+    def height_m(self):
+        return -self.x[2]
+
+    @property
+    def velocity_ned_mps(self):
+        return dcm_body_to_ned(self.x[QUATERNION]) @ self.x[VELOCITY]
+
+    @property
+    def euler_ned_rad(self):
+        return euler_from_quaternion(self.x[QUATERNION])
+
+
+class ParafoilSimulator:
+    """Canopy + payload over flat ground at height 0, stepped at a fixed dt_s.
+
+    heading_rad is the NED yaw (compass bearing). Positions are NED metres of the c.g. with the
+    ground at down = 0; north_m, east_m place the start. The flight ends when the payload
+    reaches the ground; touchdown speeds are those of the c.g. at that instant.
+    """
+
+    def __init__(self, canopy, payload_mass_kg, *, altitude_m, heading_rad=0.0, north_m=0.0, east_m=0.0,
+                 atmosphere="isa", wind=None, dt_s=DEFAULT_STEP_S, ground_elevation_m=0.0,
+                 payload_inertia_kgm2=None, table=CLASSIC_RK4):
+        if not (math.isfinite(altitude_m) and altitude_m > 0):
+            raise ValueError(f"initial altitude_m must be finite and > 0, got {altitude_m}")
+        if not (math.isfinite(dt_s) and 0 < dt_s <= 0.1):
+            raise ValueError(f"dt_s must be in (0, 0.1] s, got {dt_s}")
+        for name, value in (("heading", heading_rad), ("north_m", north_m), ("east_m", east_m),
+                            ("ground_elevation_m", ground_elevation_m)):
+            if not math.isfinite(value):
+                raise ValueError(f"{name} must be finite, got {value}")
+        self.canopy = canopy
+        self.aero = aero_parameters(canopy)
+        self.mass_props = system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2)
+        self.atmosphere = atmosphere_by_name(atmosphere)
+        self.wind = wind if wind is not None else WindField(np.zeros(3))
+        self.dt_s = dt_s
+        self.table = table
+        self.ground_elevation_m = ground_elevation_m
+        self.initial = (altitude_m, heading_rad, north_m, east_m)
+        self.reset()
+
+    # -- set-up ---------------------------------------------------------------------------
+    def reset(self):
+        """Back to the trimmed initial glide, hands up."""
+        altitude_m, heading_rad, north_m, east_m = self.initial
+        self.step_index = 0
+        self.toggles = TogglePositions(0.0, 0.0)
+        self.touchdown = None
+        air = self.atmosphere(altitude_m + self.ground_elevation_m)
+        self._mass_rho = air.rho_kgpm3
+        self._mass = generalized_mass(self.mass_props, air.rho_kgpm3)
+        wind = self.wind.update(altitude_m, heading_rad, 0.0, self.dt_s)
+        v_air, pitch = trim_glide(self.aero, self.mass_props, air.rho_kgpm3)
+        q_b2n = quaternion_from_euler(0.0, pitch, heading_rad)
+        v_cg = v_air + dcm_body_to_ned(q_b2n).T @ wind
+        self.x = make_state(np.array([north_m, east_m, -altitude_m]), q_b2n, v_cg, np.zeros(3))
+        self.observation = self._observe(air, wind)
+        return self.observation
+
+    # -- one frame ------------------------------------------------------------------------
+    def step(self, left_command, right_command):
+        """Advance one dt_s with the given toggle commands in [0, 1]; return the Observation."""
+        left_command = check_toggle("left", left_command)
+        right_command = check_toggle("right", right_command)
+        if self.touchdown is not None:
+            self.step_index += 1
+            self.observation = self._landed_observation()
+            return self.observation
+
+        dt = self.dt_s
+        self.toggles = rate_limited(self.toggles, left_command, right_command,
+                                    self.canopy.controls.toggle_rate_limit_per_s, dt)
+        height = -self.x[2]
+        air = self.atmosphere(height + self.ground_elevation_m)
+        heading = euler_from_quaternion(self.x[QUATERNION])[2]
+        wind = self.wind.update(height, heading, self.observation.airspeed_mps, dt)
+        if abs(air.rho_kgpm3 / self._mass_rho - 1.0) > RHO_REFACTOR_TOLERANCE:
+            self._mass_rho = air.rho_kgpm3
+            self._mass = generalized_mass(self.mass_props, air.rho_kgpm3)
+        inputs = StepInputs(wind, air.rho_kgpm3, self.toggles.delta_s, self.toggles.delta_a, *self._mass)
+        x_next = propagate(self.x, dt, self.table.a, self.table.b, self.mass_props, self.aero, inputs)
+        if not np.all(np.isfinite(x_next)):
+            names = ["north", "east", "down", "qw", "qx", "qy", "qz", "u", "v", "w", "p", "q", "r"]
+            raise SimulationDiverged(self.step_index + 1, (self.step_index + 1) * dt,
+                                     [n for n, ok in zip(names, np.isfinite(x_next)) if not ok])
+        self.step_index += 1
+        if self._payload_down_m(x_next) >= 0.0:
+            self._touch_down(x_next)
+        else:
+            self.x = x_next
+        self.observation = self._observe(air, wind)
+        return self.observation
+
+    def _payload_down_m(self, x):
+        """NED down coordinate of the payload (the jumper's feet touch the ground first)."""
+        return x[2] + dcm_body_to_ned(x[QUATERNION])[2] @ self.mass_props.r_payload_from_cg_m
+
+    def _touch_down(self, x_next):
+        """Interpolate to the payload's ground crossing; the system then rests there until reset."""
+        down_before, down_after = self._payload_down_m(self.x), self._payload_down_m(x_next)
+        fraction = down_before / (down_before - down_after)
+        x_contact = normalized(self.x + fraction * (x_next - self.x))
+        v_ned = dcm_body_to_ned(x_contact[QUATERNION]) @ x_contact[VELOCITY]
+        self.touchdown = Touchdown((self.step_index - 1 + fraction) * self.dt_s, float(v_ned[2]),
+                                   float(math.hypot(v_ned[0], v_ned[1])))
+        x_contact[VELOCITY] = 0.0
+        x_contact[OMEGA] = 0.0
+        self.x = x_contact
+
+    def _observe(self, air, wind_ned):
+        c_b2n = dcm_body_to_ned(self.x[QUATERNION])
+        v_air = self.x[VELOCITY] - c_b2n.T @ wind_ned
+        airspeed, alpha, beta = air_angles(v_air)
+        sigma = stall_fraction(self.aero, alpha + self.aero.rigging_angle_rad, self.toggles.delta_s)
+        return Observation(self.step_index, self.step_index * self.dt_s, self.x.copy(), self.toggles,
+                           airspeed, alpha, beta, sigma, v_air, np.asarray(wind_ned, float).copy(),
+                           air.rho_kgpm3, air.pressure_pa, air.temperature_k,
+                           self.touchdown is not None, self.touchdown)
+
+    def _landed_observation(self):
+        previous = self.observation
+        return Observation(self.step_index, self.step_index * self.dt_s, previous.x, previous.toggles,
+                           0.0, 0.0, 0.0, 0.0, np.zeros(3), previous.wind_ned_mps, previous.rho_kgpm3,
+                           previous.pressure_pa, previous.temperature_k, True, self.touchdown)
+
+
+def trim_glide(aero, mass_props, rho_kgpm3, delta_s=0.0):
+    """Steady straight glide in still air: (v_air_frd [m/s], pitch [rad]).
+
+    Solves du/dt = dw/dt = dq/dt = 0 for body u, w and pitch with wings level and no rates
+    (scipy fsolve), starting from the lift-equals-weight speed at CL 0.5.
+    """
+    weight = mass_props.mass_kg * 9.80665
+    inputs = step_inputs(mass_props, rho_kgpm3, np.zeros(3), delta_s)
+
+    def residual(unknowns):
+        u, w, pitch = unknowns
+        x = make_state(np.zeros(3), quaternion_from_euler(0.0, pitch, 0.0), np.array([u, 0.0, w]), np.zeros(3))
+        x_dot = state_derivative(x, mass_props, aero, inputs)
+        return [x_dot[7], x_dot[9], x_dot[11]]
+
+    speed = math.sqrt(2.0 * weight / (rho_kgpm3 * aero.area_m2 * 0.5))
+    solution, info, status, message = fsolve(residual, [speed, 0.1 * speed, -0.15], full_output=True, xtol=1e-12)
+    if status != 1 or max(abs(r) for r in info["fvec"]) > TRIM_TOLERANCE * max(1.0, weight):
+        raise RuntimeError(f"no steady glide found (delta_s {delta_s}): {message}")
+    u, w, pitch = solution
+    return np.array([u, 0.0, w]), float(pitch)

@@ -1,0 +1,126 @@
+"""Wind at the canopy: a constant earth-frame vector (seed), a logarithmic surface layer and
+Dryden turbulence (MIL-F-8785C), all in NED.
+
+The mean wind is ``wind_ned_mps`` above the surface layer. With shear enabled, its horizontal
+part scales below ``reference_height_m`` by the neutral log law
+    w(h) = w_ref ln(h / z0) / ln(h_ref / z0)     (zero at h <= z0)
+(e.g. Stull, *An Introduction to Boundary Layer Meteorology*, 1988, eq. 9.7.5b).
+
+Turbulence follows the Dryden forming filters of MIL-F-8785C as restated in
+reference/physics.md section 4 (JSBSim FGWinds convention): scales and intensities from the
+low-altitude model below 1000 ft, constant L = 1750 ft and the exceedance-table intensity above
+2000 ft, linearly blended between. The u filter is first order and is stepped exactly (a
+Gauss-Markov process with the spectrum's variance and correlation time L/V); the v and w
+filters are (1 + sqrt(3) T s) / (1 + T s)^2 with T = L/V, built from two exactly-stepped lags.
+Components are taken along the canopy's horizontal heading (u), to its right (v) and down (w).
+A seeded numpy Generator drives it, so a run with the same seed repeats exactly.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+FT_M = 0.3048
+KT_MPS = 0.514444
+# Wind at 20 ft (MIL-F-8785C low-altitude model) for each named intensity [kt].
+W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
+# High-altitude sigma [ft/s] from the exceedance table at 2000 ft; midpoints of the ranges in
+# reference/physics.md section 4 (light 6.6-7.4, moderate 8.6-10.6). Severe: MIL-F-8785C
+# figure 10 at 2000 ft. Assumption: midpoint of the quoted range.
+SIGMA_HIGH_FTPS = {"light": 7.0, "moderate": 9.6, "severe": 15.0}
+LOW_ALTITUDE_FT = 1000.0
+HIGH_ALTITUDE_FT = 2000.0
+HIGH_ALTITUDE_SCALE_FT = 1750.0
+MIN_TURBULENCE_HEIGHT_FT = 10.0  # the low-altitude scales vanish at the ground; JSBSim clamps too
+
+
+@dataclass(frozen=True)
+class WindShear:
+    roughness_length_m: float
+    reference_height_m: float
+
+
+def shear_factor(shear, height_m):
+    """Log-law factor on the horizontal mean wind at height_m above the ground."""
+    if shear is None or height_m >= shear.reference_height_m:
+        return 1.0
+    if height_m <= shear.roughness_length_m:
+        return 0.0
+    return math.log(height_m / shear.roughness_length_m) / math.log(shear.reference_height_m
+                                                                    / shear.roughness_length_m)
+
+
+def dryden_scales_and_sigmas(height_m, intensity):
+    """((L_u, L_v, L_w) [m], (sigma_u, sigma_v, sigma_w) [m/s]) at height_m, MIL-F-8785C."""
+    h_ft = max(height_m / FT_M, MIN_TURBULENCE_HEIGHT_FT)
+
+    def low(h):
+        factor = 0.177 + 0.000823 * h
+        sigma_w = 0.1 * W20_KT[intensity] * KT_MPS / FT_M
+        sigma_uv = sigma_w / factor ** 0.4
+        length_uv = h / factor ** 1.2
+        return np.array([length_uv, length_uv, h]), np.array([sigma_uv, sigma_uv, sigma_w])
+
+    high = (np.full(3, HIGH_ALTITUDE_SCALE_FT), np.full(3, SIGMA_HIGH_FTPS[intensity]))
+    if h_ft <= LOW_ALTITUDE_FT:
+        lengths, sigmas = low(h_ft)
+    elif h_ft >= HIGH_ALTITUDE_FT:
+        lengths, sigmas = high
+    else:
+        blend = (h_ft - LOW_ALTITUDE_FT) / (HIGH_ALTITUDE_FT - LOW_ALTITUDE_FT)
+        low_l, low_s = low(LOW_ALTITUDE_FT)
+        lengths, sigmas = (1 - blend) * low_l + blend * high[0], (1 - blend) * low_s + blend * high[1]
+    return lengths * FT_M, sigmas * FT_M
+
+
+class DrydenTurbulence:
+    """Dryden gusts (u, v, w) along heading / right / down [m/s]; one update per model step."""
+
+    def __init__(self, intensity, seed):
+        if intensity not in W20_KT:
+            raise ValueError(f"turbulence.intensity must be one of {sorted(W20_KT)}, got {intensity!r}")
+        self.intensity = intensity
+        self.seed = int(seed)
+        self.rng = np.random.default_rng(self.seed)
+        # Unit-variance filter states: u lag; v and w first and second lags.
+        self.lag_u = 0.0
+        self.lags_vw = np.zeros((2, 2))  # rows v, w; columns first lag, second lag
+
+    def update(self, height_m, airspeed_mps, dt_s):
+        """Advance the filters by dt_s and return the gust in (heading, right, down) [m/s]."""
+        lengths, sigmas = dryden_scales_and_sigmas(height_m, self.intensity)
+        speed = max(airspeed_mps, 1.0)  # the filters' time constant L/V needs V > 0
+        decay = np.exp(-speed * dt_s / lengths)
+        noise = self.rng.standard_normal(3)
+        self.lag_u = decay[0] * self.lag_u + math.sqrt(1.0 - decay[0] ** 2) * noise[0]
+        first, second = self.lags_vw[:, 0], self.lags_vw[:, 1]
+        second_new = decay[1:] * second + (1.0 - decay[1:]) * first
+        first_new = decay[1:] * first + np.sqrt(1.0 - decay[1:] ** 2) * noise[1:]
+        self.lags_vw = np.column_stack([first_new, second_new])
+        # y = x2 + sqrt(3) T dx2/dt = x2 + sqrt(3)(x1 - x2); for unit-variance x1 its
+        # variance is 2 (integral of |G(jw)|^2), hence the 1/sqrt(2).
+        shaped_vw = (second_new + math.sqrt(3.0) * (first_new - second_new)) / math.sqrt(2.0)
+        return sigmas * np.array([self.lag_u, shaped_vw[0], shaped_vw[1]])
+
+
+class WindField:
+    """Mean wind, optional surface-layer shear and optional turbulence, at the canopy, NED."""
+
+    def __init__(self, wind_ned_mps, shear=None, turbulence=None):
+        wind = np.asarray(wind_ned_mps, dtype=float)
+        if wind.shape != (3,) or not np.all(np.isfinite(wind)):
+            raise ValueError(f"wind must be 3 finite numbers [m/s], got {wind_ned_mps!r}")
+        self.mean_ned_mps = wind
+        self.shear = shear
+        self.turbulence = turbulence
+
+    def update(self, height_m, heading_rad, airspeed_mps, dt_s):
+        """Wind NED [m/s] for the next step at height_m above ground (advances turbulence)."""
+        factor = shear_factor(self.shear, height_m)
+        wind = np.array([factor * self.mean_ned_mps[0], factor * self.mean_ned_mps[1],
+                         self.mean_ned_mps[2]])
+        if self.turbulence is not None:
+            gust_u, gust_v, gust_w = self.turbulence.update(height_m, airspeed_mps, dt_s)
+            cos_h, sin_h = math.cos(heading_rad), math.sin(heading_rad)
+            wind += np.array([gust_u * cos_h - gust_v * sin_h, gust_u * sin_h + gust_v * cos_h, gust_w])
+        return wind

@@ -1,0 +1,38 @@
+"""Lissaman & Brown apparent mass against the check values of reference/physics.md section 3.1."""
+import math
+
+import numpy as np
+import pytest
+
+from parafoil_sim_ros.model.canopy import Geometry
+from parafoil_sim_ros.model.mass_properties import lissaman_brown_per_rho
+
+RHO = 1.225
+
+
+def geometry(span, chord, thickness, arc):
+    return Geometry(area_m2=span * chord, span_m=span, chord_m=chord, thickness_m=thickness,
+                    arc_height_m=arc, rigging_angle_rad=0.0)
+
+
+RA1_LIKE = geometry(math.sqrt(32.7 * 2), math.sqrt(32.7 / 2), 0.15 * math.sqrt(32.7 / 2), 0.1 * math.sqrt(32.7 * 2))
+
+
+@pytest.mark.parametrize("geom, mass, inertia, rtol, atol", [
+    # set A: S 1.5, b 1.88, c 0.80, a 0.1, t 0.075 (values quoted to 1-3 digits)
+    (geometry(1.88, 0.80, 0.075, 0.1), [0.009, 0.007, 0.814], [0.201, 0.020, 0.003], 0.0, 0.0005),  # half the last digit
+    # set B: b 14.3, c 5.8, t 0.87, a 2.16 (also matches the repository's m_a, J_a)
+    (geometry(14.3, 5.8, 0.87, 2.16), [9.37, 18.74, 336.4], [4715, 435, 178], 0.005, 0.0),
+    # RA-1-like: S 32.7, AR 2, t 0.15 c, a 0.1 b
+    (RA1_LIKE, [2.49, 2.18, 85.6], [388, 54.4, 14.3], 0.005, 0.0),
+])
+def test_lissaman_brown_matches_physics_md_check_values(geom, mass, inertia, rtol, atol):
+    mass_per_rho, inertia_per_rho = lissaman_brown_per_rho(geom)
+    np.testing.assert_allclose(RHO * mass_per_rho, mass, rtol=rtol, atol=atol)
+    np.testing.assert_allclose(RHO * inertia_per_rho, inertia, rtol=rtol, atol=atol)
+
+
+def test_normal_apparent_mass_of_ra1_is_about_the_system_mass(ra1):
+    # physics.md 3.1: "about the whole system mass" for an RA-1-size canopy at 80 kg.
+    mass_per_rho, _ = lissaman_brown_per_rho(ra1.geometry)
+    assert 0.8 < RHO * mass_per_rho[2] / 87.0 < 1.2
