@@ -1,0 +1,146 @@
+"""The equations of motion and RK4 against results from outside the code (physics.md section 6)."""
+import math
+
+import numpy as np
+import pytest
+
+from parafoil_sim_ros.model.aerodynamics import aero_parameters
+from parafoil_sim_ros.model.equations_of_motion import fluid_kinetic_energy_j, state_derivative, step_inputs
+from parafoil_sim_ros.model.integrator import CLASSIC_RK4, propagate
+from parafoil_sim_ros.model.mass_properties import MassProperties, system_mass_properties
+from parafoil_sim_ros.model.rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler
+from parafoil_sim_ros.model.state import make_state
+
+H = 0.01
+
+
+def fly(x, mass_props, aero, inputs, duration_s, h=H):
+    for _ in range(int(round(duration_s / h))):
+        x = propagate(x, h, CLASSIC_RK4.a, CLASSIC_RK4.b, mass_props, aero, inputs)
+    return x
+
+
+def rigid(ra1, rho=0.0, **loads):
+    """RA-1 mass properties, aerodynamics off; rho 0 removes the apparent mass."""
+    props = system_mass_properties(ra1, 80.0)
+    inputs = step_inputs(props, rho, np.zeros(3), aerodynamics_on=False, gravity_mps2=0.0, **loads)
+    return props, aero_parameters(ra1), inputs
+
+
+def test_butcher_table_invariants_of_classic_rk4():
+    # Hairer, Norsett & Wanner II.1: weights sum to 1, row sums equal the nodes, explicit.
+    assert CLASSIC_RK4.b.sum() == pytest.approx(1.0)
+    np.testing.assert_allclose(CLASSIC_RK4.a.sum(axis=1), CLASSIC_RK4.c)
+    assert np.all(np.triu(CLASSIC_RK4.a) == 0.0)
+
+
+def test_closed_form_constant_moment_from_rest_gives_quadratic_yaw(ra1):
+    # Seed 003's method: prescribed moment M about the principal z axis from rest,
+    # psi(t) = M t^2 / (2 I_zz) exactly; position does not move.
+    props, aero, inputs = rigid(ra1, prescribed_moment_frd=np.array([0.0, 0.0, 20.0]))
+    assert props.inertia_kgm2[0, 2] == 0.0 and props.inertia_kgm2[1, 2] == 0.0
+    x0 = make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3), np.zeros(3))
+    t = 3.0
+    x = fly(x0, props, aero, inputs, t)
+    expected_yaw = 20.0 * t ** 2 / (2.0 * props.inertia_kgm2[2, 2])
+    roll, pitch, yaw = euler_from_quaternion(x[3:7])
+    assert yaw == pytest.approx(expected_yaw, abs=1e-9)
+    assert abs(roll) < 1e-12 and abs(pitch) < 1e-12
+    np.testing.assert_allclose(x[0:3], 0.0, atol=1e-12)
+
+
+def test_closed_form_spinning_body_under_body_fixed_force_draws_a_cycloid(ra1):
+    # Constant body-x force F on a body spinning at Omega about z: in the earth frame the force
+    # rotates, so v_n = F/(m Omega) sin(Omega t), v_e = F/(m Omega) (1 - cos(Omega t)),
+    # n = F/(m Omega^2)(1 - cos(Omega t)), e = F/(m Omega)(t - sin(Omega t)/Omega).
+    force, omega = 50.0, 0.4
+    props, aero, inputs = rigid(ra1, prescribed_force_frd=np.array([force, 0.0, 0.0]))
+    x0 = make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3), np.array([0.0, 0.0, omega]))
+    t = 10.0
+    x = fly(x0, props, aero, inputs, t)
+    k = force / props.mass_kg
+    v_ned = dcm_body_to_ned(x[3:7]) @ x[7:10]
+    np.testing.assert_allclose(v_ned, [k / omega * math.sin(omega * t), k / omega * (1 - math.cos(omega * t)), 0],
+                               atol=1e-9)
+    np.testing.assert_allclose(x[0:3], [k / omega ** 2 * (1 - math.cos(omega * t)),
+                                        k / omega * (t - math.sin(omega * t) / omega), 0], atol=1e-8)
+    assert euler_from_quaternion(x[3:7])[2] == pytest.approx(math.remainder(omega * t, 2 * math.pi), abs=1e-10)
+
+
+def test_closed_form_free_fall_is_a_parabola(ra1):
+    props = system_mass_properties(ra1, 80.0)
+    inputs = step_inputs(props, 0.0, np.zeros(3), aerodynamics_on=False)
+    v0 = np.array([5.0, -2.0, 1.0])
+    x = fly(make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), v0, np.zeros(3)), props, aero_parameters(ra1),
+            inputs, 4.0)
+    np.testing.assert_allclose(x[0:3], v0 * 4.0 + [0, 0, 0.5 * 9.80665 * 16.0], atol=1e-9)
+
+
+def test_heave_from_rest_accelerates_at_weight_over_mass_plus_normal_apparent_mass(ra1):
+    # physics.md 6: with apparent mass only in heave (r_am = 0), dw/dt = m g / (m + rho C).
+    base = system_mass_properties(ra1, 80.0)
+    props = MassProperties(base.mass_kg, base.inertia_kgm2, np.zeros(3), np.zeros(3),
+                           base.apparent_mass_per_rho_m3, base.apparent_inertia_per_rho_m5)
+    rho = 1.225
+    inputs = step_inputs(props, rho, np.zeros(3), aerodynamics_on=False)
+    x0 = make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3), np.zeros(3))
+    x_dot = state_derivative(x0, props, aero_parameters(ra1), inputs)
+    c = props.apparent_mass_per_rho_m3[2]
+    assert x_dot[9] == pytest.approx(props.mass_kg * 9.80665 / (props.mass_kg + rho * c), rel=1e-12)
+    assert x_dot[9] < 0.6 * 9.80665  # the RA-1's normal apparent mass is about the system mass
+
+
+def body_and_fluid_invariants(x, props, inputs):
+    """Kinetic energy and earth-frame impulse (linear, angular about the origin) of body + fluid."""
+    c_b2n = dcm_body_to_ned(x[3:7])
+    v, omega = x[7:10], x[10:13]
+    r_am = props.r_canopy_from_cg_m
+    impulse_p = inputs.apparent_mass_kg * (v + np.cross(omega, r_am))
+    impulse_h = inputs.apparent_inertia_kgm2 * omega + np.cross(r_am, impulse_p)
+    energy = 0.5 * props.mass_kg * v @ v + 0.5 * omega @ props.inertia_kgm2 @ omega + fluid_kinetic_energy_j(
+        x, props, inputs)
+    linear = c_b2n @ (props.mass_kg * v + impulse_p)
+    angular = np.cross(x[0:3], linear) + c_b2n @ (props.inertia_kgm2 @ omega + impulse_h)
+    return energy, linear, angular
+
+
+@pytest.mark.parametrize("rho", [0.0, 1.225])
+def test_torque_free_tumbling_conserves_energy_and_impulse(ra1, rho):
+    # Euler's torque-free rigid body (rho 0) and Kirchhoff's body in an ideal fluid (rho 1.225,
+    # Lamb art. 124): kinetic energy and total impulse are constants of the motion. What drift
+    # remains is RK4 truncation: it must shrink about 16x (at least 12x) when the step halves.
+    props, aero, inputs = rigid(ra1, rho)
+    x0 = make_state(np.array([3.0, -2.0, -100.0]), quaternion_from_euler(0.3, -0.2, 1.0),
+                    np.array([6.0, 1.0, 2.0]), np.array([0.4, -0.7, 0.9]))
+    e0, p0, h0 = body_and_fluid_invariants(x0, props, inputs)
+    drifts = []
+    for h in (0.01, 0.005):
+        x = fly(x0, props, aero, inputs, 20.0, h)
+        e1, p1, h1 = body_and_fluid_invariants(x, props, inputs)
+        drifts.append(max(abs(e1 / e0 - 1), np.linalg.norm(p1 - p0) / np.linalg.norm(p0),
+                          np.linalg.norm(h1 - h0) / np.linalg.norm(h0)))
+    assert drifts[0] < 1e-6
+    assert drifts[1] < drifts[0] / 12 or drifts[1] < 1e-12
+    assert np.linalg.norm(x[10:13] - x0[10:13]) > 0.1  # it really tumbled
+
+
+def test_rk4_error_falls_sixteen_fold_when_the_step_halves(ra1):
+    # Convergence order 4 on the full aerodynamic model in a descending turn, inputs held.
+    props = system_mass_properties(ra1, 80.0)
+    aero = aero_parameters(ra1)
+    inputs = step_inputs(props, 1.1, np.array([2.0, -3.0, 0.0]), delta_s=0.2, delta_a=0.4)
+    x0 = make_state(np.array([0, 0, -500.0]), quaternion_from_euler(0.1, -0.05, 0.3),
+                    np.array([8.5, 0.3, 1.5]), np.array([0.05, 0.02, 0.1]))
+    reference = fly(x0, props, aero, inputs, 4.0, h=0.04 / 64)
+    errors = [np.linalg.norm(fly(x0, props, aero, inputs, 4.0, h=h) - reference) for h in (0.04, 0.02, 0.01)]
+    ratios = [errors[0] / errors[1], errors[1] / errors[2]]
+    assert all(12.0 < r < 20.0 for r in ratios), (errors, ratios)
+
+
+def test_quaternion_norm_stays_one_while_tumbling(ra1):
+    props, aero, inputs = rigid(ra1, 1.225)
+    x = make_state(np.zeros(3), quaternion_from_euler(1.0, 0.5, -2.0), np.array([1.0, 2.0, 3.0]),
+                   np.array([2.0, -3.0, 5.0]))
+    for _ in range(100):
+        x = fly(x, props, aero, inputs, 1.0)
+        assert abs(np.linalg.norm(x[3:7]) - 1.0) < 1e-14

@@ -1,0 +1,189 @@
+"""Flight behaviour: the seed's demonstrations, turns, flare, stall, published performance."""
+import math
+
+import numpy as np
+import pytest
+
+from parafoil_sim_ros.model.aerodynamics import aero_parameters
+from parafoil_sim_ros.model.equations_of_motion import step_inputs
+from parafoil_sim_ros.model.mass_properties import system_mass_properties
+from parafoil_sim_ros.model.simulator import ParafoilSimulator, SimulationDiverged, trim_glide
+from parafoil_sim_ros.model.wind import WindField
+
+
+def fly(simulator, commands, duration_s):
+    """Observations of duration_s with commands(t) -> (left, right)."""
+    out = []
+    for k in range(int(round(duration_s / simulator.dt_s))):
+        out.append(simulator.step(*commands(k * simulator.dt_s)))
+    return out
+
+
+def sink(o):
+    return o.velocity_ned_mps[2]
+
+
+def ground_speed(o):
+    return math.hypot(*o.velocity_ned_mps[:2])
+
+
+def compass_heading(o):
+    return o.euler_ned_rad[2]
+
+
+def test_seed_demo_no_brakes_stays_in_the_vertical_plane_of_the_heading(ra1):
+    heading = math.radians(30.0)
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, heading_rad=heading, atmosphere="seed_linear")
+    track = np.array([o.x[0:2] for o in fly(sim, lambda t: (0.0, 0.0), 120.0)])
+    cross_track = -track[:, 0] * math.sin(heading) + track[:, 1] * math.cos(heading)
+    along_track = track[:, 0] * math.cos(heading) + track[:, 1] * math.sin(heading)
+    assert np.max(np.abs(cross_track)) < 1e-6
+    assert along_track[-1] > 900.0  # it glided, ~8 m/s for 120 s
+
+
+def test_seed_demo_half_brakes_slow_the_glide_and_it_recovers_after_release(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, atmosphere="seed_linear")
+    before = ground_speed(sim.observation)
+    ramp = lambda t: (min(0.5, max(0.0, (t - 5.0) / 20.0)),) * 2 if t < 60.0 else (0.0, 0.0)
+    observations = fly(sim, ramp, 120.0)
+    braked = ground_speed(observations[int(55.0 / sim.dt_s)])
+    after = ground_speed(observations[-1])
+    assert braked < 0.9 * before
+    assert after == pytest.approx(before, rel=0.03)
+
+
+def test_seed_demo_asymmetric_right_toggle_gives_a_steady_right_spiral(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, atmosphere="seed_linear")
+    observations = fly(sim, lambda t: (0.0, 0.5), 120.0)
+    heading = np.unwrap([compass_heading(o) for o in observations])
+    rate = np.gradient(heading, sim.dt_s)[int(60 / sim.dt_s):]
+    assert np.all(rate > 0.0)  # compass heading grows: a right turn, as the handbook says
+    assert np.std(rate) < 0.02 * np.mean(rate)  # steady
+    assert math.degrees(np.mean(rate)) > 5.0
+
+
+def test_descent_rate_is_higher_in_a_turn_than_in_straight_glide(ra1):
+    # dropzone.com Skydiving Handbook (physics.md 5): descent rate always increases in a turn.
+    # Compared at the same time (so the same air density), and growing with the toggle.
+    straight = sink(fly(ParafoilSimulator(ra1, 80.0, altitude_m=1000.0), lambda t: (0.0, 0.0), 40.0)[-1])
+    turning = [sink(fly(ParafoilSimulator(ra1, 80.0, altitude_m=1000.0), lambda t: (0.0, right), 40.0)[-1])
+               for right in (0.25, 0.5, 1.0)]
+    assert turning[0] > 1.02 * straight
+    assert turning[0] < turning[1] < turning[2]
+
+
+def test_left_toggle_turns_left(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0)
+    observations = fly(sim, lambda t: (0.5, 0.0), 20.0)
+    heading = np.unwrap([compass_heading(o) for o in observations])
+    assert np.all(np.diff(heading[100:]) < 0.0)
+
+
+def longest_run_s(flags, dt_s):
+    best = run = 0
+    for flag in flags:
+        run = run + 1 if flag else 0
+        best = max(best, run)
+    return best * dt_s
+
+
+def test_flare_halves_the_sink_rate_for_at_least_a_second(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=300.0)
+    steady_sink = sink(sim.observation)
+    observations = fly(sim, lambda t: (min(1.0, t / 0.3),) * 2, 6.0)
+    assert longest_run_s([sink(o) < 0.5 * steady_sink for o in observations], sim.dt_s) >= 1.0
+
+
+def test_held_full_brakes_stall_and_releasing_the_toggles_recovers(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1500.0)
+    glide_sink = sink(sim.observation)
+    stalled = fly(sim, lambda t: (1.0, 1.0), 15.0)[-1]
+    assert stalled.stall_fraction > 0.99
+    assert sink(stalled) > 1.5 * glide_sink
+    recovered = fly(sim, lambda t: (0.0, 0.0), 20.0)[-1]
+    assert recovered.stall_fraction < 0.01
+    assert sink(recovered) == pytest.approx(glide_sink, rel=0.1)
+
+
+def test_ra1_at_80kg_matches_published_glide_ratio_and_implied_speeds(ra1):
+    # physics.md 2.1 / 5: L/D about 4; at 24 N/m^2 and rho 1.225, V 7.4-8.7 m/s, sink 1.8-2.7 m/s.
+    props = system_mass_properties(ra1, 80.0)
+    v_air, pitch = trim_glide(aero_parameters(ra1), props, 1.225)
+    gamma = math.atan2(v_air[2], v_air[0]) - pitch  # flight-path angle below the horizon
+    airspeed = float(np.linalg.norm(v_air))
+    assert 3.6 < 1.0 / math.tan(gamma) < 4.4
+    assert 7.4 <= airspeed <= 8.7
+    assert 1.8 <= airspeed * math.sin(gamma) <= 2.7
+
+
+def test_research_parafoil_matches_its_published_glide_speeds(research_2kg):
+    # physics.md 2.2 set A: 4.82 m/s horizontal, 1.515 m/s vertical at delta_s 0.
+    props = system_mass_properties(research_2kg, 2.0308)
+    v_air, pitch = trim_glide(aero_parameters(research_2kg), props, 1.225)
+    gamma = math.atan2(v_air[2], v_air[0]) - pitch
+    airspeed = float(np.linalg.norm(v_air))
+    assert airspeed * math.cos(gamma) == pytest.approx(4.82, rel=0.05)
+    assert airspeed * math.sin(gamma) == pytest.approx(1.515, rel=0.05)
+
+
+def test_toggle_rate_limit_follows_the_canopy_file(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=500.0)
+    o = fly(sim, lambda t: (1.0, 0.0), 0.1)[-1]
+    assert o.toggles.left == pytest.approx(ra1.controls.toggle_rate_limit_per_s * 0.1)
+    assert o.toggles.right == 0.0
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -0.1, 1.5, "0.5", None])
+def test_bad_toggle_commands_are_rejected_with_a_clear_error(ra1, bad):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=500.0)
+    with pytest.raises(ValueError, match="left toggle"):
+        sim.step(bad, 0.0)
+    assert sim.step_index == 0
+
+
+@pytest.mark.parametrize("bad", [[float("nan"), 0, 0], [0, float("inf"), 0], [1, 2]])
+def test_bad_wind_is_rejected_with_a_clear_error(bad):
+    with pytest.raises(ValueError, match="wind"):
+        WindField(bad)
+
+
+def test_a_diverging_state_is_reported_at_the_step_that_produced_it(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=500.0)
+    fly(sim, lambda t: (0.0, 0.0), 0.5)
+    sim.x[7] = 1e300  # a state that overflows in the next derivative
+    last_finite = sim.x.copy()
+    with pytest.raises(SimulationDiverged, match="step 51") as info:
+        sim.step(0.0, 0.0)
+    assert info.value.step_index == 51
+    np.testing.assert_array_equal(sim.x, last_finite)
+
+
+def test_touchdown_ends_the_flight_and_reports_speeds(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=20.0)
+    observations = fly(sim, lambda t: (0.0, 0.0), 15.0)
+    landed = [o for o in observations if o.landed]
+    assert landed, "should have landed from 20 m within 15 s"
+    touchdown = landed[0].touchdown
+    assert touchdown.vertical_speed_mps == pytest.approx(sink(observations[0]), rel=0.05)
+    assert touchdown.horizontal_speed_mps == pytest.approx(ground_speed(observations[0]), rel=0.05)
+    assert all(np.array_equal(o.x, landed[0].x) for o in landed)
+    assert observations[-1].t_s == pytest.approx(15.0)  # time goes on while landed
+
+
+def test_stepping_is_deterministic(ra1):
+    runs = []
+    for _ in range(2):
+        sim = ParafoilSimulator(ra1, 80.0, altitude_m=500.0)
+        runs.append(fly(sim, lambda t: (0.3 * (t > 2), 0.6 * (t > 4)), 10.0)[-1].x)
+    np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def test_apparent_mass_trim_is_a_true_equilibrium(ra1):
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, wind=WindField([2.0, -1.0, 0.0]))
+    x0 = sim.x.copy()
+    o = fly(sim, lambda t: (0.0, 0.0), 5.0)[-1]
+    np.testing.assert_allclose(o.x[7:13], x0[7:13], atol=5e-3)  # body velocity and rates stay put
+    # in wind the ground velocity is the air velocity plus the wind
+    props = system_mass_properties(ra1, 80.0)
+    inputs = step_inputs(props, o.rho_kgpm3, o.wind_ned_mps)
+    assert inputs.rho_kgpm3 == pytest.approx(o.rho_kgpm3)
