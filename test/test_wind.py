@@ -34,7 +34,7 @@ def test_dryden_gusts_have_the_specified_variance_and_correlation_time():
     height, speed, dt = 300.0, 9.0, 0.01
     lengths, sigmas = dryden_scales_and_sigmas(height, "moderate")
     gusts = np.array([turbulence.update(height, speed, dt) for _ in range(400_000)])
-    np.testing.assert_allclose(gusts.std(axis=0), sigmas, rtol=0.12)
+    np.testing.assert_allclose(gusts.std(axis=0), sigmas, rtol=0.12)  # finite-sample spread: 4000 s is ~200 L_u/V
     # u is first order: autocorrelation exp(-V tau / L_u); check at tau = L_u / V.
     lag = int(round(lengths[0] / speed / dt))
     u = gusts[:, 0] - gusts[:, 0].mean()

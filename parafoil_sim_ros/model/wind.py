@@ -32,6 +32,7 @@ LOW_ALTITUDE_FT = 1000.0
 HIGH_ALTITUDE_FT = 2000.0
 HIGH_ALTITUDE_SCALE_FT = 1750.0
 MIN_TURBULENCE_HEIGHT_FT = 10.0  # the low-altitude scales vanish at the ground; JSBSim clamps too
+SQRT2, SQRT3 = math.sqrt(2.0), math.sqrt(3.0)
 
 
 @dataclass(frozen=True)
@@ -52,25 +53,19 @@ def shear_factor(shear, height_m):
 
 def dryden_scales_and_sigmas(height_m, intensity):
     """((L_u, L_v, L_w) [m], (sigma_u, sigma_v, sigma_w) [m/s]) at height_m, MIL-F-8785C."""
-    h_ft = max(height_m / FT_M, MIN_TURBULENCE_HEIGHT_FT)
-
-    def low(h):
-        factor = 0.177 + 0.000823 * h
-        sigma_w = 0.1 * W20_KT[intensity] * KT_MPS / FT_M
-        sigma_uv = sigma_w / factor ** 0.4
-        length_uv = h / factor ** 1.2
-        return np.array([length_uv, length_uv, h]), np.array([sigma_uv, sigma_uv, sigma_w])
-
-    high = (np.full(3, HIGH_ALTITUDE_SCALE_FT), np.full(3, SIGMA_HIGH_FTPS[intensity]))
-    if h_ft <= LOW_ALTITUDE_FT:
-        lengths, sigmas = low(h_ft)
-    elif h_ft >= HIGH_ALTITUDE_FT:
-        lengths, sigmas = high
-    else:
-        blend = (h_ft - LOW_ALTITUDE_FT) / (HIGH_ALTITUDE_FT - LOW_ALTITUDE_FT)
-        low_l, low_s = low(LOW_ALTITUDE_FT)
-        lengths, sigmas = (1 - blend) * low_l + blend * high[0], (1 - blend) * low_s + blend * high[1]
-    return lengths * FT_M, sigmas * FT_M
+    h_ft = min(max(height_m / FT_M, MIN_TURBULENCE_HEIGHT_FT), HIGH_ALTITUDE_FT)
+    blend = min(max((h_ft - LOW_ALTITUDE_FT) / (HIGH_ALTITUDE_FT - LOW_ALTITUDE_FT), 0.0), 1.0)
+    h_low = min(h_ft, LOW_ALTITUDE_FT)
+    factor = 0.177 + 0.000823 * h_low
+    sigma_w = 0.1 * W20_KT[intensity] * KT_MPS / FT_M
+    sigma_uv = sigma_w / factor ** 0.4
+    length_uv = h_low / factor ** 1.2
+    high_sigma = SIGMA_HIGH_FTPS[intensity]
+    mix = lambda low, high: FT_M * ((1.0 - blend) * low + blend * high)  # noqa: E731
+    lengths = (mix(length_uv, HIGH_ALTITUDE_SCALE_FT), mix(length_uv, HIGH_ALTITUDE_SCALE_FT),
+               mix(h_low, HIGH_ALTITUDE_SCALE_FT))
+    sigmas = (mix(sigma_uv, high_sigma), mix(sigma_uv, high_sigma), mix(sigma_w, high_sigma))
+    return lengths, sigmas
 
 
 class DrydenTurbulence:
@@ -82,25 +77,33 @@ class DrydenTurbulence:
         self.intensity = intensity
         self.seed = int(seed)
         self.rng = np.random.default_rng(self.seed)
-        # Unit-variance filter states: u lag; v and w first and second lags.
+        # Unit-variance filter states: the u lag; first and second lags of v and of w.
         self.lag_u = 0.0
-        self.lags_vw = np.zeros((2, 2))  # rows v, w; columns first lag, second lag
+        self.lags_v = (0.0, 0.0)
+        self.lags_w = (0.0, 0.0)
+
+    @staticmethod
+    def _shaped(lags, decay, noise):
+        """Advance (first, second) lag by one step; return the new lags and the shaped output.
+
+        y = x2 + sqrt(3) T dx2/dt = x2 + sqrt(3)(x1 - x2); for unit-variance x1 its variance is
+        2 (the integral of |G(jw)|^2 for G = (1 + sqrt(3) T s)/(1 + T s)^2), hence 1/sqrt(2).
+        """
+        first, second = lags
+        second = decay * second + (1.0 - decay) * first
+        first = decay * first + math.sqrt(1.0 - decay * decay) * noise
+        return (first, second), (second + SQRT3 * (first - second)) / SQRT2
 
     def update(self, height_m, airspeed_mps, dt_s):
-        """Advance the filters by dt_s and return the gust in (heading, right, down) [m/s]."""
+        """Advance the filters by dt_s and return the gust (heading, right, down) [m/s]."""
         lengths, sigmas = dryden_scales_and_sigmas(height_m, self.intensity)
         speed = max(airspeed_mps, 1.0)  # the filters' time constant L/V needs V > 0
-        decay = np.exp(-speed * dt_s / lengths)
-        noise = self.rng.standard_normal(3)
-        self.lag_u = decay[0] * self.lag_u + math.sqrt(1.0 - decay[0] ** 2) * noise[0]
-        first, second = self.lags_vw[:, 0], self.lags_vw[:, 1]
-        second_new = decay[1:] * second + (1.0 - decay[1:]) * first
-        first_new = decay[1:] * first + np.sqrt(1.0 - decay[1:] ** 2) * noise[1:]
-        self.lags_vw = np.column_stack([first_new, second_new])
-        # y = x2 + sqrt(3) T dx2/dt = x2 + sqrt(3)(x1 - x2); for unit-variance x1 its
-        # variance is 2 (integral of |G(jw)|^2), hence the 1/sqrt(2).
-        shaped_vw = (second_new + math.sqrt(3.0) * (first_new - second_new)) / math.sqrt(2.0)
-        return sigmas * np.array([self.lag_u, shaped_vw[0], shaped_vw[1]])
+        noise_u, noise_v, noise_w = self.rng.standard_normal(3)
+        decay_u = math.exp(-speed * dt_s / lengths[0])
+        self.lag_u = decay_u * self.lag_u + math.sqrt(1.0 - decay_u * decay_u) * noise_u
+        self.lags_v, gust_v = self._shaped(self.lags_v, math.exp(-speed * dt_s / lengths[1]), noise_v)
+        self.lags_w, gust_w = self._shaped(self.lags_w, math.exp(-speed * dt_s / lengths[2]), noise_w)
+        return sigmas[0] * self.lag_u, sigmas[1] * gust_v, sigmas[2] * gust_w
 
 
 class WindField:

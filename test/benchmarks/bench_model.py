@@ -1,0 +1,56 @@
+"""Flight-model speed: cost of one 0.01 s step (p50/p99) and headless real-time factors.
+
+Run: ./dev bench model     (figures to test/benchmarks/results/model.json)
+"""
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import percentiles_us, write_results  # noqa: E402
+
+from parafoil_sim_ros.model.scenario import load_scenario, run_scenario  # noqa: E402
+
+CONFIG = Path(__file__).resolve().parents[2] / "config"
+REPEATS = 5
+
+
+def step_costs(scenario, n_steps):
+    simulator = scenario.build_simulator()
+    simulator.step(0.0, 0.0)  # compiled code loaded
+    samples = []
+    for k in range(n_steps):
+        left, right = scenario.toggles.at(k * scenario.dt_s)
+        start = time.perf_counter_ns()
+        simulator.step(left, right)
+        samples.append(time.perf_counter_ns() - start)
+    return samples
+
+
+def real_time_factor(scenario):
+    """Best of REPEATS headless runs (the machine's noise only ever slows a run down)."""
+    factors = []
+    for _ in range(REPEATS):
+        start = time.perf_counter()
+        observations = run_scenario(scenario)
+        factors.append(observations[-1].t_s / (time.perf_counter() - start))
+    return {"best": max(factors), "median": sorted(factors)[len(factors) // 2], "simulated_s": observations[-1].t_s}
+
+
+def main():
+    asymmetric = load_scenario(CONFIG / "scenarios" / "asymmetric.yaml")
+    default = load_scenario(CONFIG / "scenarios" / "default.yaml")
+    per_step = percentiles_us(step_costs(asymmetric, 20_000))
+    figures = {
+        "step_cost_us": per_step,
+        "step_cost_turbulent_us": percentiles_us(step_costs(default, 20_000)),
+        "real_time_factor_at_p50_step": 1e4 / per_step["p50"],
+        "headless_real_time_factor": {"asymmetric (120 s)": real_time_factor(asymmetric),
+                                      "default, turbulence + shear (to touchdown)": real_time_factor(default)},
+        "goal": ">= 200x real time, <= 50 us per step",
+    }
+    write_results("model", figures)
+
+
+if __name__ == "__main__":
+    main()
