@@ -25,6 +25,7 @@ setup(
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
+            "parafoil-sim = parafoil_sim_ros.node:main",
             "parafoil-sim-run = parafoil_sim_ros.run_scenario:main",
         ],
     },

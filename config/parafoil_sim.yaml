@@ -1,0 +1,14 @@
+# ROS parameters of parafoil_sim (ros2 run ... --ros-args --params-file config/parafoil_sim.yaml).
+# "/**" applies to the node under any namespace, e.g. -r __ns:=/jumper1.
+/**:
+  ros__parameters:
+    scenario: scenarios/default.yaml   # relative to the package's config/
+    rate_hz: 100.0                     # timer rate [Hz]; the model step is the scenario's dt_s (0.01 s)
+    real_time_factor: 1.0              # 10 = ten times faster; 0 = as fast as possible
+    command_timeout_s: 0.5             # sim seconds without toggles -> ease to hands up
+    toggle_axes: [0, 1]                # Joy axes: left, right
+    toggle_input_range: [0.0, 1.0]     # axis value at [hands up, full brake]; [1.0, -1.0] for gamepad triggers
+    record: true                       # every run to MCAP under bag_dir
+    bag_dir: bags
+    publish_clock: true                # false on a second instance sharing one ROS graph
+    max_catch_up_steps: 10

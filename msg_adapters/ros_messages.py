@@ -1,0 +1,119 @@
+"""Model observations to ROS 2 messages, and trainee-console messages to toggle commands.
+
+Frames follow REP-103/105: world ``map`` is ENU with its origin on the ground at the scenario's
+initial east/north, body ``base_link`` is FLU at the system c.g. Every stamp is sim time.
+"""
+import math
+
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import (Point, PoseStamped, Quaternion, TransformStamped, TwistStamped, Vector3,
+                               Vector3Stamped)
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import FluidPressure, Joy, Temperature
+
+from .frames import enu_state
+
+WORLD_FRAME = "map"
+BODY_FRAME = "base_link"
+KELVIN_OFFSET = 273.15
+
+
+class BadToggleMessage(ValueError):
+    """A toggle message that cannot be used at all (it is counted and dropped)."""
+
+
+def stamp(clock_ns):
+    """builtin_interfaces/Time of an integer sim-time in nanoseconds."""
+    return Time(sec=int(clock_ns // 1_000_000_000), nanosec=int(clock_ns % 1_000_000_000))
+
+
+def stamp_ns(time_msg):
+    return time_msg.sec * 1_000_000_000 + time_msg.nanosec
+
+
+def _vector(v):
+    return Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
+
+
+def toggles_from_joy(msg, toggle_axes, input_range):
+    """(left, right, clamped) in [0, 1] from a sensor_msgs/Joy.
+
+    toggle_axes : (left index, right index) into msg.axes
+    input_range : (value at hands up, value at full brake); e.g. (1.0, -1.0) for a gamepad
+        trigger that rests at +1, as joy_node reports it
+    clamped : True if a value fell outside the range and was clamped to it
+    Raises BadToggleMessage for too few axes or a non-finite value.
+    """
+    needed = max(toggle_axes) + 1
+    if len(msg.axes) < needed:
+        raise BadToggleMessage(f"toggle message has {len(msg.axes)} axes, needs {needed} (toggle_axes {list(toggle_axes)})")
+    hands_up, full_brake = input_range
+    values = []
+    clamped = False
+    for index in toggle_axes:
+        raw = msg.axes[index]
+        if not math.isfinite(raw):
+            raise BadToggleMessage(f"toggle axis {index} is {raw}")
+        value = (raw - hands_up) / (full_brake - hands_up)
+        if not 0.0 <= value <= 1.0:
+            clamped = True
+            value = min(1.0, max(0.0, value))
+        values.append(value)
+    return values[0], values[1], clamped
+
+
+class StateMessages:
+    """The messages of one model observation, built once and published on every topic."""
+
+    def __init__(self, observation, clock_ns, origin_enu_m):
+        s = enu_state(observation, origin_enu_m)
+        header_stamp = stamp(clock_ns)
+        self.clock = Clock(clock=header_stamp)
+        position = Point(x=float(s.position_enu_m[0]), y=float(s.position_enu_m[1]), z=float(s.position_enu_m[2]))
+        orientation = Quaternion(w=float(s.q_flu2enu[0]), x=float(s.q_flu2enu[1]), y=float(s.q_flu2enu[2]),
+                                 z=float(s.q_flu2enu[3]))
+        self.pose = PoseStamped()
+        self.pose.header.stamp = header_stamp
+        self.pose.header.frame_id = WORLD_FRAME
+        self.pose.pose.position = position
+        self.pose.pose.orientation = orientation
+
+        self.twist = TwistStamped()
+        self.twist.header.stamp = header_stamp
+        self.twist.header.frame_id = BODY_FRAME
+        self.twist.twist.linear = _vector(s.velocity_flu_mps)
+        self.twist.twist.angular = _vector(s.omega_flu_radps)
+
+        self.odom = Odometry()
+        self.odom.header = self.pose.header
+        self.odom.child_frame_id = BODY_FRAME
+        self.odom.pose.pose = self.pose.pose
+        self.odom.twist.twist = self.twist.twist
+
+        self.air_velocity = Vector3Stamped()
+        self.air_velocity.header.stamp = header_stamp
+        self.air_velocity.header.frame_id = BODY_FRAME
+        self.air_velocity.vector = _vector(s.v_air_flu_mps)
+
+        self.wind = Vector3Stamped()
+        self.wind.header.stamp = header_stamp
+        self.wind.header.frame_id = WORLD_FRAME
+        self.wind.vector = _vector(s.wind_enu_mps)
+
+        self.static_pressure = FluidPressure(fluid_pressure=float(observation.pressure_pa), variance=0.0)
+        self.static_pressure.header.stamp = header_stamp
+        self.static_pressure.header.frame_id = BODY_FRAME
+        self.temperature = Temperature(temperature=float(observation.temperature_k - KELVIN_OFFSET), variance=0.0)
+        self.temperature.header.stamp = header_stamp
+        self.temperature.header.frame_id = BODY_FRAME
+
+        self.toggles = Joy(axes=[float(observation.toggles.left), float(observation.toggles.right)])
+        self.toggles.header.stamp = header_stamp
+        self.toggles.header.frame_id = BODY_FRAME
+
+        self.transform = TransformStamped()
+        self.transform.header = self.pose.header
+        self.transform.child_frame_id = BODY_FRAME
+        self.transform.transform.translation = _vector(s.position_enu_m)
+        self.transform.transform.rotation = orientation

@@ -1,0 +1,126 @@
+"""Real-DDS test harness: the node and consoles run as their own processes; this (pytest)
+process is the visualiser. Everything stays on loopback in a domain of its own."""
+import contextlib
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections import defaultdict
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from conftest import REPO
+
+DOMAIN_ID = str(1 + os.getpid() % 100)
+ROS_ENV = {"ROS_DOMAIN_ID": DOMAIN_ID, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
+           "RMW_IMPLEMENTATION": "rmw_fastrtps_cpp", "PYTHONUNBUFFERED": "1"}
+os.environ.update(ROS_ENV)
+
+RELIABLE = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE)
+BEST_EFFORT = QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT)
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def start_node(*ros_args, namespace=None, params=None, log=None):
+    """The simulator node as a separate process (recording off unless params say otherwise)."""
+    args = [sys.executable, "-m", "parafoil_sim_ros.node", "--ros-args", "-p", "record:=false"]
+    for name, value in (params or {}).items():
+        args += ["-p", f"{name}:={value}"]
+    if namespace:
+        args += ["-r", f"__ns:={namespace}"]
+    args += list(ros_args)
+    return subprocess.Popen(args, cwd=REPO, env={**os.environ, **ROS_ENV}, stdout=log or subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+
+
+def stop(process, timeout_s=15.0):
+    """SIGINT, as Ctrl-C would; the exit code and output."""
+    if process.poll() is None:
+        process.send_signal(signal.SIGINT)
+        try:
+            process.wait(timeout_s)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+    if not hasattr(process, "captured_output"):  # stop() may be called again after the context ends
+        process.captured_output = process.stdout.read() if process.stdout else ""
+    return process.returncode, process.captured_output
+
+
+@contextlib.contextmanager
+def running_node(*ros_args, **kwargs):
+    process = start_node(*ros_args, **kwargs)
+    try:
+        yield process
+    finally:
+        stop(process)
+
+
+def console(*args):
+    """A scripted trainee console process (test/helpers/console_script.py)."""
+    return subprocess.Popen([sys.executable, str(REPO / "test" / "helpers" / "console_script.py"), *map(str, args)],
+                            cwd=REPO, env={**os.environ, **ROS_ENV}, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+
+
+class Visualiser:
+    """Subscribes like a front-end and keeps (receive wall time, message) per topic."""
+
+    def __init__(self, name="test_visualiser"):
+        self.node = rclpy.create_node(name)
+        self.messages = defaultdict(list)
+        self.lock = threading.Lock()
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._running = True
+        self._thread.start()
+
+    def _spin(self):
+        while self._running:
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def subscribe(self, msg_type, topic, qos=RELIABLE):
+        def store(msg):
+            with self.lock:
+                self.messages[topic].append((time.monotonic(), msg))
+        self.node.create_subscription(msg_type, topic, store, qos)
+
+    def get(self, topic):
+        with self.lock:
+            return list(self.messages[topic])
+
+    def clear(self):
+        with self.lock:
+            self.messages.clear()
+
+    def wait_for(self, topic, count=1, timeout_s=20.0, predicate=None):
+        """Messages on topic once count of them satisfy predicate; AssertionError on timeout."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            found = [m for _, m in self.get(topic) if predicate is None or predicate(m)]
+            if len(found) >= count:
+                return found
+            time.sleep(0.02)
+        raise AssertionError(f"timed out waiting for {count} message(s) on {topic}")
+
+    def call(self, srv_type, name, request, timeout_s=10.0):
+        client = self.node.create_client(srv_type, name)
+        assert client.wait_for_service(timeout_sec=timeout_s), f"service {name} not available"
+        future = client.call_async(request)
+        deadline = time.monotonic() + timeout_s
+        while not future.done() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert future.done(), f"service {name} did not answer"
+        self.node.destroy_client(client)
+        return future.result()
+
+    def close(self):
+        self._running = False
+        self._thread.join()
+        self.executor.shutdown()
+        self.node.destroy_node()

@@ -1,0 +1,199 @@
+"""The live node over real DDS: the node, the consoles and this visualiser are separate processes."""
+import math
+import subprocess
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped, TwistStamped
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Joy
+from std_msgs.msg import String
+from std_srvs.srv import SetBool, Trigger
+
+import ros_harness as rh
+from msg_adapters.ros_messages import stamp_ns
+from parafoil_sim_ros.model.rotation import dcm_body_to_ned
+
+DT_NS = 10_000_000
+
+
+@pytest.fixture(scope="module", autouse=True)
+def ros():
+    rclpy.init()
+    yield
+    rclpy.shutdown()
+
+
+@pytest.fixture
+def visualiser():
+    v = rh.Visualiser()
+    yield v
+    v.close()
+
+
+def diagnostics_values(msg):
+    return {kv.key: kv.value for kv in msg.status[0].values}
+
+
+def latest_diagnostics(visualiser, predicate=lambda values: True, timeout_s=10.0):
+    found = visualiser.wait_for("/diagnostics", predicate=lambda m: predicate(diagnostics_values(m)),
+                                timeout_s=timeout_s)
+    return diagnostics_values(found[-1]), found[-1].status[0]
+
+
+def test_node_steps_at_100hz_with_stamps_one_step_apart(visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)  # as rclpy's use_sim_time subscribes
+    with rh.running_node():
+        visualiser.wait_for("/pose", 50)
+        visualiser.clear()
+        time.sleep(3.0)
+        poses = visualiser.get("/pose")
+        clocks = visualiser.get("/clock")
+    stamps = np.array([stamp_ns(m.header.stamp) for _, m in poses])
+    assert np.all(np.diff(stamps) == DT_NS), "every pose one model step after the last"
+    assert all(m.header.frame_id == "map" for _, m in poses)
+    wall = poses[-1][0] - poses[0][0]
+    assert len(poses) / wall == pytest.approx(100.0, rel=0.05)
+    clock_ns = np.array([stamp_ns(m.clock) for _, m in clocks])
+    assert clock_ns.min() > 0 and np.all(np.diff(clock_ns) > 0)
+
+
+def test_published_frames_agree_position_change_matches_rotated_body_velocity(visualiser):
+    visualiser.subscribe(Odometry, "/odom")
+    with rh.running_node():
+        odoms = [m for m in visualiser.wait_for("/odom", 300)]
+    assert odoms[0].header.frame_id == "map" and odoms[0].child_frame_id == "base_link"
+    p = np.array([[m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z] for m in odoms])
+    t = np.array([stamp_ns(m.header.stamp) for m in odoms]) / 1e9
+    for i in range(10, len(odoms) - 10, 40):
+        q = odoms[i].pose.pose.orientation
+        v_body = odoms[i].twist.twist.linear
+        v_world = dcm_body_to_ned(np.array([q.w, q.x, q.y, q.z])) @ [v_body.x, v_body.y, v_body.z]
+        finite_difference = (p[i + 1] - p[i - 1]) / (t[i + 1] - t[i - 1])
+        np.testing.assert_allclose(finite_difference, v_world, atol=0.05)
+    assert p[0][2] == pytest.approx(1000.0, abs=1.0)  # map origin on the ground
+    assert p[-1][2] < p[0][2] - 2.0  # up is up: descending (turbulence may lift it briefly)
+
+
+def test_right_toggle_turns_right_through_a_best_effort_console(visualiser):
+    visualiser.subscribe(TwistStamped, "/twist")
+    visualiser.subscribe(PoseStamped, "/pose")
+    with rh.running_node():
+        visualiser.wait_for("/pose", 10)
+        trainee = rh.console("/toggles", "best_effort", "4.0:0,0.8")
+        assert trainee.wait(30) == 0
+        yaw_rates = [m.twist.angular.z for _, m in visualiser.get("/twist")[-100:]]
+    assert np.mean(yaw_rates) < -0.1  # REP-103: z up, so a right (clockwise) turn is negative
+
+
+def test_command_timeout_eases_toggles_to_hands_up_and_warns(visualiser):
+    visualiser.subscribe(Joy, "/toggles/applied")
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    with rh.running_node(params={"command_timeout_s": 0.5}):
+        visualiser.wait_for("/toggles/applied", 10)
+        trainee = rh.console("/toggles", "reliable", "1.5:0.9,0.9")
+        visualiser.wait_for("/toggles/applied", predicate=lambda m: m.axes[0] > 0.89, timeout_s=20)
+        assert trainee.wait(30) == 0
+        eased = visualiser.wait_for("/toggles/applied", predicate=lambda m: m.axes[0] == 0.0 and m.axes[1] == 0.0,
+                                    timeout_s=5)
+        assert eased
+        values, status = latest_diagnostics(visualiser, lambda v: v["command_timeouts"] == "1")
+        assert status.level == status.WARN
+        again = rh.console("/toggles", "reliable", "1.0:0.5,0.5")  # fresh toggles take over again
+        visualiser.wait_for("/toggles/applied", predicate=lambda m: abs(m.axes[0] - 0.5) < 1e-9, timeout_s=20)
+        assert again.wait(30) == 0
+
+
+def test_bad_toggles_are_rejected_counted_and_the_node_keeps_stepping(visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    visualiser.subscribe(Joy, "/toggles/applied")
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    with rh.running_node() as process:
+        visualiser.wait_for("/pose", 10)
+        trainee = rh.console("/toggles", "reliable", "once:nan,0.5", "once:0.2,inf", "once:0.3", "once:",
+                             "once:-inf,0", "once:1.7,-0.4", "5.0:0.2,0.3")
+        latest_diagnostics(visualiser, lambda v: v["commands_rejected"] == "5" and int(v["commands_clamped"]) >= 1)
+        visualiser.clear()
+        time.sleep(1.0)
+        assert len(visualiser.get("/pose")) > 80  # still stepping at 100 Hz
+        last = visualiser.get("/toggles/applied")[-1][1]
+        assert last.axes[0] == pytest.approx(0.2) and last.axes[1] == pytest.approx(0.3)
+        assert trainee.wait(30) == 0
+        assert process.poll() is None
+    assert "rejected toggle message" in rh.stop(process)[1]
+
+
+def test_pause_stops_clock_and_stepping_and_reset_restarts_the_run(visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    visualiser.subscribe(String, "/phase", rh.LATCHED)
+    with rh.running_node():
+        visualiser.wait_for("/pose", 200)
+        assert visualiser.call(SetBool, "/pause", SetBool.Request(data=True)).success
+        time.sleep(0.3)
+        visualiser.clear()
+        time.sleep(1.0)
+        assert visualiser.get("/clock") == [] and visualiser.get("/pose") == []
+        assert visualiser.call(SetBool, "/pause", SetBool.Request(data=False)).success
+        resumed = visualiser.wait_for("/pose", 20)
+        altitude_before_reset = resumed[-1].pose.position.z
+        assert altitude_before_reset < 1000.0 - 1.0
+        assert visualiser.call(Trigger, "/reset", Trigger.Request()).success
+        after = visualiser.wait_for("/pose", predicate=lambda m: m.pose.position.z > 999.5, timeout_s=5)
+        assert after[0].pose.position.x == pytest.approx(0.0, abs=1e-9)
+        clocks = [stamp_ns(m.clock) for _, m in visualiser.get("/clock")]
+        assert np.all(np.diff(clocks) > 0)  # sim time never goes back, not even on reset
+        assert visualiser.wait_for("/phase")[-1].data == "flying"
+
+
+def test_two_namespaced_instances_run_side_by_side(visualiser):
+    for ns in ("jumper1", "jumper2"):
+        visualiser.subscribe(TwistStamped, f"/{ns}/twist")
+    with rh.running_node(namespace="/jumper1"), rh.running_node(namespace="/jumper2",
+                                                                params={"publish_clock": "false"}):
+        visualiser.wait_for("/jumper1/twist", 10)
+        visualiser.wait_for("/jumper2/twist", 10)
+        trainee = rh.console("/jumper1/toggles", "reliable", "4.0:0,0.9")
+        assert trainee.wait(30) == 0
+        rate1 = np.mean([m.twist.angular.z for _, m in visualiser.get("/jumper1/twist")[-50:]])
+        rate2 = np.mean([m.twist.angular.z for _, m in visualiser.get("/jumper2/twist")[-50:]])
+    assert rate1 < -0.1
+    assert abs(rate2) < 0.05
+
+
+def poses_by_stamp(visualiser, topic):
+    return {stamp_ns(m.header.stamp): (m.pose.position.x, m.pose.position.y, m.pose.position.z)
+            for _, m in visualiser.get(topic)}
+
+
+def test_real_time_factor_10_runs_ten_times_faster_with_identical_physics(visualiser):
+    visualiser.subscribe(PoseStamped, "/fast/pose")
+    visualiser.subscribe(PoseStamped, "/slow/pose")
+    with rh.running_node(namespace="/fast", params={"real_time_factor": 10.0, "publish_clock": "false"}):
+        visualiser.wait_for("/fast/pose", 10)
+        first = visualiser.get("/fast/pose")[-1]
+        time.sleep(2.0)
+        last = visualiser.get("/fast/pose")[-1]
+    sim_s = (stamp_ns(last[1].header.stamp) - stamp_ns(first[1].header.stamp)) / 1e9
+    assert sim_s / (last[0] - first[0]) == pytest.approx(10.0, rel=0.1)
+    with rh.running_node(namespace="/slow", params={"publish_clock": "false"}):
+        visualiser.wait_for("/slow/pose", 300)
+    fast, slow = poses_by_stamp(visualiser, "/fast/pose"), poses_by_stamp(visualiser, "/slow/pose")
+    common = sorted(set(fast) & set(slow))
+    assert len(common) > 250
+    assert all(fast[k] == slow[k] for k in common)  # bit-identical doubles at every shared sim time
+
+
+def test_invalid_parameters_stop_startup_naming_the_problem(tmp_path):
+    for params, needle in (({"scenario": str(tmp_path / "none.yaml")}, "cannot read scenario"),
+                           ({"toggle_axes": "[0, 0]"}, "toggle_axes"),
+                           ({"real_time_factor": -1.0}, "real_time_factor")):
+        process = rh.start_node(params=params)
+        code, output = rh.stop(process, timeout_s=30) if process.wait(30) is None else (process.returncode,
+                                                                                        process.stdout.read())
+        assert code != 0 and needle in output, output
