@@ -27,6 +27,7 @@ setup(
         "console_scripts": [
             "parafoil-sim = parafoil_sim_ros.node:main",
             "parafoil-sim-run = parafoil_sim_ros.run_scenario:main",
+            "parafoil-console = parafoil_sim_ros.console:main",
         ],
     },
 )

@@ -13,6 +13,8 @@ import numpy as np
 
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_multiply
 
+__all__ = ["EnuState", "enu_state", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
+
 SQRT_HALF = math.sqrt(0.5)
 Q_NED_TO_ENU = np.array([0.0, SQRT_HALF, SQRT_HALF, 0.0])
 Q_FLU_TO_FRD = np.array([0.0, 1.0, 0.0, 0.0])

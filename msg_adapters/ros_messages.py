@@ -12,6 +12,8 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, Joy, Temperature
 
+from parafoil_sim_ros.model.rotation import dcm_body_to_ned
+
 from .frames import enu_state
 
 WORLD_FRAME = "map"
@@ -117,3 +119,15 @@ class StateMessages:
         self.transform.child_frame_id = BODY_FRAME
         self.transform.transform.translation = _vector(s.position_enu_m)
         self.transform.transform.rotation = orientation
+
+
+def ground_velocity_enu(odom):
+    """World-frame (ENU) ground velocity of a nav_msgs/Odometry: its FLU twist rotated by its pose."""
+    q = odom.pose.pose.orientation
+    v = odom.twist.twist.linear
+    return dcm_body_to_ned((q.w, q.x, q.y, q.z)) @ (v.x, v.y, v.z)
+
+
+def compass_heading_deg(yaw_enu_rad):
+    """Compass bearing (0 north, 90 east) of an REP-103 yaw (0 east, counter-clockwise)."""
+    return (90.0 - math.degrees(yaw_enu_rad)) % 360.0

@@ -1,0 +1,129 @@
+"""``parafoil-console [--ns NS]``: a trainee console in the terminal, and the worked example
+for front-end authors: publish sensor_msgs/Joy on ``toggles``, read the node's topics.
+
+Keys (a held key repeats, so it pulls progressively):
+    a  pull the left toggle      z  let the left toggle up
+    l  pull the right toggle     ,  let the right toggle up
+    g  pull both (flare)         space  release both (hands up)
+    r  reset the jump            q  quit
+"""
+import argparse
+import curses
+import math
+import time
+
+import rclpy
+from nav_msgs.msg import Odometry
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Joy
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+from geometry_msgs.msg import Vector3Stamped
+
+from msg_adapters.frames import euler_from_quaternion
+from msg_adapters.ros_messages import compass_heading_deg, ground_velocity_enu
+
+PULL_STEP = 0.05         # toggle travel per key press
+PUBLISH_PERIOD_S = 0.05  # 20 Hz, like joy_node's autorepeat: toggles are levels, keep sending them
+DRAW_PERIOD_S = 0.2
+KEYS = {ord("a"): (PULL_STEP, 0.0), ord("z"): (-PULL_STEP, 0.0), ord("l"): (0.0, PULL_STEP),
+        ord(","): (0.0, -PULL_STEP), ord("g"): (PULL_STEP, PULL_STEP)}
+
+
+class Console:
+    def __init__(self, node):
+        self.node = node
+        self.left = self.right = 0.0
+        self.odom = self.air = self.applied = None
+        self.phase = "waiting for the simulator"
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.toggles = node.create_publisher(Joy, "toggles", 10)
+        node.create_subscription(Odometry, "odom", lambda m: setattr(self, "odom", m), 10)
+        node.create_subscription(Vector3Stamped, "air_data/velocity", lambda m: setattr(self, "air", m), 10)
+        node.create_subscription(Joy, "toggles/applied", lambda m: setattr(self, "applied", m), 10)
+        node.create_subscription(String, "phase", lambda m: setattr(self, "phase", m.data), latched)
+        self.reset = node.create_client(Trigger, "reset")
+
+    def key(self, code):
+        if code == ord(" "):
+            self.left = self.right = 0.0
+        elif code == ord("r") and self.reset.service_is_ready():
+            self.reset.call_async(Trigger.Request())
+        elif code in KEYS:
+            d_left, d_right = KEYS[code]
+            self.left = min(1.0, max(0.0, self.left + d_left))
+            self.right = min(1.0, max(0.0, self.right + d_right))
+
+    def publish(self):
+        self.toggles.publish(Joy(axes=[self.left, self.right]))
+
+    def lines(self):
+        out = [f"parafoil console  {self.node.get_namespace()}   phase: {self.phase}", ""]
+        if self.odom is not None:
+            velocity = ground_velocity_enu(self.odom)
+            horizontal, sink = math.hypot(velocity[0], velocity[1]), -velocity[2]
+            q = self.odom.pose.pose.orientation
+            yaw = euler_from_quaternion((q.w, q.x, q.y, q.z))[2]
+            glide = f"{horizontal / sink:5.1f}" if sink > 0.1 else "  --"
+            airspeed = math.sqrt(sum(c * c for c in (self.air.vector.x, self.air.vector.y, self.air.vector.z))) \
+                if self.air is not None else float("nan")
+            out += [f"altitude   {self.odom.pose.pose.position.z:8.1f} m",
+                    f"airspeed   {airspeed:8.1f} m/s",
+                    f"sink rate  {sink:8.1f} m/s",
+                    f"glide      {glide}",
+                    f"heading    {compass_heading_deg(yaw):8.0f} deg"]
+        applied = self.applied.axes if self.applied is not None else (0.0, 0.0)
+        out += ["", f"toggles    left {bar(applied[0])} {applied[0]:4.2f}   right {bar(applied[1])} {applied[1]:4.2f}",
+                f"hands      left {self.left:4.2f}   right {self.right:4.2f}", "",
+                "a/z left   l/, right   g both   space release   r reset   q quit"]
+        return out
+
+
+def bar(value, width=10):
+    filled = int(round(value * width))
+    return "[" + "#" * filled + "." * (width - filled) + "]"
+
+
+def run(screen, console):
+    curses.curs_set(0)
+    screen.nodelay(True)
+    next_publish = next_draw = 0.0
+    while rclpy.ok():
+        code = screen.getch()
+        while code != -1:
+            if code == ord("q"):
+                return
+            console.key(code)
+            code = screen.getch()
+        rclpy.spin_once(console.node, timeout_sec=0.01)
+        now = time.monotonic()
+        if now >= next_publish:
+            console.publish()
+            next_publish = now + PUBLISH_PERIOD_S
+        if now >= next_draw:
+            screen.erase()
+            for row, text in enumerate(console.lines()):
+                screen.addnstr(row, 0, text, max(1, screen.getmaxyx()[1] - 1))
+            screen.refresh()
+            next_draw = now + DRAW_PERIOD_S
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="parafoil-console", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--ns", default="/", help="namespace of the simulator (e.g. /jumper1)")
+    args = parser.parse_args(argv)
+    rclpy.init()
+    node = rclpy.create_node("parafoil_console", namespace=args.ns)
+    try:
+        curses.wrapper(run, Console(node))
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
