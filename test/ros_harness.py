@@ -10,7 +10,7 @@ import time
 from collections import defaultdict
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from conftest import REPO
@@ -74,7 +74,7 @@ class Visualiser:
         self.node = rclpy.create_node(name)
         self.messages = defaultdict(list)
         self.lock = threading.Lock()
-        self.executor = SingleThreadedExecutor()
+        self.executor = EventsExecutor()  # lower per-message overhead than the single-threaded one
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._running = True

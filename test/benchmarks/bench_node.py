@@ -1,0 +1,131 @@
+"""Live-node speed over real DDS: tick period p50/p99/max, CPU share, toggle-to-state latency
+across processes, and the highest real-time factor with real_time_factor 0.
+
+Run: ./dev bench node [--duration 60]     (figures to test/benchmarks/results/node.json)
+Goals (issue 3): period p99 <= 11 ms; CPU <= 15 % of a core at 100 Hz with recording on;
+latency p99 <= 12 ms, the change visible in the next published state.
+"""
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent))
+from common import write_results  # noqa: E402
+import ros_harness as rh  # noqa: E402  (sets the loopback-only domain before rclpy starts)
+
+import numpy as np  # noqa: E402
+import rclpy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from geometry_msgs.msg import PoseStamped  # noqa: E402
+from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
+from sensor_msgs.msg import Joy  # noqa: E402
+
+from msg_adapters.ros_messages import stamp_ns  # noqa: E402
+
+CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def cpu_seconds(pid):
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS  # utime + stime
+
+
+def diagnostics(visualiser):
+    msg = visualiser.wait_for("/diagnostics")[-1]
+    return {kv.key: kv.value for kv in msg.status[0].values}
+
+
+def steady_run(duration_s, bag_dir):
+    visualiser = rh.Visualiser("bench_visualiser")
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    visualiser.subscribe(PoseStamped, "/pose")
+    with rh.running_node(params={"record": "true", "bag_dir": bag_dir}) as node:
+        visualiser.wait_for("/pose", 100)
+        time.sleep(2.0)  # past start-up
+        visualiser.clear()
+        cpu0, wall0 = cpu_seconds(node.pid), time.monotonic()
+        time.sleep(duration_s)
+        cpu1, wall1 = cpu_seconds(node.pid), time.monotonic()
+        time.sleep(1.2)
+        values = diagnostics(visualiser)
+        poses = visualiser.get("/pose")
+    visualiser.close()
+    arrivals = np.diff([t for t, _ in poses]) * 1e3
+    return {
+        "duration_s": duration_s,
+        "tick_period_ms (node timer, last 60 s)": {k: float(values[k]) for k in
+                                                  ("period_p50_ms", "period_p99_ms", "period_max_ms")},
+        "tick_cost_p99_ms": float(values["tick_cost_p99_ms"]),
+        "overruns": int(values["overruns"]),
+        "pose_arrival_interval_ms (visualiser)": {"p50": float(np.percentile(arrivals, 50)),
+                                                  "p99": float(np.percentile(arrivals, 99)),
+                                                  "max": float(arrivals.max())},
+        "cpu_share_of_one_core": (cpu1 - cpu0) / (wall1 - wall0),
+        "recording": values.get("recorder", "n/a"),
+    }
+
+
+def latency(samples):
+    """Publish a new toggle level, time until /toggles/applied first shows it (both sides here)."""
+    visualiser = rh.Visualiser("bench_latency")
+    visualiser.subscribe(Joy, "/toggles/applied")
+    publisher = visualiser.node.create_publisher(Joy, "/toggles", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+    delays_ms, steps_late = [], []
+    with rh.running_node(params={"command_timeout_s": 5.0}):
+        visualiser.wait_for("/toggles/applied", 20)
+        while publisher.get_subscription_count() == 0:
+            time.sleep(0.05)
+        for _ in range(20):  # settle at the first level before timing
+            publisher.publish(Joy(axes=[0.1, 0.1]))
+            time.sleep(0.05)
+        for i in range(samples):
+            level = 0.1 + 0.02 * ((i + 1) % 2)  # within one step of the rate limit, so it shows at once (Joy axes are float32)
+            visualiser.clear()
+            sent = time.monotonic()
+            publisher.publish(Joy(axes=[level, level]))
+            visualiser.wait_for("/toggles/applied", predicate=lambda m: abs(m.axes[0] - level) < 1e-6, timeout_s=2.0)
+            arrivals = visualiser.get("/toggles/applied")
+            first = next(t for t, m in arrivals if abs(m.axes[0] - level) < 1e-6)
+            delays_ms.append((first - sent) * 1e3)
+            steps_late.append(sum(1 for t, m in arrivals if t < first))
+            time.sleep(0.03 + 0.007 * (i % 3))  # decorrelate from the 10 ms tick
+    visualiser.close()
+    return {"samples": samples, "p50_ms": float(np.percentile(delays_ms, 50)),
+            "p99_ms": float(np.percentile(delays_ms, 99)), "max_ms": float(np.max(delays_ms)),
+            "share_shown_in_next_state": float(np.mean(np.array(steps_late) <= 1))}
+
+
+def fastest(duration_s):
+    visualiser = rh.Visualiser("bench_fastest")
+    visualiser.subscribe(PoseStamped, "/pose")
+    with rh.running_node(params={"real_time_factor": 0.0}):
+        visualiser.wait_for("/pose", 100)
+        start_wall, start = time.monotonic(), visualiser.get("/pose")[-1][1]
+        time.sleep(duration_s)
+        end_wall, end = time.monotonic(), visualiser.get("/pose")[-1][1]
+    visualiser.close()
+    sim_s = (stamp_ns(end.header.stamp) - stamp_ns(start.header.stamp)) / 1e9
+    return {"real_time_factor": sim_s / (end_wall - start_wall), "duration_s": duration_s}
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--duration", type=float, default=60.0)
+    args = parser.parse_args()
+    rclpy.init()
+    with tempfile.TemporaryDirectory() as bag_dir:
+        figures = {"steady_100hz_recording_on": steady_run(args.duration, bag_dir)}
+    figures["toggle_to_state_latency"] = latency(200)
+    figures["highest_real_time_factor (real_time_factor 0)"] = fastest(10.0)
+    figures["goals"] = "period p99 <= 11 ms; CPU <= 0.15 core; latency p99 <= 12 ms"
+    rclpy.shutdown()
+    write_results("node", figures)
+
+
+if __name__ == "__main__":
+    main()
