@@ -28,6 +28,10 @@ setup(
             "parafoil-sim = parafoil_sim_ros.node:main",
             "parafoil-sim-run = parafoil_sim_ros.run_scenario:main",
             "parafoil-console = parafoil_sim_ros.console:main",
+            "parafoil-bag-recover = parafoil_sim_ros.bags.tools:recover_main",
+            "parafoil-replay = parafoil_sim_ros.bags.tools:replay_main",
+            "parafoil-resim = parafoil_sim_ros.bags.tools:resim_main",
+            "parafoil-plot = parafoil_sim_ros.bags.tools:plot_main",
         ],
     },
 )

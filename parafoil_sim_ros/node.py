@@ -5,8 +5,12 @@ physics lives in parafoil_sim_ros.model, the pacing in pacing.py, the toggle wat
 commands.py. Every topic name is relative except /clock, /diagnostics and /tf, so
 ``--ros-args -r __ns:=/jumper1`` runs another trainee beside the first.
 """
+import json
+import re
 import sys
+import threading
 import time
+from pathlib import Path
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -23,6 +27,8 @@ from std_srvs.srv import SetBool, Trigger
 
 from msg_adapters.ros_messages import BadToggleMessage, StateMessages, stamp
 from . import __version__
+from .bags.bag_files import is_unfinished, recover
+from .bags.recorder import BagRecorder
 from .commands import ToggleCommands
 from .model.canopy import CanopyFileError
 from .model.scenario import ScenarioFileError, load_scenario
@@ -40,6 +46,10 @@ STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 COMMAND_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 TF_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+# How each QoS is offered, for the bag's offered_qos_profiles.
+OFFERED = {id(STATE_QOS): ("reliable", "volatile", 10), id(COMMAND_QOS): ("best_effort", "volatile", 10),
+           id(LATCHED_QOS): ("reliable", "transient_local", 1), id(TF_QOS): ("reliable", "volatile", 100)}
+RECORD_AFTER_TOUCHDOWN_NS = 1_000_000_000  # a run's bag closes one sim second after touchdown
 DIAGNOSTICS_PERIOD_S = 1.0
 LOG_THROTTLE_S = 2.0
 
@@ -92,7 +102,12 @@ class ParafoilSimNode(Node):
         self.run_index = 0
         self._rate_sample = None  # (wall time, steps) at the last diagnostics, for achieved rates
 
-        pub = self.create_publisher
+        self._offered = {}
+
+        def pub(msg_type, name, qos):
+            publisher = self.create_publisher(msg_type, name, qos)
+            self._offered[publisher] = OFFERED[id(qos)]
+            return publisher
         self.pub_pose = pub(PoseStamped, "pose", STATE_QOS)
         self.pub_twist = pub(TwistStamped, "twist", STATE_QOS)
         self.pub_odom = pub(Odometry, "odom", STATE_QOS)
@@ -108,7 +123,7 @@ class ParafoilSimNode(Node):
         if self.pub_tf is None:
             self.get_logger().info("tf2_msgs is not installed (PyPI wheels): /tf is not published; "
                                    "pose and odom carry the same map -> base_link transform")
-        self.create_subscription(Joy, "toggles", self._on_toggles, COMMAND_QOS)
+        self.sub_toggles = self.create_subscription(Joy, "toggles", self._on_toggles, COMMAND_QOS)
         self.create_service(Trigger, "reset", self._on_reset)
         self.create_service(SetBool, "pause", self._on_pause)
         period_s = 1.0 / p["rate_hz"] if p["real_time_factor"] > 0 else 0.0
@@ -116,6 +131,13 @@ class ParafoilSimNode(Node):
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
 
         self._phase = None
+        self.recorder = None
+        self.recorder_state = "off"
+        self._closing = []  # threads finishing earlier runs' bags
+        self._touchdown_clock_ns = None
+        if p["record"]:
+            self._recover_unfinished_bags()
+            self._start_recording()
         self._publish_state(self.simulator.observation)
         self.get_logger().info(
             f"parafoil_sim {__version__}: {self.scenario.path} ({self.scenario.canopy.name}, "
@@ -150,29 +172,87 @@ class ParafoilSimNode(Node):
 
     def _publish_state(self, observation):
         m = StateMessages(observation, self.clock_ns, self.origin_enu_m)
+        outputs = [(self.pub_pose, m.pose), (self.pub_twist, m.twist), (self.pub_odom, m.odom),
+                   (self.pub_air_velocity, m.air_velocity), (self.pub_wind, m.wind),
+                   (self.pub_pressure, m.static_pressure), (self.pub_temperature, m.temperature),
+                   (self.pub_toggles, m.toggles)]
         if self.pub_clock is not None:
-            self.pub_clock.publish(m.clock)
-        self.pub_pose.publish(m.pose)
-        self.pub_twist.publish(m.twist)
-        self.pub_odom.publish(m.odom)
-        self.pub_air_velocity.publish(m.air_velocity)
-        self.pub_wind.publish(m.wind)
-        self.pub_pressure.publish(m.static_pressure)
-        self.pub_temperature.publish(m.temperature)
-        self.pub_toggles.publish(m.toggles)
+            outputs.insert(0, (self.pub_clock, m.clock))
         if self.pub_tf is not None:
-            self.pub_tf.publish(TFMessage(transforms=[m.transform]))
+            outputs.append((self.pub_tf, TFMessage(transforms=[m.transform])))
         phase = "landed" if observation.landed else "flying"
         if phase != self._phase:
             self._phase = phase
-            self.pub_phase.publish(String(data=phase))
+            outputs.append((self.pub_phase, String(data=phase)))
             if observation.landed:
                 td = observation.touchdown
+                self._touchdown_clock_ns = self.clock_ns
                 self.get_logger().info(f"touchdown at t = {td.t_s:.2f} s: vertical {td.vertical_speed_mps:.2f} m/s, "
                                        f"horizontal {td.horizontal_speed_mps:.2f} m/s")
+        for publisher, msg in outputs:
+            publisher.publish(msg)
+        self._record(outputs)
+
+    # -- recording --------------------------------------------------------------------------
+    def _record(self, outputs):
+        if self.recorder is None:
+            return
+        for publisher, msg in outputs:
+            self.recorder.record(publisher.topic_name, msg, self.clock_ns, self._offered[publisher])
+        if self._touchdown_clock_ns is not None and self.clock_ns - self._touchdown_clock_ns >= RECORD_AFTER_TOUCHDOWN_NS:
+            self._stop_recording()  # the run (start-up to touchdown) is complete
+
+    def _start_recording(self):
+        name = "_".join([time.strftime("%Y%m%d-%H%M%S"), Path(self.scenario.path).stem,
+                         re.sub(r"\W+", "-", self.get_namespace()).strip("-") or "root", f"run{self.run_index}"])
+        setup = {"scenario_path": str(self.scenario.path), "scenario_yaml": self.scenario.source_text,
+                 "canopy_yaml": self.scenario.canopy.source_text, "parameters_json": json.dumps(self.params),
+                 "package_version": __version__, "model_step_s": repr(self.scenario.dt_s),
+                 "random_seed": str((self.scenario.turbulence or {}).get("seed", "none")),
+                 "first_stamp_ns": str(self.clock_ns), "node": self.get_fully_qualified_name()}
+        try:
+            self.recorder = BagRecorder(Path(self.params["bag_dir"]) / name, setup,
+                                        {"scenario.yaml": self.scenario.source_text,
+                                         "canopy.yaml": self.scenario.canopy.source_text},
+                                        f"parafoil_sim_ros {__version__}")
+            self.get_logger().info(f"recording run {self.run_index} to {self.recorder.bag_path}")
+        except OSError as error:
+            self.recorder = None
+            self.recorder_state = f"stopped: cannot start: {error.strerror or error}"
+            self.get_logger().error(f"recording disabled: {self.recorder_state}")
+
+    def _stop_recording(self):
+        """Finish the bag in the background: finishing writes indexes, which must not delay a tick."""
+        recorder, self.recorder = self.recorder, None
+        if recorder is not None:
+            self.recorder_state = f"finished {recorder.bag_path.name}"
+            closing = threading.Thread(target=recorder.close, name="bag-close")
+            closing.start()
+            self._closing.append(closing)
+
+    def _recover_unfinished_bags(self):
+        bag_dir = Path(self.params["bag_dir"])
+        for bag in sorted(bag_dir.glob("*")) if bag_dir.is_dir() else []:
+            if is_unfinished(bag):
+                try:
+                    kept, complete = recover(bag)
+                    self.get_logger().warning(f"recovered unfinished bag {bag}: {kept} messages"
+                                              + ("" if complete else " (the file was truncated)"))
+                except (OSError, ValueError) as error:
+                    self.get_logger().error(f"cannot recover {bag}: {error}")
+
+    def close(self):
+        """Finish recording (SIGINT/SIGTERM): nothing queued is lost and the file is indexed."""
+        if self.recorder is not None:
+            self.recorder.close()
+            self.recorder = None
+        for closing in self._closing:
+            closing.join()
 
     # -- inputs -----------------------------------------------------------------------------
     def _on_toggles(self, msg):
+        if self.recorder is not None:  # exactly as received, stamped with the sim time of receipt
+            self.recorder.record(self.sub_toggles.topic_name, msg, self.clock_ns, OFFERED[id(COMMAND_QOS)])
         try:
             if self.commands.accept(msg, self.clock_ns):
                 self.get_logger().warning("toggle value outside toggle_input_range: clamped",
@@ -183,6 +263,7 @@ class ParafoilSimNode(Node):
                                       throttle_duration_sec=LOG_THROTTLE_S)
 
     def _on_reset(self, _request, response):
+        self._stop_recording()
         self.simulator.reset()
         self.commands.reset()
         self.pacer.restart(time.monotonic())
@@ -190,6 +271,9 @@ class ParafoilSimNode(Node):
         self.run_index += 1
         self._phase = None
         self.clock_ns += self.dt_ns  # the new run's first state is one step later: sim time never goes back
+        self._touchdown_clock_ns = None
+        if self.params["record"]:
+            self._start_recording()
         self._publish_state(self.simulator.observation)
         response.success = True
         response.message = f"run {self.run_index} started from the scenario's initial state"
@@ -225,6 +309,10 @@ class ParafoilSimNode(Node):
             "toggle_right": observation.toggles.right,
             "altitude_m": observation.height_m,
             "phase": self._phase,
+            "recorder": self.recorder.state if self.recorder is not None else self.recorder_state,
+            "bag": self.recorder.bag_path.name if self.recorder is not None else "",
+            "recorded_messages": self.recorder.written if self.recorder is not None else 0,
+            "recorder_dropped": self.recorder.dropped if self.recorder is not None else 0,
             **{k: f"{v:.3f}" for k, v in stats.summary().items()},
             **self._rate_figures(),
         }
@@ -232,8 +320,11 @@ class ParafoilSimNode(Node):
             values["touchdown_vertical_mps"] = observation.touchdown.vertical_speed_mps
             values["touchdown_horizontal_mps"] = observation.touchdown.horizontal_speed_mps
         level, message = DiagnosticStatus.OK, "stepping"
+        recorder_state = values["recorder"]
         if self.diverged:
             level, message = DiagnosticStatus.ERROR, self.diverged
+        elif recorder_state.startswith("stopped"):
+            level, message = DiagnosticStatus.WARN, f"recording {recorder_state}; simulation continues"
         elif timed_out:
             level, message = DiagnosticStatus.WARN, "no toggle command within command_timeout_s: hands up"
         elif self.paused:
@@ -244,6 +335,8 @@ class ParafoilSimNode(Node):
         array = DiagnosticArray(status=[status])
         array.header.stamp = stamp(self.clock_ns)
         self.pub_diagnostics.publish(array)
+        if self.recorder is not None:
+            self.recorder.record(self.pub_diagnostics.topic_name, array, self.clock_ns, self._offered[self.pub_diagnostics])
 
     def _rate_figures(self):
         now = time.monotonic()
@@ -282,6 +375,7 @@ def main(args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        node.close()
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -102,8 +102,12 @@ def _toggles(path, raw):
     return ToggleSchedule(table[:, 0], table[:, 1], table[:, 2])
 
 
-def parse_scenario(text, path="<scenario>", base_dir="."):
-    """Build a Scenario from YAML text; relative canopy paths resolve against base_dir."""
+def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None):
+    """Build a Scenario from YAML text; relative canopy paths resolve against base_dir.
+
+    canopy, if given, is used instead of reading the file the scenario names (re-simulating a
+    recording uses the canopy stored in the bag).
+    """
     try:
         raw = yaml.safe_load(text)
     except yaml.YAMLError as error:
@@ -117,7 +121,7 @@ def parse_scenario(text, path="<scenario>", base_dir="."):
         if key not in raw:
             raise ScenarioFileError(f"{path}: missing key {key}")
     try:
-        canopy = load_canopy(Path(base_dir) / str(raw["canopy"]))
+        canopy = canopy or load_canopy(Path(base_dir) / str(raw["canopy"]))
     except CanopyFileError as error:
         raise ScenarioFileError(f"{path}: canopy: {error}") from None
     initial = raw["initial"]

@@ -1,0 +1,120 @@
+"""The node's recorder: one bag directory per run, written by a thread so a tick never waits on disk.
+
+The node hands over message objects (already published, never mutated afterwards) with their
+sim-time stamps; the thread serialises them to CDR, writes zstd chunks and flushes (and fsyncs)
+at least once a second, so a kill -9 loses at most the last second and a power loss no more.
+A write error (a full disk, a file-size limit) or a queue that outgrows what a slow disk can take
+stops the recording cleanly; the simulation goes on and diagnostics say why.
+"""
+import os
+import queue
+import threading
+import time
+from pathlib import Path
+
+from rclpy.serialization import serialize_message
+
+from .bag_files import SETUP_METADATA, BagSummary, TopicCount, open_writer, qos_yaml, write_metadata_yaml
+from .schema import schema_text, type_name
+
+FLUSH_PERIOD_S = 1.0
+MAX_QUEUED = 50_000  # ~5 s of every topic at 100 Hz: beyond that the disk is not keeping up
+_CLOSE = object()
+
+
+class BagRecorder:
+    """Records one run to BAG_DIR/NAME/NAME.mcap plus metadata.yaml."""
+
+    def __init__(self, bag_path, setup, attachments, library):
+        self.bag_path = Path(bag_path)
+        self.mcap_path = self.bag_path / f"{self.bag_path.name}.mcap"
+        self.state = "starting"
+        self.written = 0
+        self.dropped = 0
+        self._queue = queue.SimpleQueue()
+        self._summary = BagSummary()
+        self._channels = {}
+        self._schemas = {}
+        self.bag_path.mkdir(parents=True, exist_ok=False)
+        self._stream, self._writer = open_writer(self.mcap_path, library)
+        self._writer.add_metadata(SETUP_METADATA, setup)
+        now_ns = time.time_ns()
+        for name, text in attachments.items():
+            self._writer.add_attachment(now_ns, 0, name, "application/yaml", text.encode())
+        self._flush()
+        self.state = "recording"
+        self._thread = threading.Thread(target=self._run, name="bag-recorder", daemon=True)
+        self._thread.start()
+
+    def record(self, topic, msg, log_time_ns, qos):
+        """Queue one message (qos: (reliability, durability, depth) as offered). Never blocks."""
+        if self.state != "recording":
+            self.dropped += 1
+            return
+        if self._queue.qsize() > MAX_QUEUED:
+            self._stop(f"stopped: disk too slow ({self._queue.qsize()} messages waiting)")
+            return
+        self._queue.put((topic, msg, log_time_ns, qos))
+
+    def close(self):
+        """Write what is queued, finish the file (summary and indexes) and metadata.yaml."""
+        if self._thread.is_alive():
+            self._queue.put(_CLOSE)
+            self._thread.join()
+
+    # -- the writer thread ------------------------------------------------------------------
+    def _run(self):
+        next_flush = time.monotonic() + FLUSH_PERIOD_S
+        while True:
+            try:
+                item = self._queue.get(timeout=0.1)
+            except queue.Empty:
+                item = None
+            if item is _CLOSE:
+                break
+            try:
+                if item is not None and self.state == "recording":
+                    self._write(*item)
+                if time.monotonic() >= next_flush and self.state == "recording":
+                    self._flush()
+                    next_flush = time.monotonic() + FLUSH_PERIOD_S
+            except OSError as error:
+                self._stop(f"stopped: {error.strerror or error}")
+        self._finish()
+
+    def _write(self, topic, msg, log_time_ns, qos):
+        channel = self._channels.get(topic)
+        if channel is None:
+            name = type_name(type(msg))
+            if name not in self._schemas:
+                self._schemas[name] = self._writer.register_schema(name, "ros2msg", schema_text(name).encode())
+            offered = qos_yaml(*qos)
+            channel = self._writer.register_channel(topic, "cdr", self._schemas[name], {"offered_qos_profiles": offered})
+            self._channels[topic] = channel
+            self._summary.topics[topic] = TopicCount(name, offered)
+        self._writer.add_message(channel, log_time_ns, serialize_message(msg), log_time_ns)
+        self._summary.add(topic, log_time_ns)
+        self.written += 1
+
+    def _flush(self):
+        self._writer.flush()
+        os.fsync(self._stream.fileno())
+
+    def _stop(self, reason):
+        if self.state == "recording":
+            self.state = reason
+
+    def _finish(self):
+        if self.state == "recording":
+            try:
+                self._writer.finish()
+                self._stream.close()
+                write_metadata_yaml(self.bag_path, self.mcap_path.name, self._summary)
+                self.state = "closed"
+                return
+            except OSError as error:
+                self._stop(f"stopped: {error.strerror or error}")
+        try:  # a failed disk: keep what was flushed; the next start-up recovers the bag
+            self._stream.close()
+        except OSError:
+            pass
