@@ -25,8 +25,11 @@ BEST_EFFORT = QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-def start_node(*ros_args, namespace=None, params=None, log=None):
-    """The simulator node as a separate process (recording off unless params say otherwise)."""
+def start_node(*ros_args, namespace=None, params=None, log=None, preexec_fn=None):
+    """The simulator node as a separate process (recording off unless params say otherwise).
+
+    Its output goes to a pipe that stop() reads, so keep runs short or pass a log file.
+    """
     args = [sys.executable, "-m", "parafoil_sim_ros.node", "--ros-args", "-p", "record:=false"]
     for name, value in (params or {}).items():
         args += ["-p", f"{name}:={value}"]
@@ -34,7 +37,7 @@ def start_node(*ros_args, namespace=None, params=None, log=None):
         args += ["-r", f"__ns:={namespace}"]
     args += list(ros_args)
     return subprocess.Popen(args, cwd=REPO, env={**os.environ, **ROS_ENV}, stdout=log or subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+                            stderr=subprocess.STDOUT, text=True, preexec_fn=preexec_fn)
 
 
 def stop(process, timeout_s=15.0):

@@ -27,9 +27,9 @@ def qos_yaml(reliability, durability, depth):
 
 
 def open_writer(path, library):
-    """An MCAP writer as rosbag2 configures it: zstd chunks, chunk and message indexes."""
+    """An MCAP writer: zstd chunks and every index (metadata and attachments findable by seeking readers)."""
     stream = open(path, "wb")
-    writer = Writer(stream, compression=CompressionType.ZSTD, index_types=IndexType.CHUNK | IndexType.MESSAGE)
+    writer = Writer(stream, compression=CompressionType.ZSTD, index_types=IndexType.ALL)
     writer.start(profile=PROFILE, library=library)
     return stream, writer
 

@@ -52,12 +52,28 @@ def _qos(offered_yaml):
         else DurabilityPolicy.VOLATILE)
 
 
+def _wait_for_subscribers(publishers, wait_s, settle_s=0.5):
+    """Until some subscriber matched and no new match came for settle_s (at most wait_s + settle_s),
+    so a visualiser that is already running receives the first messages of every topic."""
+    deadline = time.monotonic() + wait_s
+    matched, quiet_since = 0, time.monotonic()
+    while time.monotonic() < deadline or (matched and time.monotonic() - quiet_since < settle_s):
+        now_matched = sum(p.get_subscription_count() for p in publishers)
+        if now_matched != matched:
+            matched, quiet_since = now_matched, time.monotonic()
+        elif matched and time.monotonic() - quiet_since >= settle_s:
+            return
+        time.sleep(0.02)
+
+
 def replay_main(argv=None):
     parser = _parser("parafoil-replay", "Republish a recorded run over DDS, publishing /clock as it goes.")
     parser.add_argument("--rate", type=float, default=1.0, help="playback speed (1 = as recorded)")
     parser.add_argument("--loop", action="store_true", help="start again at the end")
     parser.add_argument("--start-offset", type=float, default=0.0, help="skip this many seconds")
     parser.add_argument("--topics", nargs="+", help="only these topics")
+    parser.add_argument("--wait", type=float, default=2.0,
+                        help="seconds to wait for a first subscriber before starting (default 2)")
     args = parser.parse_args(argv)
     if not (args.rate > 0 and math.isfinite(args.rate)):
         parser.error("--rate must be > 0")
@@ -81,7 +97,7 @@ def replay_main(argv=None):
             publishers[topic] = node.create_publisher(message_class(type_name), topic, _qos(offered))
     clock = None if "/clock" in publishers else node.create_publisher(Clock, "/clock", 10)
     first_ns = messages[0][2] + int(args.start_offset * 1e9)
-    time.sleep(0.5)  # let subscribers discover the publishers before the first message
+    _wait_for_subscribers(publishers.values(), args.wait)
     try:
         while rclpy.ok():
             start = time.monotonic()

@@ -1,0 +1,232 @@
+"""Recording to MCAP, crash recovery, replay, re-simulation and the debrief plot, over real DDS."""
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy
+import yaml
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+from mcap.reader import make_reader
+from mcap.records import Metadata
+from mcap.writer import Writer
+from rclpy.serialization import deserialize_message
+from rosbags.highlevel import AnyReader
+from rosbags.typesys import Stores, get_typestore
+from rosgraph_msgs.msg import Clock
+
+import ros_harness as rh
+from conftest import REPO
+from msg_adapters.ros_messages import stamp_ns
+from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, read_records
+from parafoil_sim_ros.bags.tools import resimulate
+
+SAMPLE = REPO / "bags" / "sample_toggles"
+DT_NS = 10_000_000
+STATE_TOPICS = {"/pose": "geometry_msgs/msg/PoseStamped", "/twist": "geometry_msgs/msg/TwistStamped",
+                "/odom": "nav_msgs/msg/Odometry", "/air_data/velocity": "geometry_msgs/msg/Vector3Stamped",
+                "/air_data/wind": "geometry_msgs/msg/Vector3Stamped", "/clock": "rosgraph_msgs/msg/Clock",
+                "/air_data/static_pressure": "sensor_msgs/msg/FluidPressure",
+                "/air_data/temperature": "sensor_msgs/msg/Temperature", "/toggles/applied": "sensor_msgs/msg/Joy"}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def ros():
+    rclpy.init()
+    yield
+    rclpy.shutdown()
+
+
+@pytest.fixture
+def visualiser():
+    v = rh.Visualiser()
+    yield v
+    v.close()
+
+
+def tool(name, *args, timeout=120):
+    return subprocess.run([sys.executable, "-c", f"import sys; from parafoil_sim_ros.bags.tools import {name}; "
+                           f"sys.exit({name}())", *map(str, args)], cwd=REPO, env={**os.environ, **rh.ROS_ENV},
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def bag_dirs(root):
+    return sorted(p for p in Path(root).iterdir() if p.is_dir())
+
+
+def rosbags_read(target):
+    """{topic: [(log_time, message)]} read by rosbags (pure Python, no ROS)."""
+    out = {}
+    with AnyReader([Path(target)], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
+        types = {c.topic: c.msgtype for c in reader.connections}
+        for connection, log_time, raw in reader.messages():
+            out.setdefault(connection.topic, []).append((log_time, reader.deserialize(raw, connection.msgtype)))
+    return out, types
+
+
+def test_a_live_run_records_a_bag_that_rosbags_and_mcap_read(tmp_path, visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    with rh.running_node(params={"record": "true", "bag_dir": tmp_path}):
+        visualiser.wait_for("/pose", 10)
+        trainee = rh.console("/toggles", "reliable", "1.5:0,0.4", "1.0:0.2,0.2")
+        assert trainee.wait(30) == 0
+        start = time.monotonic()
+        time.sleep(0.5)
+    wall_s = time.monotonic() - start + 2.5
+    (bag,) = bag_dirs(tmp_path)
+    metadata = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    for target in (bag, mcap_file(bag)):  # the directory and the bare file
+        messages, types = rosbags_read(target)
+        for topic, msg_type in STATE_TOPICS.items():
+            assert types[topic] == msg_type
+        poses = messages["/pose"]
+        stamps = np.array([stamp_ns(m.header.stamp) for _, m in poses])
+        assert np.all(np.diff(stamps) == DT_NS), "every step recorded, none twice"
+        assert all(log_time == stamp_ns(m.header.stamp) for log_time, m in poses)  # log_time is sim time
+        assert len(poses) > 0.9 * 100 * wall_s
+        assert len(messages["/toggles"]) >= 40  # what the node received, at 20 Hz for 2.5 s
+        assert all(len(m.axes) == 2 for _, m in messages["/toggles"])
+    counts = {t["topic_metadata"]["name"]: t["message_count"] for t in metadata["topics_with_message_count"]}
+    with open(mcap_file(bag), "rb") as stream:
+        reader = make_reader(stream)
+        header = reader.get_header()
+        summary = reader.get_summary()
+        assert header.profile == "ros2"
+        stats = summary.statistics.channel_message_counts
+        for channel_id, channel in summary.channels.items():
+            assert stats[channel_id] == counts[channel.topic]
+            assert channel.message_encoding == "cdr" and "offered_qos_profiles" in channel.metadata
+            assert summary.schemas[channel.schema_id].encoding == "ros2msg"
+        odom_schema = next(summary.schemas[c.schema_id] for c in summary.channels.values() if c.topic == "/odom")
+        assert b"MSG: geometry_msgs/PoseWithCovariance" in odom_schema.data
+        setup = next(m for m in reader.iter_metadata() if m.name == SETUP_METADATA).metadata
+        assert "payload_mass_kg" in setup["scenario_yaml"] and "CL_alpha" in setup["canopy_yaml"]
+        assert {a.name for a in reader.iter_attachments()} == {"scenario.yaml", "canopy.yaml"}
+    assert metadata["message_count"] == sum(counts.values())
+    assert tool("resim_main", bag).returncode == 0  # and the bag alone reproduces the run
+
+
+def test_kill_9_loses_at_most_a_second_and_the_bag_is_recovered(tmp_path, visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    process = rh.start_node(params={"record": "true", "bag_dir": tmp_path})
+    try:
+        visualiser.wait_for("/pose", 450, timeout_s=30)
+        process.send_signal(signal.SIGKILL)
+        process.wait(10)
+    finally:
+        rh.stop(process)
+    last_seen_ns = stamp_ns(visualiser.get("/pose")[-1][1].header.stamp)
+    (bag,) = bag_dirs(tmp_path)
+    assert not (bag / "metadata.yaml").exists()
+    spare = tmp_path.parent / f"{tmp_path.name}_spare"
+    shutil.copytree(tmp_path, spare)
+    result = tool("recover_main", bag)
+    assert result.returncode == 0, result.stderr
+    with open(mcap_file(bag), "rb") as stream:
+        summary = make_reader(stream).get_summary()  # a seeking reader needs the index: it is there
+        assert summary is not None and summary.chunk_indexes
+    messages, _ = rosbags_read(bag)
+    last_recorded_ns = max(stamp_ns(m.header.stamp) for _, m in messages["/pose"])
+    assert last_seen_ns - last_recorded_ns <= 1_000_000_000 + 150_000_000  # <= 1 s (+ delivery slack)
+    # the node itself recovers an unfinished bag it finds at start-up
+    visualiser.clear()
+    with rh.running_node(params={"record": "true", "bag_dir": spare}):
+        visualiser.wait_for("/pose", 20)
+    assert (spare / bag.name / "metadata.yaml").exists()
+
+
+def test_replay_delivers_the_recorded_messages_in_order_with_the_recorded_spacing(visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    recorded, _ = rosbags_read(SAMPLE)
+    result = tool("replay_main", SAMPLE, "--rate", "1")
+    assert result.returncode == 0, result.stderr
+    received = visualiser.get("/pose")
+    stamps = [stamp_ns(m.header.stamp) for _, m in received]
+    assert stamps == sorted(stamps) and len(stamps) == len(recorded["/pose"])
+    spacing_ms = np.diff([t for t, _ in received]) * 1e3
+    assert np.median(spacing_ms) == pytest.approx(10.0, abs=0.5)
+    assert np.percentile(np.abs(spacing_ms - 10.0), 90) < 2.0
+    assert len(visualiser.get("/clock")) > 0.9 * len(recorded["/clock"])
+
+
+def test_replay_filters_topics_and_scales_time(visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    start = time.monotonic()
+    result = tool("replay_main", SAMPLE, "--rate", "4", "--start-offset", "2", "--topics", "/pose")
+    elapsed = time.monotonic() - start
+    assert result.returncode == 0, result.stderr
+    received = visualiser.get("/pose")
+    assert visualiser.get("/diagnostics") == []
+    sim_s = (stamp_ns(received[-1][1].header.stamp) - stamp_ns(received[0][1].header.stamp)) / 1e9
+    assert sim_s == pytest.approx(7.65 - 2.0, abs=0.1)
+    assert (received[-1][0] - received[0][0]) == pytest.approx(sim_s / 4, rel=0.15)
+    assert len(visualiser.get("/clock")) > 0  # /clock published as it goes
+    assert elapsed < 20
+
+
+def test_resimulation_of_a_recorded_run_with_toggle_changes_matches_exactly():
+    steps, diverged_at, detail = resimulate(SAMPLE)
+    assert diverged_at is None, detail
+    assert steps > 700
+    result = tool("resim_main", SAMPLE)
+    assert result.returncode == 0 and "identical" in result.stdout
+
+
+def test_resimulation_reports_the_first_diverging_step(tmp_path):
+    # The same bag with one coefficient of the stored canopy changed must not match.
+    records, _ = read_records(mcap_file(SAMPLE))
+    copy = tmp_path / "changed.mcap"
+    with open(copy, "wb") as stream:
+        writer = Writer(stream)
+        writer.start(profile="ros2", library="test")
+        ids = {}
+        for record in records:
+            kind = type(record).__name__
+            if kind == "Schema":
+                ids[("s", record.id)] = writer.register_schema(record.name, record.encoding, record.data)
+            elif kind == "Channel":
+                ids[("c", record.id)] = writer.register_channel(record.topic, record.message_encoding,
+                                                                ids[("s", record.schema_id)], record.metadata)
+            elif kind == "Message":
+                writer.add_message(ids[("c", record.channel_id)], record.log_time, record.data, record.publish_time)
+            elif isinstance(record, Metadata):
+                metadata = dict(record.metadata)
+                metadata["canopy_yaml"] = metadata["canopy_yaml"].replace("CD0: 0.125", "CD0: 0.126")
+                writer.add_metadata(record.name, metadata)
+        writer.finish()
+    steps, diverged_at, detail = resimulate(copy)
+    assert diverged_at == 0, detail  # the trimmed initial glide already differs
+
+
+def test_a_full_disk_stops_recording_with_a_diagnostic_while_the_node_keeps_stepping(tmp_path, visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    limit = lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (120_000, 120_000))  # noqa: E731
+    log = open(tmp_path / "node.log", "w")
+    with rh.running_node(params={"record": "true", "bag_dir": tmp_path / "bags"}, log=log, preexec_fn=limit):
+        stopped = visualiser.wait_for(
+            "/diagnostics", timeout_s=30,
+            predicate=lambda m: {kv.key: kv.value for kv in m.status[0].values}["recorder"].startswith("stopped"))
+        status = stopped[-1].status[0]
+        assert status.level == status.WARN and "too large" in status.message.lower()
+        visualiser.clear()
+        time.sleep(1.0)
+        assert len(visualiser.get("/pose")) > 80
+    log.close()
+
+
+def test_debrief_plot_of_a_bag(tmp_path):
+    out = tmp_path / "debrief.png"
+    result = tool("plot_main", SAMPLE, "-o", out)
+    assert result.returncode == 0, result.stderr
+    assert out.stat().st_size > 20_000
