@@ -3,7 +3,6 @@ import argparse
 import sys
 import time
 
-import numpy as np
 
 from .flight_log import columns, plot_flight, write_csv
 from .model.canopy import CanopyFileError

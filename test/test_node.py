@@ -1,6 +1,4 @@
 """The live node over real DDS: the node, the consoles and this visualiser are separate processes."""
-import math
-import subprocess
 import time
 
 import numpy as np
@@ -166,26 +164,33 @@ def test_two_namespaced_instances_run_side_by_side(visualiser):
     assert abs(rate2) < 0.05
 
 
-def poses_by_stamp(visualiser, topic):
-    return {stamp_ns(m.header.stamp): (m.pose.position.x, m.pose.position.y, m.pose.position.z)
-            for _, m in visualiser.get(topic)}
+def recorded_poses(bag_root):
+    """{stamp: (x, y, z, qw, qx, qy, qz)} of every pose a node recorded (no discovery losses)."""
+    from rclpy.serialization import deserialize_message
+    from parafoil_sim_ros.bags.bag_files import messages_of
+    (bag,) = [p for p in bag_root.iterdir() if p.is_dir()]
+    poses = (deserialize_message(d, PoseStamped) for t, _, _, _, d, _ in messages_of(bag) if t.endswith("/pose"))
+    return {stamp_ns(m.header.stamp): (m.pose.position.x, m.pose.position.y, m.pose.position.z, m.pose.orientation.w,
+                                       m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z) for m in poses}
 
 
-def test_real_time_factor_10_runs_ten_times_faster_with_identical_physics(visualiser):
+def test_real_time_factor_10_runs_ten_times_faster_with_identical_physics(visualiser, tmp_path):
     visualiser.subscribe(PoseStamped, "/fast/pose")
-    visualiser.subscribe(PoseStamped, "/slow/pose")
-    with rh.running_node(namespace="/fast", params={"real_time_factor": 10.0, "publish_clock": "false"}):
+    with rh.running_node(namespace="/fast", params={"real_time_factor": 10.0, "publish_clock": "false",
+                                                    "record": "true", "bag_dir": tmp_path / "fast"}):
         visualiser.wait_for("/fast/pose", 10)
         first = visualiser.get("/fast/pose")[-1]
         time.sleep(2.0)
         last = visualiser.get("/fast/pose")[-1]
     sim_s = (stamp_ns(last[1].header.stamp) - stamp_ns(first[1].header.stamp)) / 1e9
     assert sim_s / (last[0] - first[0]) == pytest.approx(10.0, rel=0.1)
-    with rh.running_node(namespace="/slow", params={"publish_clock": "false"}):
+    visualiser.subscribe(PoseStamped, "/slow/pose")
+    with rh.running_node(namespace="/slow", params={"publish_clock": "false", "record": "true",
+                                                    "bag_dir": tmp_path / "slow"}):
         visualiser.wait_for("/slow/pose", 300)
-    fast, slow = poses_by_stamp(visualiser, "/fast/pose"), poses_by_stamp(visualiser, "/slow/pose")
+    fast, slow = recorded_poses(tmp_path / "fast"), recorded_poses(tmp_path / "slow")
     common = sorted(set(fast) & set(slow))
-    assert len(common) > 250
+    assert len(common) > 250 and common[0] == min(slow)
     assert all(fast[k] == slow[k] for k in common)  # bit-identical doubles at every shared sim time
 
 

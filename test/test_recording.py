@@ -17,7 +17,6 @@ from geometry_msgs.msg import PoseStamped
 from mcap.reader import make_reader
 from mcap.records import Metadata
 from mcap.writer import Writer
-from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 from rosgraph_msgs.msg import Clock

@@ -52,16 +52,20 @@ def _qos(offered_yaml):
         else DurabilityPolicy.VOLATILE)
 
 
-def _wait_for_subscribers(publishers, wait_s, settle_s=0.5):
-    """Until some subscriber matched and no new match came for settle_s (at most wait_s + settle_s),
-    so a visualiser that is already running receives the first messages of every topic."""
+def _wait_for_subscribers(node, publishers, wait_s, settle_s=0.3):
+    """Wait (at most wait_s) until some subscriber is known, every subscriber the graph knows of is
+    matched to our publisher, and that has held for settle_s: a visualiser that is already running
+    then receives the first message of every topic."""
     deadline = time.monotonic() + wait_s
-    matched, quiet_since = 0, time.monotonic()
-    while time.monotonic() < deadline or (matched and time.monotonic() - quiet_since < settle_s):
-        now_matched = sum(p.get_subscription_count() for p in publishers)
-        if now_matched != matched:
-            matched, quiet_since = now_matched, time.monotonic()
-        elif matched and time.monotonic() - quiet_since >= settle_s:
+    ready_since = None
+    while time.monotonic() < deadline:
+        known = {topic: node.count_subscribers(topic) for topic in publishers}
+        ready = sum(known.values()) > 0 and all(publishers[t].get_subscription_count() >= n for t, n in known.items())
+        if not ready:
+            ready_since = None
+        elif ready_since is None:
+            ready_since = time.monotonic()
+        elif time.monotonic() - ready_since >= settle_s:
             return
         time.sleep(0.02)
 
@@ -97,7 +101,7 @@ def replay_main(argv=None):
             publishers[topic] = node.create_publisher(message_class(type_name), topic, _qos(offered))
     clock = None if "/clock" in publishers else node.create_publisher(Clock, "/clock", 10)
     first_ns = messages[0][2] + int(args.start_offset * 1e9)
-    _wait_for_subscribers(publishers.values(), args.wait)
+    _wait_for_subscribers(node, publishers, args.wait)
     try:
         while rclpy.ok():
             start = time.monotonic()
@@ -111,6 +115,7 @@ def replay_main(argv=None):
                 if clock is not None:
                     clock.publish(Clock(clock=stamp(log_time)))
             if not args.loop:
+                time.sleep(0.5)  # reliable publishers deliver their last messages before we go
                 break
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -24,7 +24,7 @@ from .equations_of_motion import StepInputs, generalized_mass, state_derivative,
 from .integrator import CLASSIC_RK4, propagate
 from .mass_properties import system_mass_properties
 from .rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler
-from .state import OMEGA, POSITION, QUATERNION, VELOCITY, make_state, normalized
+from .state import OMEGA, QUATERNION, VELOCITY, make_state, normalized
 from .toggles import TogglePositions, check_toggle, rate_limited
 from .wind import WindField
 
