@@ -12,3 +12,4 @@
     bag_dir: bags
     publish_clock: true                # false on a second instance sharing one ROS graph
     max_catch_up_steps: 10
+    realtime_priority: 0               # SCHED_FIFO priority (needs CAP_SYS_NICE); 0 = normal scheduling

@@ -6,6 +6,7 @@ commands.py. Every topic name is relative except /clock, /diagnostics and /tf, s
 ``--ros-args -r __ns:=/jumper1`` runs another trainee beside the first.
 """
 import json
+import os
 import re
 import sys
 import threading
@@ -77,6 +78,8 @@ PARAMETERS = [
     ("publish_clock", True, "publish /clock (turn off on all but one instance sharing a graph)", {}),
     ("max_catch_up_steps", 10, "steps one tick may run to catch up before counting an overrun",
      {"integer_range": [IntegerRange(from_value=1, to_value=1000, step=1)]}),
+    ("realtime_priority", 0, "SCHED_FIFO priority for the node's threads (needs CAP_SYS_NICE); 0 = normal",
+     {"integer_range": [IntegerRange(from_value=0, to_value=99, step=1)]}),
 ]
 
 
@@ -94,6 +97,8 @@ class ParafoilSimNode(Node):
             self.pacer = Pacer(self.scenario.dt_s, p["real_time_factor"], p["max_catch_up_steps"])
         except (ScenarioFileError, CanopyFileError, ValueError, RuntimeError) as error:
             raise StartupError(str(error)) from None
+        if p["realtime_priority"] > 0:
+            self._use_realtime_priority(p["realtime_priority"])
         self.dt_ns = int(round(self.scenario.dt_s * 1e9))
         self.origin_enu_m = (self.scenario.east_m, self.scenario.north_m, 0.0)
         self.clock_ns = self.dt_ns  # sim time of the state about to be published; /clock is never 0
@@ -143,6 +148,14 @@ class ParafoilSimNode(Node):
             f"parafoil_sim {__version__}: {self.scenario.path} ({self.scenario.canopy.name}, "
             f"{self.scenario.payload_mass_kg:g} kg, {self.scenario.altitude_m:g} m), step {self.scenario.dt_s} s, "
             f"rate {p['rate_hz']:g} Hz, real-time factor {p['real_time_factor']:g}")
+
+    def _use_realtime_priority(self, priority):
+        """Like `chrt -f`: the timer's wake-ups stop queueing behind other work (reference/ros2.md 2)."""
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+            self.get_logger().info(f"running SCHED_FIFO at priority {priority}")
+        except (PermissionError, OSError) as error:
+            self.get_logger().warning(f"realtime_priority {priority} not granted ({error}); running normally")
 
     # -- the loop ---------------------------------------------------------------------------
     def _on_tick(self):

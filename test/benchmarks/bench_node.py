@@ -40,11 +40,11 @@ def diagnostics(visualiser):
     return {kv.key: kv.value for kv in msg.status[0].values}
 
 
-def steady_run(duration_s, bag_dir):
+def steady_run(duration_s, bag_dir, extra):
     visualiser = rh.Visualiser("bench_visualiser")
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     visualiser.subscribe(PoseStamped, "/pose")
-    with rh.running_node(params={"record": "true", "bag_dir": bag_dir}) as node:
+    with rh.running_node(params={"record": "true", "bag_dir": bag_dir, **extra}) as node:
         visualiser.wait_for("/pose", 100)
         time.sleep(2.0)  # past start-up
         visualiser.clear()
@@ -70,13 +70,13 @@ def steady_run(duration_s, bag_dir):
     }
 
 
-def latency(samples):
+def latency(samples, extra):
     """Publish a new toggle level, time until /toggles/applied first shows it (both sides here)."""
     visualiser = rh.Visualiser("bench_latency")
     visualiser.subscribe(Joy, "/toggles/applied")
     publisher = visualiser.node.create_publisher(Joy, "/toggles", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
     delays_ms, steps_late = [], []
-    with rh.running_node(params={"command_timeout_s": 5.0}):
+    with rh.running_node(params={"command_timeout_s": 5.0, **extra}):
         visualiser.wait_for("/toggles/applied", 20)
         while publisher.get_subscription_count() == 0:
             time.sleep(0.05)
@@ -116,15 +116,18 @@ def fastest(duration_s):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--duration", type=float, default=60.0)
+    parser.add_argument("--realtime-priority", type=int, default=0, help="the node's realtime_priority parameter")
     args = parser.parse_args()
+    extra = {"realtime_priority": args.realtime_priority}
     rclpy.init()
     with tempfile.TemporaryDirectory() as bag_dir:
-        figures = {"steady_100hz_recording_on": steady_run(args.duration, bag_dir)}
-    figures["toggle_to_state_latency"] = latency(200)
+        figures = {"realtime_priority": args.realtime_priority,
+                   "steady_100hz_recording_on": steady_run(args.duration, bag_dir, extra)}
+    figures["toggle_to_state_latency"] = latency(200, extra)
     figures["highest_real_time_factor (real_time_factor 0)"] = fastest(10.0)
     figures["goals"] = "period p99 <= 11 ms; CPU <= 0.15 core; latency p99 <= 12 ms"
     rclpy.shutdown()
-    write_results("node", figures)
+    write_results("node" if args.realtime_priority == 0 else "node_realtime", figures)
 
 
 if __name__ == "__main__":
