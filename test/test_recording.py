@@ -145,7 +145,7 @@ def test_replay_delivers_the_recorded_messages_in_order_with_the_recorded_spacin
     visualiser.subscribe(PoseStamped, "/pose")
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     recorded, _ = rosbags_read(SAMPLE)
-    result = tool("replay_main", SAMPLE, "--rate", "1")
+    result = tool("replay_main", SAMPLE, "--rate", "1", "--wait", "10", "--wait-for", "/pose", "/clock")
     assert result.returncode == 0, result.stderr
     received = visualiser.get("/pose")
     stamps = [stamp_ns(m.header.stamp) for _, m in received]
@@ -161,7 +161,8 @@ def test_replay_filters_topics_and_scales_time(visualiser):
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     start = time.monotonic()
-    result = tool("replay_main", SAMPLE, "--rate", "4", "--start-offset", "2", "--topics", "/pose")
+    result = tool("replay_main", SAMPLE, "--rate", "4", "--start-offset", "2", "--topics", "/pose",
+                  "--wait", "10", "--wait-for", "/pose")
     elapsed = time.monotonic() - start
     assert result.returncode == 0, result.stderr
     received = visualiser.get("/pose")
@@ -229,3 +230,21 @@ def test_debrief_plot_of_a_bag(tmp_path):
     result = tool("plot_main", SAMPLE, "-o", out)
     assert result.returncode == 0, result.stderr
     assert out.stat().st_size > 20_000
+
+
+def test_sigterm_loses_nothing_and_leaves_an_indexed_bag(tmp_path, visualiser):
+    visualiser.subscribe(PoseStamped, "/pose")
+    process = rh.start_node(params={"record": "true", "bag_dir": tmp_path})
+    try:
+        visualiser.wait_for("/pose", 150, timeout_s=30)
+        process.send_signal(signal.SIGTERM)
+        assert process.wait(15) == 0
+    finally:
+        rh.stop(process)
+    last_seen_ns = stamp_ns(visualiser.get("/pose")[-1][1].header.stamp)
+    (bag,) = bag_dirs(tmp_path)
+    assert (bag / "metadata.yaml").exists()
+    with open(mcap_file(bag), "rb") as stream:
+        assert make_reader(stream).get_summary().chunk_indexes
+    messages, _ = rosbags_read(bag)
+    assert max(stamp_ns(m.header.stamp) for _, m in messages["/pose"]) >= last_seen_ns

@@ -52,15 +52,17 @@ def _qos(offered_yaml):
         else DurabilityPolicy.VOLATILE)
 
 
-def _wait_for_subscribers(node, publishers, wait_s, settle_s=0.3):
+def _wait_for_subscribers(node, publishers, wait_s, required_topics=(), settle_s=0.3):
     """Wait (at most wait_s) until some subscriber is known, every subscriber the graph knows of is
-    matched to our publisher, and that has held for settle_s: a visualiser that is already running
-    then receives the first message of every topic."""
+    matched to our publisher, each required topic has one, and that has held for settle_s: a
+    visualiser that is already running then receives the first message of every topic."""
     deadline = time.monotonic() + wait_s
     ready_since = None
     while time.monotonic() < deadline:
         known = {topic: node.count_subscribers(topic) for topic in publishers}
-        ready = sum(known.values()) > 0 and all(publishers[t].get_subscription_count() >= n for t, n in known.items())
+        ready = (sum(known.values()) > 0
+                 and all(publishers[t].get_subscription_count() >= n for t, n in known.items())
+                 and all(publishers[t].get_subscription_count() > 0 for t in required_topics if t in publishers))
         if not ready:
             ready_since = None
         elif ready_since is None:
@@ -77,7 +79,9 @@ def replay_main(argv=None):
     parser.add_argument("--start-offset", type=float, default=0.0, help="skip this many seconds")
     parser.add_argument("--topics", nargs="+", help="only these topics")
     parser.add_argument("--wait", type=float, default=2.0,
-                        help="seconds to wait for a first subscriber before starting (default 2)")
+                        help="seconds to wait for subscribers before starting (default 2)")
+    parser.add_argument("--wait-for", nargs="+", default=[], metavar="TOPIC",
+                        help="within --wait, wait until each of these topics has a matched subscriber")
     args = parser.parse_args(argv)
     if not (args.rate > 0 and math.isfinite(args.rate)):
         parser.error("--rate must be > 0")
@@ -101,7 +105,7 @@ def replay_main(argv=None):
             publishers[topic] = node.create_publisher(message_class(type_name), topic, _qos(offered))
     clock = None if "/clock" in publishers else node.create_publisher(Clock, "/clock", 10)
     first_ns = messages[0][2] + int(args.start_offset * 1e9)
-    _wait_for_subscribers(node, publishers, args.wait)
+    _wait_for_subscribers(node, publishers, args.wait, args.wait_for)
     try:
         while rclpy.ok():
             start = time.monotonic()

@@ -45,7 +45,7 @@ def replay_spacing():
     visualiser = rh.Visualiser("bench_replay")
     visualiser.subscribe(PoseStamped, "/pose")
     subprocess.run([sys.executable, "-c", "import sys; from parafoil_sim_ros.bags.tools import replay_main; "
-                    "sys.exit(replay_main())", str(SAMPLE)], check=True, env={**os.environ, **rh.ROS_ENV})
+                    "sys.exit(replay_main())", str(SAMPLE), "--wait", "10", "--wait-for", "/pose"], check=True, env={**os.environ, **rh.ROS_ENV})
     received = visualiser.get("/pose")
     visualiser.close()
     arrival = np.diff([t for t, _ in received])

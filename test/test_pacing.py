@@ -1,0 +1,45 @@
+"""Pacing (no ROS): the wall clock decides how many fixed steps are due, never their size."""
+import pytest
+
+from parafoil_sim_ros.pacing import Pacer
+
+
+def run_ticks(pacer, tick_times):
+    steps = []
+    for t in tick_times:
+        due = pacer.steps_due(t)
+        pacer.done(due, t, t)
+        steps.append(due)
+    return steps
+
+
+def test_real_time_runs_one_step_per_10ms_tick():
+    pacer = Pacer(0.01, 1.0)
+    steps = run_ticks(pacer, [0.01 * k for k in range(101)])
+    assert sum(steps) == 100 and pacer.stats.overruns == 0
+
+
+def test_real_time_factor_10_runs_ten_steps_per_tick():
+    pacer = Pacer(0.01, 10.0, max_catch_up_steps=20)
+    steps = run_ticks(pacer, [0.01 * k for k in range(101)])
+    assert sum(steps) == 1000 and max(steps) == 10
+
+
+def test_a_late_tick_catches_up_and_a_stall_counts_one_overrun():
+    pacer = Pacer(0.01, 1.0, max_catch_up_steps=10)
+    steps = run_ticks(pacer, [0.0, 0.01, 0.035, 0.04])  # one tick 15 ms late
+    assert steps == [0, 1, 2, 1]
+    steps = run_ticks(pacer, [0.5])  # 460 ms stall: catch up 10 steps, not 46
+    assert steps == [10] and pacer.stats.overruns == 1
+    assert run_ticks(pacer, [0.51]) == [1]  # re-anchored: back to one step per tick
+
+
+def test_unpaced_mode_spends_its_budget():
+    pacer = Pacer(0.01, 0.0, unpaced_budget_s=0.02)
+    assert pacer.steps_due(0.0) is None
+    assert pacer.budget_left(0.0, 0.019) and not pacer.budget_left(0.0, 0.021)
+
+
+def test_negative_real_time_factor_is_refused():
+    with pytest.raises(ValueError, match="real_time_factor"):
+        Pacer(0.01, -1.0)
