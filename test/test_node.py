@@ -74,7 +74,7 @@ def test_published_frames_agree_position_change_matches_rotated_body_velocity(vi
         v_world = dcm_body_to_ned(np.array([q.w, q.x, q.y, q.z])) @ [v_body.x, v_body.y, v_body.z]
         finite_difference = (p[i + 1] - p[i - 1]) / (t[i + 1] - t[i - 1])
         np.testing.assert_allclose(finite_difference, v_world, atol=0.05)
-    assert p[0][2] == pytest.approx(1000.0, abs=1.0)  # map origin on the ground
+    assert 990.0 < p[0][2] <= 1000.0  # map origin on the ground, the jump starts 1000 m above it
     assert p[-1][2] < p[0][2] - 2.0  # up is up: descending (turbulence may lift it briefly)
 
 

@@ -248,3 +248,14 @@ def test_sigterm_loses_nothing_and_leaves_an_indexed_bag(tmp_path, visualiser):
         assert make_reader(stream).get_summary().chunk_indexes
     messages, _ = rosbags_read(bag)
     assert max(stamp_ns(m.header.stamp) for _, m in messages["/pose"]) >= last_seen_ns
+
+
+def test_replay_stops_cleanly_on_ctrl_c():
+    replay = subprocess.Popen([sys.executable, "-c", "import sys; from parafoil_sim_ros.bags.tools import replay_main; "
+                               "sys.exit(replay_main())", str(SAMPLE), "--loop", "--wait", "0"], cwd=REPO,
+                              env={**os.environ, **rh.ROS_ENV}, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    time.sleep(2.5)
+    replay.send_signal(signal.SIGINT)
+    output, _ = replay.communicate(timeout=15)
+    assert replay.returncode == 0, output
+    assert "Traceback" not in output

@@ -115,11 +115,13 @@ def replay_main(argv=None):
                 due = start + (log_time - first_ns) / 1e9 / args.rate
                 while (left := due - time.monotonic()) > 0:
                     time.sleep(max(left - SPIN_WAIT_S, 0.0) if left > SPIN_WAIT_S else 0.0)
+                if not rclpy.ok():  # Ctrl-C: rclpy's signal handler has shut the context down
+                    break
                 publishers[topic].publish(data)  # the recorded CDR bytes, unchanged
                 if clock is not None:
                     clock.publish(Clock(clock=stamp(log_time)))
-            if not args.loop:
-                time.sleep(0.5)  # reliable publishers deliver their last messages before we go
+            if not args.loop or not rclpy.ok():
+                time.sleep(0.5 if rclpy.ok() else 0.0)  # reliable publishers deliver their last messages
                 break
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
