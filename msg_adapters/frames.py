@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_multiply
+from parafoil_sim_ros.model.state import OMEGA, POSITION, QUATERNION, VELOCITY
 
 __all__ = ["EnuState", "enu_state", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
 
@@ -59,20 +60,20 @@ class EnuState:
 def enu_state(observation, origin_enu_m=(0.0, 0.0, 0.0)):
     """EnuState of a model Observation (parafoil_sim_ros.model.simulator.Observation)."""
     x = observation.x
-    q_b2n = x[3:7]
+    q_b2n = x[QUATERNION]
     q_enu = q_flu_to_enu(q_b2n)
     # REP-103 Euler angles: roll about x-forward, pitch about y-left, yaw about z-up, from the
     # same 3-2-1 extraction applied to the ENU/FLU quaternion.
     roll, pitch, yaw = euler_from_quaternion(q_enu)
-    v_frd = x[7:10]
+    v_frd = x[VELOCITY]
     return EnuState(
         t_s=observation.t_s,
-        position_enu_m=ned_to_enu(x[0:3]) - np.asarray(origin_enu_m, float),
+        position_enu_m=ned_to_enu(x[POSITION]) - np.asarray(origin_enu_m, float),
         q_flu2enu=q_enu,
         roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw,
         velocity_enu_mps=ned_to_enu(dcm_body_to_ned(q_b2n) @ v_frd),
         velocity_flu_mps=frd_to_flu(v_frd),
-        omega_flu_radps=frd_to_flu(x[10:13]),
+        omega_flu_radps=frd_to_flu(x[OMEGA]),
         v_air_flu_mps=frd_to_flu(observation.v_air_frd_mps),
         wind_enu_mps=ned_to_enu(observation.wind_ned_mps),
     )

@@ -17,3 +17,22 @@ def ra1():
 @pytest.fixture(scope="session")
 def research_2kg():
     return load_canopy(CONFIG / "canopies" / "research_2kg.yaml")
+
+
+@pytest.fixture(scope="module")
+def ros():
+    """rclpy for one test module whose tests talk over DDS (ros_harness picks the domain first)."""
+    import ros_harness  # noqa: F401 - sets ROS_DOMAIN_ID and the loopback-only discovery range
+    import rclpy
+    rclpy.init()
+    yield
+    rclpy.shutdown()
+
+
+@pytest.fixture
+def visualiser(ros):
+    """A subscribing front-end in this (pytest) process, separate from the node's process."""
+    import ros_harness
+    v = ros_harness.Visualiser()
+    yield v
+    v.close()

@@ -9,8 +9,6 @@ import termios
 import threading
 import time
 
-import pytest
-import rclpy
 from sensor_msgs.msg import Joy
 
 import ros_harness as rh
@@ -53,28 +51,17 @@ class Terminal:
             time.sleep(0.05)
 
 
-@pytest.fixture(scope="module", autouse=True)
-def ros():
-    rclpy.init()
-    yield
-    rclpy.shutdown()
-
-
-def test_console_keys_change_the_toggles_the_node_reports():
-    visualiser = rh.Visualiser()
+def test_console_keys_change_the_toggles_the_node_reports(visualiser):
     visualiser.subscribe(Joy, "/toggles/applied")
-    try:
-        with rh.running_node():
-            terminal = Terminal(sys.executable, "-m", "parafoil_sim_ros.console")
-            terminal.wait_for_text("altitude")
-            terminal.wait_for_text("flying")  # the latched phase (curses redraws only what changed)
-            terminal.type("l" * 10)  # ten presses of the right toggle: half brake
-            pulled = visualiser.wait_for("/toggles/applied", predicate=lambda m: abs(m.axes[1] - 0.5) < 1e-6)
-            assert pulled[-1].axes[0] == 0.0
-            terminal.type(" ")  # release both
-            visualiser.wait_for("/toggles/applied", predicate=lambda m: m.axes[1] == 0.0 and m.axes[0] == 0.0,
-                                timeout_s=5)
-            terminal.type("q")
-            assert terminal.process.wait(10) == 0
-    finally:
-        visualiser.close()
+    with rh.running_node():
+        terminal = Terminal(sys.executable, "-m", "parafoil_sim_ros.console")
+        terminal.wait_for_text("altitude")
+        terminal.wait_for_text("flying")  # the latched phase (curses redraws only what changed)
+        terminal.type("l" * 10)  # ten presses of the right toggle: half brake
+        pulled = visualiser.wait_for("/toggles/applied", predicate=lambda m: abs(m.axes[1] - 0.5) < 1e-6)
+        assert pulled[-1].axes[0] == 0.0
+        terminal.type(" ")  # release both
+        visualiser.wait_for("/toggles/applied", predicate=lambda m: m.axes[1] == 0.0 and m.axes[0] == 0.0,
+                            timeout_s=5)
+        terminal.type("q")
+        assert terminal.process.wait(10) == 0

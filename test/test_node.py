@@ -3,7 +3,6 @@ import time
 
 import numpy as np
 import pytest
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TwistStamped
 from nav_msgs.msg import Odometry
@@ -16,21 +15,8 @@ import ros_harness as rh
 from msg_adapters.ros_messages import stamp_ns
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 
+pytestmark = pytest.mark.usefixtures("ros")
 DT_NS = 10_000_000
-
-
-@pytest.fixture(scope="module", autouse=True)
-def ros():
-    rclpy.init()
-    yield
-    rclpy.shutdown()
-
-
-@pytest.fixture
-def visualiser():
-    v = rh.Visualiser()
-    yield v
-    v.close()
 
 
 def diagnostics_values(msg):

@@ -10,7 +10,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import rclpy
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
@@ -27,6 +26,7 @@ from msg_adapters.ros_messages import stamp_ns
 from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, read_records
 from parafoil_sim_ros.bags.tools import resimulate
 
+pytestmark = pytest.mark.usefixtures("ros")
 SAMPLE = REPO / "bags" / "sample_toggles"
 DT_NS = 10_000_000
 STATE_TOPICS = {"/pose": "geometry_msgs/msg/PoseStamped", "/twist": "geometry_msgs/msg/TwistStamped",
@@ -34,20 +34,6 @@ STATE_TOPICS = {"/pose": "geometry_msgs/msg/PoseStamped", "/twist": "geometry_ms
                 "/air_data/wind": "geometry_msgs/msg/Vector3Stamped", "/clock": "rosgraph_msgs/msg/Clock",
                 "/air_data/static_pressure": "sensor_msgs/msg/FluidPressure",
                 "/air_data/temperature": "sensor_msgs/msg/Temperature", "/toggles/applied": "sensor_msgs/msg/Joy"}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def ros():
-    rclpy.init()
-    yield
-    rclpy.shutdown()
-
-
-@pytest.fixture
-def visualiser():
-    v = rh.Visualiser()
-    yield v
-    v.close()
 
 
 def tool(name, *args, timeout=120):
@@ -112,17 +98,23 @@ def test_a_live_run_records_a_bag_that_rosbags_and_mcap_read(tmp_path, visualise
     assert tool("resim_main", bag).returncode == 0  # and the bag alone reproduces the run
 
 
-def test_kill_9_loses_at_most_a_second_and_the_bag_is_recovered(tmp_path, visualiser):
+def record_then_signal(tmp_path, visualiser, signum, poses):
+    """Record until the visualiser has seen `poses` poses, then send signum; (exit code, last pose
+    stamp the visualiser saw, the bag directory)."""
     visualiser.subscribe(PoseStamped, "/pose")
     process = rh.start_node(params={"record": "true", "bag_dir": tmp_path})
     try:
-        visualiser.wait_for("/pose", 450, timeout_s=30)
-        process.send_signal(signal.SIGKILL)
-        process.wait(10)
+        visualiser.wait_for("/pose", poses, timeout_s=30)
+        process.send_signal(signum)
+        code = process.wait(15)
     finally:
         rh.stop(process)
-    last_seen_ns = stamp_ns(visualiser.get("/pose")[-1][1].header.stamp)
     (bag,) = bag_dirs(tmp_path)
+    return code, stamp_ns(visualiser.get("/pose")[-1][1].header.stamp), bag
+
+
+def test_kill_9_loses_at_most_a_second_and_the_bag_is_recovered(tmp_path, visualiser):
+    _, last_seen_ns, bag = record_then_signal(tmp_path, visualiser, signal.SIGKILL, 450)
     assert not (bag / "metadata.yaml").exists()
     spare = tmp_path.parent / f"{tmp_path.name}_spare"
     shutil.copytree(tmp_path, spare)
@@ -233,16 +225,8 @@ def test_debrief_plot_of_a_bag(tmp_path):
 
 
 def test_sigterm_loses_nothing_and_leaves_an_indexed_bag(tmp_path, visualiser):
-    visualiser.subscribe(PoseStamped, "/pose")
-    process = rh.start_node(params={"record": "true", "bag_dir": tmp_path})
-    try:
-        visualiser.wait_for("/pose", 150, timeout_s=30)
-        process.send_signal(signal.SIGTERM)
-        assert process.wait(15) == 0
-    finally:
-        rh.stop(process)
-    last_seen_ns = stamp_ns(visualiser.get("/pose")[-1][1].header.stamp)
-    (bag,) = bag_dirs(tmp_path)
+    code, last_seen_ns, bag = record_then_signal(tmp_path, visualiser, signal.SIGTERM, 150)
+    assert code == 0
     assert (bag / "metadata.yaml").exists()
     with open(mcap_file(bag), "rb") as stream:
         assert make_reader(stream).get_summary().chunk_indexes

@@ -91,7 +91,10 @@ def step_inputs(mass_props, rho_kgpm3, wind_ned_mps, delta_s=0.0, delta_a=0.0, *
 
 @njit(cache=True)
 def state_derivative(x, mass_props, aero, inputs):
-    """dx/dt, shape (13,), of the module docstring; pure: no caches, no mutation of x."""
+    """dx/dt, shape (13,), of the module docstring; pure: no caches, no mutation of x.
+
+    The slices are state.py's layout, written out because compiled code takes literal slices.
+    """
     q_b2n = x[3:7]
     v = x[7:10]
     omega = x[10:13]

@@ -5,7 +5,6 @@ POSITION = slice(0, 3)     # p_cg_ned [m]
 QUATERNION = slice(3, 7)   # q_b2n [-], scalar first
 VELOCITY = slice(7, 10)    # v_cg_frd [m/s], relative to the earth
 OMEGA = slice(10, 13)      # omega_frd [rad/s]
-STATE_SIZE = 13
 
 
 def make_state(p_cg_ned, q_b2n, v_cg_frd, omega_frd):
