@@ -30,59 +30,38 @@ always lets the flow reattach: the stall is recoverable, as a trainer needs.
 Payload: a bluff body, drag only, F = -1/2 rho CD S |v| v at the payload's own velocity.
 """
 import math
-from typing import NamedTuple
+from collections import namedtuple
+from dataclasses import fields
 
 import numpy as np
 from numba import njit
 
+from .canopy import Aerodynamics
 from .rotation import cross
 
 # Below this airspeed no aerodynamic force is formed: angles are undefined at zero airspeed.
 MIN_AIRSPEED_MPS = 1e-6
 
 
-class AeroParameters(NamedTuple):
-    """The canopy file's aerodynamic values, flattened for the compiled derivative."""
-
-    area_m2: float
-    span_m: float
-    chord_m: float
-    rigging_angle_rad: float
-    CL0: float
-    CL_alpha: float
-    CL_delta_s: float
-    CD0: float
-    CD_alpha2: float
-    CD_delta_s: float
-    CY_beta: float
-    Cl_beta: float
-    Cl_p: float
-    Cl_r: float
-    Cl_delta_a: float
-    Cm0: float
-    Cm_alpha: float
-    Cm_q: float
-    Cn_beta: float
-    Cn_p: float
-    Cn_r: float
-    Cn_delta_a: float
-    alpha_stall_rad: float
-    alpha_stall_drop_full_brake_rad: float
-    stall_blend_width_rad: float
-    CD_post_stall: float
-    payload_drag_area_m2: float
-    payload_drag_coefficient: float
+# The canopy file's aerodynamic values, flattened into one namedtuple for the compiled derivative:
+# the geometry it needs, every Aerodynamics coefficient under its own name, the stall and the
+# payload drag. Built from the dataclasses' fields, so a coefficient is named in one place.
+GEOMETRY_FIELDS = ("area_m2", "span_m", "chord_m", "rigging_angle_rad")
+STALL_FIELDS = {"alpha_stall_rad": "alpha_stall_rad",
+                "alpha_stall_drop_full_brake_rad": "alpha_stall_drop_full_brake_rad",
+                "stall_blend_width_rad": "blend_width_rad", "CD_post_stall": "CD_post_stall"}
+PAYLOAD_FIELDS = {"payload_drag_area_m2": "drag_area_m2", "payload_drag_coefficient": "drag_coefficient"}
+AeroParameters = namedtuple("AeroParameters", [*GEOMETRY_FIELDS, *(f.name for f in fields(Aerodynamics)),
+                                               *STALL_FIELDS, *PAYLOAD_FIELDS])
 
 
 def aero_parameters(canopy):
     """AeroParameters of a loaded Canopy."""
-    g, a, st, pl = canopy.geometry, canopy.aerodynamics, canopy.stall, canopy.payload
-    coefficients = {name: getattr(a, name) for name in AeroParameters._fields if hasattr(a, name)}
-    return AeroParameters(
-        area_m2=g.area_m2, span_m=g.span_m, chord_m=g.chord_m, rigging_angle_rad=g.rigging_angle_rad,
-        alpha_stall_rad=st.alpha_stall_rad, alpha_stall_drop_full_brake_rad=st.alpha_stall_drop_full_brake_rad,
-        stall_blend_width_rad=st.blend_width_rad, CD_post_stall=st.CD_post_stall,
-        payload_drag_area_m2=pl.drag_area_m2, payload_drag_coefficient=pl.drag_coefficient, **coefficients)
+    values = {name: getattr(canopy.geometry, name) for name in GEOMETRY_FIELDS}
+    values.update({f.name: getattr(canopy.aerodynamics, f.name) for f in fields(Aerodynamics)})
+    values.update({name: getattr(canopy.stall, key) for name, key in STALL_FIELDS.items()})
+    values.update({name: getattr(canopy.payload, key) for name, key in PAYLOAD_FIELDS.items()})
+    return AeroParameters(**values)
 
 
 @njit(cache=True)

@@ -7,10 +7,10 @@ so a value in the wrong unit (``rigging_angle_deg``) or a typo cannot be silentl
 published; the loader checks that each named key exists.
 """
 from dataclasses import dataclass, fields
-from pathlib import Path
 
 import numpy as np
-import yaml
+
+from .yaml_files import finite_number, read_text, yaml_mapping
 
 
 class CanopyFileError(ValueError):
@@ -129,12 +129,6 @@ RULES = [
 ]
 
 
-def _number(path, key, value):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
-        raise CanopyFileError(f"{path}: {key} must be a finite number, got {value!r}")
-    return float(value)
-
-
 def _array(path, key, value, shape):
     try:
         array = np.array(value, dtype=float)
@@ -162,18 +156,13 @@ def _section(path, name, cls, raw):
         elif key == "canopy_centre_from_payload_m":
             values[key] = _array(path, dotted, raw[key], (3,))
         else:
-            values[key] = _number(path, dotted, raw[key])
+            values[key] = finite_number(path, dotted, raw[key], CanopyFileError)
     return cls(**values)
 
 
 def parse_canopy(text, path="<canopy>"):
     """Build a Canopy from YAML text; raise CanopyFileError naming the offending key."""
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise CanopyFileError(f"{path}: not valid YAML: {error}") from None
-    if not isinstance(raw, dict):
-        raise CanopyFileError(f"{path}: top level must be a mapping")
+    raw = yaml_mapping(text, path, CanopyFileError)
     allowed = set(SECTIONS) | {"name", "description", "sources", "assumptions"}
     for key in raw:
         if key not in allowed:
@@ -200,9 +189,4 @@ def parse_canopy(text, path="<canopy>"):
 
 def load_canopy(path):
     """Read and validate a canopy file."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as error:
-        raise CanopyFileError(f"{path}: cannot read canopy file: {error.strerror}") from None
-    return parse_canopy(text, str(path))
+    return parse_canopy(read_text(path, "canopy file", CanopyFileError), str(path))

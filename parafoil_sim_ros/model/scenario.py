@@ -19,11 +19,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from .canopy import CanopyFileError, load_canopy
 from .simulator import DEFAULT_STEP_S, ParafoilSimulator
 from .wind import DrydenTurbulence, WindField, WindShear
+from .yaml_files import finite_number, read_text, yaml_mapping
 
 
 class ScenarioFileError(ValueError):
@@ -79,11 +79,7 @@ KEYS = {"canopy", "payload_mass_kg", "initial", "wind_enu_mps", "atmosphere", "t
 
 
 def _finite(path, key, value, low=-math.inf, high=math.inf):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ScenarioFileError(f"{path}: {key} must be a finite number, got {value!r}")
-    if not low <= value <= high:
-        raise ScenarioFileError(f"{path}: {key} must be in [{low}, {high}], got {value!r}")
-    return float(value)
+    return finite_number(path, key, value, ScenarioFileError, low, high)
 
 
 def _toggles(path, raw):
@@ -108,12 +104,7 @@ def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None):
     canopy, if given, is used instead of reading the file the scenario names (re-simulating a
     recording uses the canopy stored in the bag).
     """
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise ScenarioFileError(f"{path}: not valid YAML: {error}") from None
-    if not isinstance(raw, dict):
-        raise ScenarioFileError(f"{path}: top level must be a mapping")
+    raw = yaml_mapping(text, path, ScenarioFileError)
     for key in raw:
         if key not in KEYS:
             raise ScenarioFileError(f"{path}: unknown key {key} (expected one of {sorted(KEYS)})")
@@ -170,11 +161,7 @@ def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None):
 def load_scenario(path):
     """Read and validate a scenario file."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as error:
-        raise ScenarioFileError(f"{path}: cannot read scenario file: {error.strerror}") from None
-    return parse_scenario(text, str(path), path.parent)
+    return parse_scenario(read_text(path, "scenario file", ScenarioFileError), str(path), path.parent)
 
 
 def run_scenario(scenario, on_step=None):
