@@ -5,13 +5,9 @@ physics lives in parafoil_sim_ros.model, the pacing in pacing.py, the toggle wat
 commands.py. Every topic name is relative except /clock, /diagnostics and /tf, so
 ``--ros-args -r __ns:=/jumper1`` runs another trainee beside the first.
 """
-import json
 import os
-import re
 import sys
-import threading
 import time
-from pathlib import Path
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -28,8 +24,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from msg_adapters.ros_messages import BadToggleMessage, StateMessages, stamp
 from . import __version__
-from .bags.bag_files import is_unfinished, recover
-from .bags.recorder import BagRecorder
+from .bags.runs import RunRecordings
 from .commands import ToggleCommands
 from .model.canopy import CanopyFileError
 from .model.scenario import ScenarioFileError, load_scenario
@@ -136,13 +131,11 @@ class ParafoilSimNode(Node):
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
 
         self._phase = None
-        self.recorder = None
-        self.recorder_state = "off"
-        self._closing = []  # threads finishing earlier runs' bags
         self._touchdown_clock_ns = None
-        if p["record"]:
-            self._recover_unfinished_bags()
-            self._start_recording()
+        self.recordings = RunRecordings(p["bag_dir"], self.get_namespace(), self.get_logger()) if p["record"] else None
+        if self.recordings is not None:
+            self.recordings.recover_unfinished()
+            self._start_run_recording()
         self._publish_state(self.simulator.observation)
         self.get_logger().info(
             f"parafoil_sim {__version__}: {self.scenario.path} ({self.scenario.canopy.name}, "
@@ -208,64 +201,26 @@ class ParafoilSimNode(Node):
 
     # -- recording --------------------------------------------------------------------------
     def _record(self, outputs):
-        if self.recorder is None:
+        if self.recordings is None or not self.recordings.active:
             return
         for publisher, msg in outputs:
-            self.recorder.record(publisher.topic_name, msg, self.clock_ns, self._offered[publisher])
+            self.recordings.record(publisher.topic_name, msg, self.clock_ns, self._offered[publisher])
         if self._touchdown_clock_ns is not None and self.clock_ns - self._touchdown_clock_ns >= RECORD_AFTER_TOUCHDOWN_NS:
-            self._stop_recording()  # the run (start-up to touchdown) is complete
+            self.recordings.finish()  # the run (start-up to touchdown) is complete
 
-    def _start_recording(self):
-        name = "_".join([time.strftime("%Y%m%d-%H%M%S"), Path(self.scenario.path).stem,
-                         re.sub(r"\W+", "-", self.get_namespace()).strip("-") or "root", f"run{self.run_index}"])
-        setup = {"scenario_path": str(self.scenario.path), "scenario_yaml": self.scenario.source_text,
-                 "canopy_yaml": self.scenario.canopy.source_text, "parameters_json": json.dumps(self.params),
-                 "package_version": __version__, "model_step_s": repr(self.scenario.dt_s),
-                 "random_seed": str((self.scenario.turbulence or {}).get("seed", "none")),
-                 "first_stamp_ns": str(self.clock_ns), "node": self.get_fully_qualified_name()}
-        try:
-            self.recorder = BagRecorder(Path(self.params["bag_dir"]) / name, setup,
-                                        {"scenario.yaml": self.scenario.source_text,
-                                         "canopy.yaml": self.scenario.canopy.source_text},
-                                        f"parafoil_sim_ros {__version__}")
-            self.get_logger().info(f"recording run {self.run_index} to {self.recorder.bag_path}")
-        except OSError as error:
-            self.recorder = None
-            self.recorder_state = f"stopped: cannot start: {error.strerror or error}"
-            self.get_logger().error(f"recording disabled: {self.recorder_state}")
-
-    def _stop_recording(self):
-        """Finish the bag in the background: finishing writes indexes, which must not delay a tick."""
-        recorder, self.recorder = self.recorder, None
-        if recorder is not None:
-            self.recorder_state = f"finished {recorder.bag_path.name}"
-            closing = threading.Thread(target=recorder.close, name="bag-close")
-            closing.start()
-            self._closing.append(closing)
-
-    def _recover_unfinished_bags(self):
-        bag_dir = Path(self.params["bag_dir"])
-        for bag in sorted(bag_dir.glob("*")) if bag_dir.is_dir() else []:
-            if is_unfinished(bag):
-                try:
-                    kept, complete = recover(bag)
-                    self.get_logger().warning(f"recovered unfinished bag {bag}: {kept} messages"
-                                              + ("" if complete else " (the file was truncated)"))
-                except (OSError, ValueError) as error:
-                    self.get_logger().error(f"cannot recover {bag}: {error}")
+    def _start_run_recording(self):
+        self.recordings.start(self.run_index, self.scenario, self.params, self.clock_ns,
+                              self.get_fully_qualified_name())
 
     def close(self):
         """Finish recording (SIGINT/SIGTERM): nothing queued is lost and the file is indexed."""
-        if self.recorder is not None:
-            self.recorder.close()
-            self.recorder = None
-        for closing in self._closing:
-            closing.join()
+        if self.recordings is not None:
+            self.recordings.close()
 
     # -- inputs -----------------------------------------------------------------------------
     def _on_toggles(self, msg):
-        if self.recorder is not None:  # exactly as received, stamped with the sim time of receipt
-            self.recorder.record(self.sub_toggles.topic_name, msg, self.clock_ns, OFFERED[id(COMMAND_QOS)])
+        if self.recordings is not None:  # exactly as received, stamped with the sim time of receipt
+            self.recordings.record(self.sub_toggles.topic_name, msg, self.clock_ns, OFFERED[id(COMMAND_QOS)])
         try:
             if self.commands.accept(msg, self.clock_ns):
                 self.get_logger().warning("toggle value outside toggle_input_range: clamped",
@@ -276,7 +231,8 @@ class ParafoilSimNode(Node):
                                       throttle_duration_sec=LOG_THROTTLE_S)
 
     def _on_reset(self, _request, response):
-        self._stop_recording()
+        if self.recordings is not None:
+            self.recordings.finish()
         self.simulator.reset()
         self.commands.reset()
         self.pacer.restart(time.monotonic())
@@ -285,8 +241,8 @@ class ParafoilSimNode(Node):
         self._phase = None
         self.clock_ns += self.dt_ns  # the new run's first state is one step later: sim time never goes back
         self._touchdown_clock_ns = None
-        if self.params["record"]:
-            self._start_recording()
+        if self.recordings is not None:
+            self._start_run_recording()
         self._publish_state(self.simulator.observation)
         response.success = True
         response.message = f"run {self.run_index} started from the scenario's initial state"
@@ -322,10 +278,7 @@ class ParafoilSimNode(Node):
             "toggle_right": observation.toggles.right,
             "altitude_m": observation.height_m,
             "phase": self._phase,
-            "recorder": self.recorder.state if self.recorder is not None else self.recorder_state,
-            "bag": self.recorder.bag_path.name if self.recorder is not None else "",
-            "recorded_messages": self.recorder.written if self.recorder is not None else 0,
-            "recorder_dropped": self.recorder.dropped if self.recorder is not None else 0,
+            **(self.recordings.status() if self.recordings is not None else {"recorder": "off"}),
             **{k: f"{v:.3f}" for k, v in stats.summary().items()},
             **self._rate_figures(),
         }
@@ -348,8 +301,9 @@ class ParafoilSimNode(Node):
         array = DiagnosticArray(status=[status])
         array.header.stamp = stamp(self.clock_ns)
         self.pub_diagnostics.publish(array)
-        if self.recorder is not None:
-            self.recorder.record(self.pub_diagnostics.topic_name, array, self.clock_ns, self._offered[self.pub_diagnostics])
+        if self.recordings is not None:
+            self.recordings.record(self.pub_diagnostics.topic_name, array, self.clock_ns,
+                                   self._offered[self.pub_diagnostics])
 
     def _rate_figures(self):
         now = time.monotonic()
