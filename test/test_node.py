@@ -188,3 +188,23 @@ def test_invalid_parameters_stop_startup_naming_the_problem(tmp_path):
         code, output = rh.stop(process, timeout_s=30) if process.wait(30) is None else (process.returncode,
                                                                                         process.stdout.read())
         assert code != 0 and needle in output, output
+
+
+def test_a_50hz_timer_runs_two_fixed_steps_per_tick_with_the_same_physics(visualiser, tmp_path):
+    visualiser.subscribe(PoseStamped, "/half/pose")
+    with rh.running_node(namespace="/half", params={"rate_hz": 50.0, "publish_clock": "false", "record": "true",
+                                                    "bag_dir": tmp_path / "half"}):
+        visualiser.wait_for("/half/pose", 50)
+        visualiser.clear()
+        time.sleep(2.0)
+        poses = visualiser.get("/half/pose")
+    stamps = np.array([stamp_ns(m.header.stamp) for _, m in poses])
+    assert np.all(np.diff(stamps) == DT_NS)  # still one 10 ms model step per state
+    assert len(poses) / (poses[-1][0] - poses[0][0]) == pytest.approx(100.0, rel=0.05)  # real time kept
+    with rh.running_node(namespace="/full", params={"publish_clock": "false", "record": "true",
+                                                    "bag_dir": tmp_path / "full"}):
+        visualiser.subscribe(PoseStamped, "/full/pose")
+        visualiser.wait_for("/full/pose", 200)
+    half, full = recorded_poses(tmp_path / "half"), recorded_poses(tmp_path / "full")
+    common = sorted(set(half) & set(full))
+    assert len(common) > 150 and all(half[k] == full[k] for k in common)
