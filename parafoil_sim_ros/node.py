@@ -93,6 +93,9 @@ class ParafoilSimNode(Node):
         except (ScenarioFileError, CanopyFileError, ValueError, RuntimeError) as error:
             raise StartupError(str(error)) from None
         if p["realtime_priority"] > 0:
+            if p["real_time_factor"] == 0:
+                raise StartupError("realtime_priority needs real_time_factor > 0: an unpaced loop at SCHED_FIFO "
+                                   "would starve the machine")
             self._use_realtime_priority(p["realtime_priority"])
         self.dt_ns = int(round(self.scenario.dt_s * 1e9))
         self.origin_enu_m = (self.scenario.east_m, self.scenario.north_m, 0.0)

@@ -183,7 +183,8 @@ def test_real_time_factor_10_runs_ten_times_faster_with_identical_physics(visual
 def test_invalid_parameters_stop_startup_naming_the_problem(tmp_path):
     for params, needle in (({"scenario": str(tmp_path / "none.yaml")}, "cannot read scenario"),
                            ({"toggle_axes": "[0, 0]"}, "toggle_axes"),
-                           ({"real_time_factor": -1.0}, "real_time_factor")):
+                           ({"real_time_factor": -1.0}, "real_time_factor"),
+                           ({"real_time_factor": 0.0, "realtime_priority": 50}, "realtime_priority")):
         process = rh.start_node(params=params)
         code, output = rh.stop(process, timeout_s=30) if process.wait(30) is None else (process.returncode,
                                                                                         process.stdout.read())
