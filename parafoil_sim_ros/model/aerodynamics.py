@@ -82,13 +82,19 @@ def air_angles(v_air_frd):
 
 
 @njit(cache=True)
+def canopy_air_velocity(r_canopy_from_cg_m, v_air_cg_frd, omega_frd):
+    """Air-relative velocity of the canopy's aerodynamic centre (its angles drive the polar and the stall)."""
+    return v_air_cg_frd + cross(omega_frd, r_canopy_from_cg_m)
+
+
+@njit(cache=True)
 def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, delta_s, delta_a):
     """Canopy force [N] and moment [N m] about the c.g., FRD.
 
     v_air_cg_frd : array (3,), air-relative velocity of the c.g. [m/s]
     omega_frd : array (3,), body rate [rad/s]
     """
-    v_canopy = v_air_cg_frd + cross(omega_frd, r_canopy_from_cg_m)
+    v_canopy = canopy_air_velocity(r_canopy_from_cg_m, v_air_cg_frd, omega_frd)
     airspeed, alpha, beta = air_angles(v_canopy)
     if airspeed < MIN_AIRSPEED_MPS:
         return np.zeros(3), np.zeros(3)

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import fsolve
 
-from .aerodynamics import aero_parameters, air_angles, stall_fraction
-from .atmosphere import atmosphere_by_name
+from .aerodynamics import aero_parameters, air_angles, canopy_air_velocity, stall_fraction
+from .atmosphere import G0_MPS2, atmosphere_by_name
 from .equations_of_motion import StepInputs, generalized_mass, state_derivative, step_inputs
 from .integrator import CLASSIC_RK4, propagate
 from .mass_properties import system_mass_properties
@@ -187,7 +187,10 @@ class ParafoilSimulator:
         c_b2n = dcm_body_to_ned(self.x[QUATERNION])
         v_air = self.x[VELOCITY] - c_b2n.T @ wind_ned
         airspeed, alpha, beta = air_angles(v_air)
-        sigma = stall_fraction(self.aero, alpha + self.aero.rigging_angle_rad, self.toggles.delta_s)
+        # the stall state the loads see: judged at the canopy, not at the c.g.
+        _, alpha_canopy, _ = air_angles(canopy_air_velocity(self.mass_props.r_canopy_from_cg_m, v_air,
+                                                            self.x[OMEGA]))
+        sigma = stall_fraction(self.aero, alpha_canopy + self.aero.rigging_angle_rad, self.toggles.delta_s)
         return Observation(self.step_index, self.step_index * self.dt_s, self.x.copy(), self.toggles,
                            airspeed, alpha, beta, sigma, v_air, np.asarray(wind_ned, float).copy(),
                            air.rho_kgpm3, air.pressure_pa, air.temperature_k,
@@ -206,7 +209,7 @@ def trim_glide(aero, mass_props, rho_kgpm3, delta_s=0.0):
     Solves du/dt = dw/dt = dq/dt = 0 for body u, w and pitch with wings level and no rates
     (scipy fsolve), starting from the lift-equals-weight speed at CL 0.5.
     """
-    weight = mass_props.mass_kg * 9.80665
+    weight = mass_props.mass_kg * G0_MPS2
     inputs = step_inputs(mass_props, rho_kgpm3, np.zeros(3), delta_s)
 
     def residual(unknowns):
