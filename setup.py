@@ -1,13 +1,17 @@
 """ament_python package: builds with colcon on a full ROS 2 install and with pip in a venv."""
+import re
 from glob import glob
+from pathlib import Path
 
 from setuptools import find_packages, setup
 
 package_name = "parafoil_sim_ros"
+# The one version string is parafoil_sim_ros.__version__ (package.xml is checked against it by a test).
+version = re.search(r'__version__ = "([^"]+)"', (Path(__file__).parent / package_name / "__init__.py").read_text())[1]
 
 setup(
     name=package_name,
-    version="0.1.0",
+    version=version,
     packages=find_packages(exclude=["test", "test.*"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
@@ -28,10 +32,10 @@ setup(
             "parafoil-sim = parafoil_sim_ros.node:main",
             "parafoil-sim-run = parafoil_sim_ros.run_scenario:main",
             "parafoil-console = parafoil_sim_ros.console:main",
-            "parafoil-bag-recover = parafoil_sim_ros.bags.tools:recover_main",
-            "parafoil-replay = parafoil_sim_ros.bags.tools:replay_main",
-            "parafoil-resim = parafoil_sim_ros.bags.tools:resim_main",
-            "parafoil-plot = parafoil_sim_ros.bags.tools:plot_main",
+            "parafoil-bag-recover = parafoil_sim_ros.bags.recover:main",
+            "parafoil-replay = parafoil_sim_ros.bags.replay:main",
+            "parafoil-resim = parafoil_sim_ros.bags.resim:main",
+            "parafoil-plot = parafoil_sim_ros.bags.plot:main",
         ],
     },
 )

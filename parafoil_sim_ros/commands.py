@@ -1,13 +1,76 @@
-"""Toggle commands from trainee consoles: validation, counters and the sim-time watchdog (no rclpy).
+"""Toggle commands from trainee consoles: mapping, validation, counters and the sim-time watchdog.
 
-Toggles are levels, not edges: the latest valid message holds until a newer one arrives. If none
-arrives for command_timeout_s of sim time (Stage/MVSim measure their watchdog in sim time too, so
-it does not misfire at other real-time factors), the command falls back to hands up, and the
-model's rate limit eases the toggles there: a canopy cannot stop, hands up is its safe state.
+No ROS here: a console's message arrives as its sequence of axis values. Toggles are levels, not
+edges: the latest valid message holds until a newer one arrives. If none arrives for
+command_timeout_s of sim time (Stage/MVSim measure their watchdog in sim time too, so it does not
+misfire at other real-time factors), the command falls back to hands up, and the model's rate
+limit eases the toggles there: a canopy cannot stop, hands up is its safe state.
 """
+import math
 from dataclasses import dataclass
 
-from msg_adapters.ros_messages import BadToggleMessage, toggles_from_joy
+
+class BadToggleMessage(ValueError):
+    """A toggle message that cannot be used at all (it is counted and dropped)."""
+
+
+@dataclass(frozen=True)
+class CommandSettings:
+    """How console axes map to toggles, and the watchdog; each can change while flying.
+
+    toggle_axes : (left index, right index) into the message's axes
+    toggle_input_range : (value at hands up, value at full brake); (1.0, -1.0) for a gamepad
+        trigger that rests at +1, as joy_node reports it
+    command_timeout_s : sim seconds without a valid message before hands up
+    """
+
+    toggle_axes: tuple = (0, 1)
+    toggle_input_range: tuple = (0.0, 1.0)
+    command_timeout_s: float = 0.5
+
+    def __post_init__(self):
+        axes, span = list(self.toggle_axes), list(self.toggle_input_range)
+        if len(axes) != 2 or min(axes) < 0 or axes[0] == axes[1]:
+            raise ValueError(f"toggle_axes must be two different indices >= 0, got {axes}")
+        if len(span) != 2 or not all(math.isfinite(v) for v in span) or span[0] == span[1]:
+            raise ValueError(f"toggle_input_range must be [hands_up, full_brake], two different finite values, "
+                             f"got {span}")
+        if not (math.isfinite(self.command_timeout_s) and self.command_timeout_s > 0):
+            raise ValueError(f"command_timeout_s must be finite and > 0, got {self.command_timeout_s}")
+        object.__setattr__(self, "toggle_axes", tuple(int(i) for i in axes))
+        object.__setattr__(self, "toggle_input_range", tuple(float(v) for v in span))
+        object.__setattr__(self, "command_timeout_s", float(self.command_timeout_s))
+
+    @classmethod
+    def from_parameters(cls, parameters):
+        """From the node's parameter values (a mapping with at least these three names)."""
+        return cls(tuple(parameters["toggle_axes"]), tuple(parameters["toggle_input_range"]),
+                   parameters["command_timeout_s"])
+
+
+def toggles_from_axes(axes, settings):
+    """(left, right, clamped) in [0, 1] from a console's axis values.
+
+    clamped is True if a value fell outside toggle_input_range and was clamped to it.
+    Raises BadToggleMessage for too few axes or a non-finite value.
+    """
+    needed = max(settings.toggle_axes) + 1
+    if len(axes) < needed:
+        raise BadToggleMessage(f"toggle message has {len(axes)} axes, needs {needed} "
+                               f"(toggle_axes {list(settings.toggle_axes)})")
+    hands_up, full_brake = settings.toggle_input_range
+    values = []
+    clamped = False
+    for index in settings.toggle_axes:
+        raw = axes[index]
+        if not math.isfinite(raw):
+            raise BadToggleMessage(f"toggle axis {index} is {raw}")
+        value = (raw - hands_up) / (full_brake - hands_up)
+        if not 0.0 <= value <= 1.0:
+            clamped = True
+            value = min(1.0, max(0.0, value))
+        values.append(value)
+    return values[0], values[1], clamped
 
 
 @dataclass
@@ -19,27 +82,20 @@ class CommandCounters:
 
 
 class ToggleCommands:
-    def __init__(self, toggle_axes, input_range, command_timeout_s):
-        if len(toggle_axes) != 2 or min(toggle_axes) < 0 or toggle_axes[0] == toggle_axes[1]:
-            raise ValueError(f"toggle_axes must be two different indices >= 0, got {list(toggle_axes)}")
-        if len(input_range) != 2 or input_range[0] == input_range[1]:
-            raise ValueError(f"toggle_input_range must be [hands_up, full_brake] with two different values, "
-                             f"got {list(input_range)}")
-        if not command_timeout_s > 0:
-            raise ValueError(f"command_timeout_s must be > 0, got {command_timeout_s}")
-        self.toggle_axes = tuple(int(i) for i in toggle_axes)
-        self.input_range = tuple(float(v) for v in input_range)
-        self.timeout_ns = int(round(command_timeout_s * 1e9))
-        self.counters = CommandCounters()
-        self.left = self.right = 0.0
-        self.received_clock_ns = None
-        self._timed_out = False
+    """The latest valid command and the watchdog, all in integer sim nanoseconds."""
 
-    def accept(self, msg, clock_ns):
-        """Take a sensor_msgs/Joy received at sim time clock_ns; raise BadToggleMessage if unusable."""
+    def __init__(self, settings):
+        self.settings = settings
+        self.counters = CommandCounters()
+        self.reset()
+
+    def accept(self, axes, clock_ns):
+        """Take a console's axes received at sim time clock_ns; True if clamped.
+
+        Raises BadToggleMessage if the message is unusable (the last command holds)."""
         self.counters.received += 1
         try:
-            left, right, clamped = toggles_from_joy(msg, self.toggle_axes, self.input_range)
+            left, right, clamped = toggles_from_axes(axes, self.settings)
         except BadToggleMessage:
             self.counters.rejected += 1
             raise
@@ -57,7 +113,7 @@ class ToggleCommands:
         """(left, right, timed_out) to apply at sim time clock_ns."""
         if self.received_clock_ns is None:
             return 0.0, 0.0, False  # nobody has spoken yet: hands up, and nothing to warn about
-        if clock_ns - self.received_clock_ns > self.timeout_ns:
+        if clock_ns - self.received_clock_ns > int(round(self.settings.command_timeout_s * 1e9)):
             if not self._timed_out:
                 self.counters.timeouts += 1
                 self._timed_out = True

@@ -1,5 +1,8 @@
-"""``parafoil-console [--ns NS]``: a trainee console in the terminal, and the worked example
+"""``parafoil-console [--ros-args ...]``: a trainee console in the terminal, and the worked example
 for front-end authors: publish sensor_msgs/Joy on ``toggles``, read the node's topics.
+
+The names are relative, so ``parafoil-console --ros-args -r __ns:=/jumper2`` flies the simulator
+in namespace /jumper2, and any name can be remapped as for every ROS 2 executable.
 
 Keys (a held key repeats, so it pulls progressively):
     a  pull the left toggle      z  let the left toggle up
@@ -10,6 +13,7 @@ Keys (a held key repeats, so it pulls progressively):
 import argparse
 import curses
 import math
+import sys
 import time
 
 import rclpy
@@ -17,11 +21,13 @@ from nav_msgs.msg import Odometry
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Joy
 from std_msgs.msg import String
+from rclpy.utilities import remove_ros_args
 from std_srvs.srv import Trigger
 from geometry_msgs.msg import Vector3Stamped
 
-from msg_adapters.frames import euler_from_quaternion
-from msg_adapters.ros_messages import compass_heading_deg, ground_velocity_enu
+from .frames import euler_from_quaternion
+from .ros_messages import compass_heading_deg, ground_velocity_enu
+from .shutdown import StopRequest, init_rclpy
 
 PULL_STEP = 0.05         # toggle travel per key press
 PUBLISH_PERIOD_S = 0.05  # 20 Hz, like joy_node's autorepeat: toggles are levels, keep sending them
@@ -84,11 +90,11 @@ def bar(value, width=10):
     return "[" + "#" * filled + "." * (width - filled) + "]"
 
 
-def run(screen, console):
+def run(screen, console, stop):
     curses.curs_set(0)
     screen.nodelay(True)
     next_publish = next_draw = 0.0
-    while rclpy.ok():
+    while not stop.requested and rclpy.ok():
         code = screen.getch()
         while code != -1:
             if code == ord("q"):
@@ -109,21 +115,19 @@ def run(screen, console):
 
 
 def main(argv=None):
+    argv = list(sys.argv if argv is None else ["parafoil-console", *argv])
     parser = argparse.ArgumentParser(prog="parafoil-console", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--ns", default="/", help="namespace of the simulator (e.g. /jumper1)")
-    args = parser.parse_args(argv)
-    rclpy.init()
-    node = rclpy.create_node("parafoil_console", namespace=args.ns)
-    try:
-        curses.wrapper(run, Console(node))
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    parser.parse_args(remove_ros_args(argv)[1:])
+    with StopRequest() as stop:
+        init_rclpy(argv)
+        node = rclpy.create_node("parafoil_console")
+        try:
+            curses.wrapper(run, Console(node), stop)
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown()
     return 0
-
 
 if __name__ == "__main__":
     raise SystemExit(main())

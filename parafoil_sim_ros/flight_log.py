@@ -6,7 +6,7 @@ import csv
 
 import numpy as np
 
-from msg_adapters.frames import enu_state
+from parafoil_sim_ros.frames import enu_state
 
 COLUMNS = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad",
            "vel_east_mps", "vel_north_mps", "vel_up_mps", "p_radps", "q_radps", "r_radps",

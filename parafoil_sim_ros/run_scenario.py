@@ -6,7 +6,8 @@ import time
 
 from .flight_log import columns, plot_flight, write_csv
 from .model.canopy import CanopyFileError
-from .model.scenario import ScenarioFileError, load_scenario, run_scenario
+from .model.scenario import ScenarioFileError, load_scenario
+from .session import run_scenario
 from .model.simulator import SimulationDiverged
 
 

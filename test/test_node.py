@@ -12,7 +12,7 @@ from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
 import ros_harness as rh
-from msg_adapters.ros_messages import stamp_ns
+from parafoil_sim_ros.ros_messages import stamp_ns
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 
 pytestmark = pytest.mark.usefixtures("ros")
@@ -155,7 +155,7 @@ def recorded_poses(bag_root):
     from rclpy.serialization import deserialize_message
     from parafoil_sim_ros.bags.bag_files import messages_of
     (bag,) = [p for p in bag_root.iterdir() if p.is_dir()]
-    poses = (deserialize_message(d, PoseStamped) for t, _, _, _, d, _ in messages_of(bag) if t.endswith("/pose"))
+    poses = (deserialize_message(m.data, PoseStamped) for m in messages_of(bag) if m.topic.endswith("/pose"))
     return {stamp_ns(m.header.stamp): (m.pose.position.x, m.pose.position.y, m.pose.position.z, m.pose.orientation.w,
                                        m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z) for m in poses}
 

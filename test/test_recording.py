@@ -22,9 +22,9 @@ from rosgraph_msgs.msg import Clock
 
 import ros_harness as rh
 from conftest import REPO
-from msg_adapters.ros_messages import stamp_ns
+from parafoil_sim_ros.ros_messages import stamp_ns
 from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, read_records
-from parafoil_sim_ros.bags.tools import resimulate
+from parafoil_sim_ros.bags.resim import resimulate
 
 pytestmark = pytest.mark.usefixtures("ros")
 SAMPLE = REPO / "bags" / "sample_toggles"
@@ -37,9 +37,9 @@ STATE_TOPICS = {"/pose": "geometry_msgs/msg/PoseStamped", "/twist": "geometry_ms
 
 
 def tool(name, *args, timeout=120):
-    return subprocess.run([sys.executable, "-c", f"import sys; from parafoil_sim_ros.bags.tools import {name}; "
-                           f"sys.exit({name}())", *map(str, args)], cwd=REPO, env={**os.environ, **rh.ROS_ENV},
-                          capture_output=True, text=True, timeout=timeout)
+    """One of the bag tools (parafoil_sim_ros.bags.NAME) as its own process, as a user runs it."""
+    return subprocess.run([sys.executable, "-m", f"parafoil_sim_ros.bags.{name}", *map(str, args)], cwd=REPO,
+                          env={**os.environ, **rh.ROS_ENV}, capture_output=True, text=True, timeout=timeout)
 
 
 def bag_dirs(root):
@@ -95,7 +95,7 @@ def test_a_live_run_records_a_bag_that_rosbags_and_mcap_read(tmp_path, visualise
         assert "payload_mass_kg" in setup["scenario_yaml"] and "CL_alpha" in setup["canopy_yaml"]
         assert {a.name for a in reader.iter_attachments()} == {"scenario.yaml", "canopy.yaml"}
     assert metadata["message_count"] == sum(counts.values())
-    assert tool("resim_main", bag).returncode == 0  # and the bag alone reproduces the run
+    assert tool("resim", bag).returncode == 0  # and the bag alone reproduces the run
 
 
 def record_then_signal(tmp_path, visualiser, signum, poses):
@@ -118,7 +118,7 @@ def test_kill_9_loses_at_most_a_second_and_the_bag_is_recovered(tmp_path, visual
     assert not (bag / "metadata.yaml").exists()
     spare = tmp_path.parent / f"{tmp_path.name}_spare"
     shutil.copytree(tmp_path, spare)
-    result = tool("recover_main", bag)
+    result = tool("recover", bag)
     assert result.returncode == 0, result.stderr
     with open(mcap_file(bag), "rb") as stream:
         summary = make_reader(stream).get_summary()  # a seeking reader needs the index: it is there
@@ -137,7 +137,7 @@ def test_replay_delivers_the_recorded_messages_in_order_with_the_recorded_spacin
     visualiser.subscribe(PoseStamped, "/pose")
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     recorded, _ = rosbags_read(SAMPLE)
-    result = tool("replay_main", SAMPLE, "--rate", "1", "--wait", "10", "--wait-for", "/pose", "/clock")
+    result = tool("replay", SAMPLE, "--rate", "1", "--wait", "10", "--wait-for", "/pose", "/clock")
     assert result.returncode == 0, result.stderr
     received = visualiser.get("/pose")
     stamps = [stamp_ns(m.header.stamp) for _, m in received]
@@ -153,7 +153,7 @@ def test_replay_filters_topics_and_scales_time(visualiser):
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     start = time.monotonic()
-    result = tool("replay_main", SAMPLE, "--rate", "4", "--start-offset", "2", "--topics", "/pose",
+    result = tool("replay", SAMPLE, "--rate", "4", "--start-offset", "2", "--topics", "/pose",
                   "--wait", "10", "--wait-for", "/pose")
     elapsed = time.monotonic() - start
     assert result.returncode == 0, result.stderr
@@ -170,7 +170,7 @@ def test_resimulation_of_a_recorded_run_with_toggle_changes_matches_exactly():
     steps, diverged_at, detail = resimulate(SAMPLE)
     assert diverged_at is None, detail
     assert steps > 700
-    result = tool("resim_main", SAMPLE)
+    result = tool("resim", SAMPLE)
     assert result.returncode == 0 and "identical" in result.stdout
 
 
@@ -219,7 +219,7 @@ def test_a_full_disk_stops_recording_with_a_diagnostic_while_the_node_keeps_step
 
 def test_debrief_plot_of_a_bag(tmp_path):
     out = tmp_path / "debrief.png"
-    result = tool("plot_main", SAMPLE, "-o", out)
+    result = tool("plot", SAMPLE, "-o", out)
     assert result.returncode == 0, result.stderr
     assert out.stat().st_size > 20_000
 
@@ -235,8 +235,7 @@ def test_sigterm_loses_nothing_and_leaves_an_indexed_bag(tmp_path, visualiser):
 
 
 def test_replay_stops_cleanly_on_ctrl_c():
-    replay = subprocess.Popen([sys.executable, "-c", "import sys; from parafoil_sim_ros.bags.tools import replay_main; "
-                               "sys.exit(replay_main())", str(SAMPLE), "--loop", "--wait", "0"], cwd=REPO,
+    replay = subprocess.Popen([sys.executable, "-m", "parafoil_sim_ros.bags.replay", str(SAMPLE), "--loop", "--wait", "0"], cwd=REPO,
                               env={**os.environ, **rh.ROS_ENV}, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     time.sleep(2.5)
     replay.send_signal(signal.SIGINT)

@@ -1,29 +1,43 @@
-"""Bag directories: the rosbag2 ``metadata.yaml``, QoS strings, reading records, and recovery.
+"""Bag directories: the rosbag2 ``metadata.yaml``, QoS profiles, reading records, and recovery.
 
-Pure file handling with the ``mcap`` package; no rclpy, so the tools run anywhere.
+Pure file handling with the ``mcap`` package; no rclpy, so the tools run anywhere. What rosbag2
+(Jazzy and later, metadata version 9) expects is written down in docs/recording.md.
 """
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
+from mcap.exceptions import McapError
+from mcap.reader import make_reader
 from mcap.records import Attachment, Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, IndexType, Writer
 
+from .schema import type_hash
+
 METADATA_FILE = "metadata.yaml"
+METADATA_VERSION = 9
+ROS_DISTRO = "kilted"
 SETUP_METADATA = "parafoil_sim_setup"
+ROSBAG2_METADATA = "rosbag2"  # the record rosbag2's MCAP plugin reads a bag's metadata from
 PROFILE = "ros2"
-MAX_DURATION = {"sec": 2147483647, "nsec": 4294967295}  # rosbag2's "infinite" QoS durations
+# rmw's RMW_DURATION_INFINITE as rosbag2 writes it ({sec, nsec} of INT64_MAX nanoseconds).
+INFINITE_DURATION = {"sec": 9223372036, "nsec": 854775807}
 
 
-def qos_yaml(reliability, durability, depth):
-    """offered_qos_profiles as rosbag2 (Jazzy and later) writes it, one profile."""
-    return yaml.safe_dump([{
+def qos_profiles(reliability, durability, depth):
+    """offered_qos_profiles of one publisher as rosbag2 (metadata version 9) encodes it: a list
+    of mappings with policy names, for metadata.yaml."""
+    return [{
         "history": "keep_last", "depth": depth, "reliability": reliability, "durability": durability,
-        "deadline": dict(MAX_DURATION), "lifespan": dict(MAX_DURATION), "liveliness": "automatic",
-        "liveliness_lease_duration": dict(MAX_DURATION), "avoid_ros_namespace_conventions": False}],
-        sort_keys=False)
+        "deadline": dict(INFINITE_DURATION), "lifespan": dict(INFINITE_DURATION), "liveliness": "automatic",
+        "liveliness_lease_duration": dict(INFINITE_DURATION), "avoid_ros_namespace_conventions": False}]
+
+
+def qos_yaml(profiles):
+    """The same profiles as the YAML string that MCAP channel metadata carries."""
+    return yaml.safe_dump(profiles, sort_keys=False)
 
 
 def open_writer(path, library):
@@ -37,8 +51,15 @@ def open_writer(path, library):
 @dataclass
 class TopicCount:
     type_name: str
-    qos: str
+    qos_profiles: list
+    type_hash: str
     count: int = 0
+
+    @classmethod
+    def of_channel(cls, schema_name, channel_metadata):
+        """From a recorded channel (its QoS string parsed; the type hash looked up if absent)."""
+        profiles = yaml.safe_load(channel_metadata.get("offered_qos_profiles") or "[]") or []
+        return cls(schema_name, profiles, channel_metadata.get("topic_type_hash") or type_hash(schema_name))
 
 
 @dataclass
@@ -55,19 +76,19 @@ class BagSummary:
         self.end_ns = log_time_ns if self.end_ns is None else max(self.end_ns, log_time_ns)
 
 
-def write_metadata_yaml(bag_dir, mcap_name, summary):
-    """rosbag2_bagfile_information (version 9), so `ros2 bag info/play` and rosbags open the directory."""
+def bag_metadata(mcap_name, summary):
+    """rosbag2's BagMetadata (version 9) of one bag file, as a mapping."""
     start, end = summary.start_ns or 0, summary.end_ns or 0
     total = sum(t.count for t in summary.topics.values())
-    info = {"rosbag2_bagfile_information": {
-        "version": 9,
+    return {
+        "version": METADATA_VERSION,
         "storage_identifier": "mcap",
         "duration": {"nanoseconds": end - start},
         "starting_time": {"nanoseconds_since_epoch": start},
         "message_count": total,
         "topics_with_message_count": [
             {"topic_metadata": {"name": name, "type": t.type_name, "serialization_format": "cdr",
-                                "offered_qos_profiles": t.qos, "type_description_hash": ""},
+                                "offered_qos_profiles": t.qos_profiles, "type_description_hash": t.type_hash},
              "message_count": t.count}
             for name, t in sorted(summary.topics.items())],
         "compression_format": "",
@@ -76,10 +97,20 @@ def write_metadata_yaml(bag_dir, mcap_name, summary):
         "files": [{"path": mcap_name, "starting_time": {"nanoseconds_since_epoch": start},
                    "duration": {"nanoseconds": end - start}, "message_count": total}],
         "custom_data": {},
-        "ros_distro": "kilted",
-    }}
+        "ros_distro": ROS_DISTRO,
+    }
+
+
+def add_rosbag2_metadata(writer, metadata):
+    """The MCAP metadata record rosbag2 writes at close, so a bare .mcap carries its metadata too."""
+    writer.add_metadata(ROSBAG2_METADATA, {"serialized_metadata": yaml.safe_dump(metadata, sort_keys=False),
+                                           "ROS_DISTRO": ROS_DISTRO})
+
+
+def write_metadata_yaml(bag_dir, metadata):
+    """metadata.yaml beside the file, so `ros2 bag info/play` and rosbags open the directory."""
     tmp = Path(bag_dir) / (METADATA_FILE + ".tmp")
-    tmp.write_text(yaml.safe_dump(info, sort_keys=False))
+    tmp.write_text(yaml.safe_dump({"rosbag2_bagfile_information": metadata}, sort_keys=False))
     os.replace(tmp, Path(bag_dir) / METADATA_FILE)
 
 
@@ -134,45 +165,80 @@ def recover(bag, library="parafoil-bag-recover"):
                 schema = schemas[channel.schema_id]
                 if schema.id not in schema_ids:
                     schema_ids[schema.id] = writer.register_schema(schema.name, schema.encoding, schema.data)
-                channel_ids[channel.id] = writer.register_channel(channel.topic, channel.message_encoding,
-                                                                  schema_ids[schema.id], channel.metadata)
-                summary.topics[channel.topic] = TopicCount(schema.name, channel.metadata.get("offered_qos_profiles", ""))
+                topic = summary.topics[channel.topic] = TopicCount.of_channel(schema.name, channel.metadata)
+                channel_ids[channel.id] = writer.register_channel(
+                    channel.topic, channel.message_encoding, schema_ids[schema.id],
+                    {**channel.metadata, "topic_type_hash": topic.type_hash})
             writer.add_message(channel_ids[channel.id], record.log_time, record.data, record.publish_time,
                                record.sequence)
             summary.add(channel.topic, record.log_time)
             kept += 1
-        elif isinstance(record, Metadata):
+        elif isinstance(record, Metadata) and record.name != ROSBAG2_METADATA:
             writer.add_metadata(record.name, record.metadata)
         elif isinstance(record, Attachment):
             writer.add_attachment(record.create_time, record.log_time, record.name, record.media_type, record.data)
+    metadata = bag_metadata(path.name, summary)
+    add_rosbag2_metadata(writer, metadata)
     writer.finish()
     stream.close()
     os.replace(tmp, path)
     if Path(bag).is_dir():
-        write_metadata_yaml(bag, path.name, summary)
+        write_metadata_yaml(bag, metadata)
     return kept, complete
 
 
+@dataclass(frozen=True)
+class BagMessage:
+    topic: str
+    type_name: str
+    log_time_ns: int
+    publish_time_ns: int
+    data: bytes   # CDR
+    qos: str      # offered_qos_profiles (YAML)
+
+
+def _indexed_reader(stream):
+    """mcap's seeking reader if the file has a summary (the writer's indexes), else None."""
+    try:
+        reader = make_reader(stream)
+        return reader if reader.get_summary() is not None else None
+    except McapError:
+        return None
+
+
 def setup_of(bag):
-    """The run's set-up stored in the bag (SETUP_METADATA), as a dict of strings."""
-    records, _ = read_records(mcap_file(bag))
-    for record in records:
-        if isinstance(record, Metadata) and record.name == SETUP_METADATA:
-            return dict(record.metadata)
-    raise ValueError(f"{bag}: no {SETUP_METADATA} metadata: not a parafoil_sim recording")
+    """The run's set-up stored in the bag (SETUP_METADATA), as a dict of strings: found through the
+    metadata index where there is one, record by record otherwise."""
+    with open(mcap_file(bag), "rb") as stream:
+        reader = _indexed_reader(stream)
+        if reader is not None and reader.get_summary().metadata_indexes:
+            found = [m for m in reader.iter_metadata() if m.name == SETUP_METADATA]
+        else:
+            found = [r for r in read_records(mcap_file(bag))[0] if isinstance(r, Metadata) and r.name == SETUP_METADATA]
+    if not found:
+        raise ValueError(f"{bag}: no {SETUP_METADATA} metadata: not a parafoil_sim recording")
+    return dict(found[0].metadata)
 
 
 def messages_of(bag, topics=None):
-    """[(topic, schema name, log_time_ns, publish_time_ns, cdr bytes, qos yaml)] in log-time order."""
-    records, _ = read_records(mcap_file(bag))
-    schemas = {r.id: r for r in records if isinstance(r, Schema)}
-    channels = {r.id: r for r in records if isinstance(r, Channel)}
+    """[BagMessage] in log-time order (same-time messages in recorded order): read through the
+    indexes where the writer wrote them, record by record where a crash cut the file short."""
     out = []
-    for record in records:
-        if isinstance(record, Message) and record.channel_id in channels:
-            channel = channels[record.channel_id]
-            if topics is None or channel.topic in topics:
-                out.append((channel.topic, schemas[channel.schema_id].name, record.log_time, record.publish_time,
-                            record.data, channel.metadata.get("offered_qos_profiles", "")))
-    out.sort(key=lambda m: m[2])  # stable: same-time messages keep their recorded order
+    with open(mcap_file(bag), "rb") as stream:
+        reader = _indexed_reader(stream)
+        if reader is not None:
+            for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=False):
+                out.append(BagMessage(channel.topic, schema.name, message.log_time, message.publish_time,
+                                      message.data, channel.metadata.get("offered_qos_profiles", "")))
+    if reader is None:
+        records, _ = read_records(mcap_file(bag))
+        schemas = {r.id: r for r in records if isinstance(r, Schema)}
+        channels = {r.id: r for r in records if isinstance(r, Channel)}
+        for record in records:
+            channel = channels.get(record.channel_id) if isinstance(record, Message) else None
+            if channel is not None and (topics is None or channel.topic in topics):
+                out.append(BagMessage(channel.topic, schemas[channel.schema_id].name, record.log_time,
+                                      record.publish_time, record.data,
+                                      channel.metadata.get("offered_qos_profiles", "")))
+    out.sort(key=lambda m: m.log_time_ns)  # stable
     return out

@@ -14,8 +14,9 @@ from pathlib import Path
 
 from rclpy.serialization import serialize_message
 
-from .bag_files import SETUP_METADATA, BagSummary, TopicCount, open_writer, qos_yaml, write_metadata_yaml
-from .schema import schema_text, type_name
+from .bag_files import (SETUP_METADATA, BagSummary, TopicCount, add_rosbag2_metadata, bag_metadata, open_writer,
+                        qos_profiles, qos_yaml, write_metadata_yaml)
+from .schema import schema_text, type_hash, type_name
 
 FLUSH_PERIOD_S = 1.0
 MAX_QUEUED = 50_000  # ~5 s of every topic at 100 Hz: beyond that the disk is not keeping up
@@ -88,10 +89,11 @@ class BagRecorder:
             name = type_name(type(msg))
             if name not in self._schemas:
                 self._schemas[name] = self._writer.register_schema(name, "ros2msg", schema_text(name).encode())
-            offered = qos_yaml(*qos)
-            channel = self._writer.register_channel(topic, "cdr", self._schemas[name], {"offered_qos_profiles": offered})
+            profiles = qos_profiles(*qos)
+            channel = self._writer.register_channel(topic, "cdr", self._schemas[name], {
+                "offered_qos_profiles": qos_yaml(profiles), "topic_type_hash": type_hash(name)})
             self._channels[topic] = channel
-            self._summary.topics[topic] = TopicCount(name, offered)
+            self._summary.topics[topic] = TopicCount(name, profiles, type_hash(name))
         self._writer.add_message(channel, log_time_ns, serialize_message(msg), log_time_ns)
         self._summary.add(topic, log_time_ns)
         self.written += 1
@@ -107,9 +109,11 @@ class BagRecorder:
     def _finish(self):
         if self.state == "recording":
             try:
+                metadata = bag_metadata(self.mcap_path.name, self._summary)
+                add_rosbag2_metadata(self._writer, metadata)
                 self._writer.finish()
                 self._stream.close()
-                write_metadata_yaml(self.bag_path, self.mcap_path.name, self._summary)
+                write_metadata_yaml(self.bag_path, metadata)
                 self.state = "closed"
                 return
             except OSError as error:

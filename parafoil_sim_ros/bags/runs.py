@@ -17,7 +17,7 @@ class RunRecordings:
         self.label = re.sub(r"\W+", "-", namespace).strip("-") or "root"
         self.logger = logger
         self.recorder = None
-        self.state = "idle"
+        self.state = "off"
         self._finishing = []  # threads finishing earlier runs' bags
 
     @property
@@ -35,14 +35,19 @@ class RunRecordings:
                 except (OSError, ValueError) as error:
                     self.logger.error(f"cannot recover {bag}: {error}")
 
-    def start(self, run_index, scenario, params, first_stamp_ns, node_name):
-        """Open the bag of a new run, storing everything needed to reproduce it."""
+    def set_bag_dir(self, bag_dir):
+        """Where the next bag goes (the one being written stays where it is)."""
+        self.bag_dir = Path(bag_dir)
+
+    def start(self, run_index, scenario, params, first_stamp_ns, run_start_ns, node_name):
+        """Open the bag of a run, storing everything needed to reproduce it. A bag whose first
+        stamp is not the run's start (recording switched on mid-run) says so in run_start_stamp_ns."""
         name = "_".join([time.strftime("%Y%m%d-%H%M%S"), Path(scenario.path).stem, self.label, f"run{run_index}"])
         setup = {"scenario_path": str(scenario.path), "scenario_yaml": scenario.source_text,
                  "canopy_yaml": scenario.canopy.source_text, "parameters_json": json.dumps(params),
                  "package_version": __version__, "model_step_s": repr(scenario.dt_s),
                  "random_seed": str((scenario.turbulence or {}).get("seed", "none")),
-                 "first_stamp_ns": str(first_stamp_ns), "node": node_name}
+                 "first_stamp_ns": str(first_stamp_ns), "run_start_stamp_ns": str(run_start_ns), "node": node_name}
         try:
             self.recorder = BagRecorder(self.bag_dir / name, setup, {"scenario.yaml": scenario.source_text,
                                                                       "canopy.yaml": scenario.canopy.source_text},

@@ -1,6 +1,7 @@
 """ros2msg schema text: a message's .msg definition followed by every dependency's, as rosbag2 writes it."""
 import functools
 import importlib
+import json
 import re
 import sys
 from pathlib import Path
@@ -29,6 +30,18 @@ def _share_dir(package):
         return Path(get_package_share_directory(package))
     except Exception:  # noqa: BLE001 - the PyPI wheels install share/ under the venv prefix
         return Path(sys.prefix) / "share" / package
+
+
+@functools.lru_cache(maxsize=None)
+def type_hash(name):
+    """RIHS01 type hash of 'pkg/msg/Type' (REP-2011), from the type description the package
+    installs beside its .msg file; '' where none is installed (older distributions)."""
+    package, *_, type_ = name.split("/")
+    try:
+        description = json.loads((_share_dir(package) / "msg" / f"{type_}.json").read_text())
+    except (OSError, ValueError):
+        return ""
+    return description["type_hashes"][0]["hash_string"]
 
 
 @functools.lru_cache(maxsize=None)

@@ -163,20 +163,3 @@ def load_scenario(path):
     path = Path(path)
     return parse_scenario(read_text(path, "scenario file", ScenarioFileError), str(path), path.parent)
 
-
-def run_scenario(scenario, on_step=None):
-    """Fly the scenario headless; a list of Observations from t = 0 to touchdown or duration_s.
-
-    on_step, if given, is called with each Observation as it is produced.
-    """
-    simulator = scenario.build_simulator()
-    observations = [simulator.observation]
-    n_steps = int(round(scenario.duration_s / scenario.dt_s))
-    for k in range(n_steps):
-        observation = simulator.step(*scenario.toggles.at(k * scenario.dt_s))
-        observations.append(observation)
-        if on_step is not None:
-            on_step(observation)
-        if observation.landed:
-            break
-    return observations

@@ -25,7 +25,7 @@ from geometry_msgs.msg import PoseStamped  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import Joy  # noqa: E402
 
-from msg_adapters.ros_messages import stamp_ns  # noqa: E402
+from parafoil_sim_ros.ros_messages import stamp_ns  # noqa: E402
 
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 

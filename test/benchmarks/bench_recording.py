@@ -23,7 +23,7 @@ import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from geometry_msgs.msg import PoseStamped  # noqa: E402
 
-from msg_adapters.ros_messages import stamp_ns  # noqa: E402
+from parafoil_sim_ros.ros_messages import stamp_ns  # noqa: E402
 
 SAMPLE = HERE.parents[1] / "bags" / "sample_toggles"
 
@@ -44,8 +44,7 @@ def tick_costs(record, duration_s, bag_dir):
 def replay_spacing():
     visualiser = rh.Visualiser("bench_replay")
     visualiser.subscribe(PoseStamped, "/pose")
-    subprocess.run([sys.executable, "-c", "import sys; from parafoil_sim_ros.bags.tools import replay_main; "
-                    "sys.exit(replay_main())", str(SAMPLE), "--wait", "10", "--wait-for", "/pose"], check=True, env={**os.environ, **rh.ROS_ENV})
+    subprocess.run([sys.executable, "-m", "parafoil_sim_ros.bags.replay", str(SAMPLE), "--wait", "10", "--wait-for", "/pose"], check=True, env={**os.environ, **rh.ROS_ENV})
     received = visualiser.get("/pose")
     visualiser.close()
     arrival = np.diff([t for t, _ in received])

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_multiply
-from parafoil_sim_ros.model.state import OMEGA, POSITION, QUATERNION, VELOCITY
+from .model.rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_multiply
+from .model.state import OMEGA, POSITION, QUATERNION, VELOCITY
 
 __all__ = ["EnuState", "enu_state", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
 

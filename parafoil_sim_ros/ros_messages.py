@@ -1,4 +1,4 @@
-"""Model observations to ROS 2 messages, and trainee-console messages to toggle commands.
+"""Model observations to ROS 2 messages (the simulator's outputs, in REP-103 frames).
 
 Frames follow REP-103/105: world ``map`` is ENU with its origin on the ground at the scenario's
 initial east/north, body ``base_link`` is FLU at the system c.g. Every stamp is sim time.
@@ -12,17 +12,13 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, Joy, Temperature
 
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned
+from .model.rotation import dcm_body_to_ned
 
 from .frames import enu_state
 
 WORLD_FRAME = "map"
 BODY_FRAME = "base_link"
 KELVIN_OFFSET = 273.15
-
-
-class BadToggleMessage(ValueError):
-    """A toggle message that cannot be used at all (it is counted and dropped)."""
 
 
 def stamp(clock_ns):
@@ -36,33 +32,6 @@ def stamp_ns(time_msg):
 
 def _vector(v):
     return Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
-
-
-def toggles_from_joy(msg, toggle_axes, input_range):
-    """(left, right, clamped) in [0, 1] from a sensor_msgs/Joy.
-
-    toggle_axes : (left index, right index) into msg.axes
-    input_range : (value at hands up, value at full brake); e.g. (1.0, -1.0) for a gamepad
-        trigger that rests at +1, as joy_node reports it
-    clamped : True if a value fell outside the range and was clamped to it
-    Raises BadToggleMessage for too few axes or a non-finite value.
-    """
-    needed = max(toggle_axes) + 1
-    if len(msg.axes) < needed:
-        raise BadToggleMessage(f"toggle message has {len(msg.axes)} axes, needs {needed} (toggle_axes {list(toggle_axes)})")
-    hands_up, full_brake = input_range
-    values = []
-    clamped = False
-    for index in toggle_axes:
-        raw = msg.axes[index]
-        if not math.isfinite(raw):
-            raise BadToggleMessage(f"toggle axis {index} is {raw}")
-        value = (raw - hands_up) / (full_brake - hands_up)
-        if not 0.0 <= value <= 1.0:
-            clamped = True
-            value = min(1.0, max(0.0, value))
-        values.append(value)
-    return values[0], values[1], clamped
 
 
 class StateMessages:

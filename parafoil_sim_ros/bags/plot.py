@@ -1,0 +1,66 @@
+"""``parafoil-plot BAG -o DEBRIEF.png``: the debrief picture of a recorded jump."""
+import argparse
+import math
+import sys
+
+import numpy as np
+
+from ..flight_log import plot_flight
+from .bag_files import messages_of, setup_of
+
+
+def bag_columns(bag):
+    """flight_log columns of a recorded run (REP-103 frames, as published)."""
+    from geometry_msgs.msg import Vector3Stamped
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import deserialize_message
+    from sensor_msgs.msg import Joy
+    from std_msgs.msg import String
+
+    from ..frames import euler_from_quaternion
+    from ..ros_messages import ground_velocity_enu, stamp_ns
+
+    recorded = messages_of(bag)
+
+    def on(name):
+        """(log_time, data) of the topic NAME under whatever namespace the node ran in."""
+        return [(m.log_time_ns, m.data) for m in recorded if m.topic.endswith("/" + name)]
+    odoms = [deserialize_message(d, Odometry) for _, d in on("odom")]
+    if not odoms:
+        raise ValueError(f"{bag}: no odom messages")
+    stamps = np.array([stamp_ns(m.header.stamp) for m in odoms])
+    air = {t: deserialize_message(d, Vector3Stamped).vector for t, d in on("air_data/velocity")}
+    applied = {t: deserialize_message(d, Joy).axes for t, d in on("toggles/applied")}
+    landed_ns = min([t for t, d in on("phase") if deserialize_message(d, String).data == "landed"], default=None)
+    cols = {"t_s": (stamps - stamps[0]) / 1e9}
+    cols["east_m"], cols["north_m"], cols["up_m"] = np.array(
+        [[m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z] for m in odoms]).T
+    euler = np.array([euler_from_quaternion((q.w, q.x, q.y, q.z)) for q in (m.pose.pose.orientation for m in odoms)])
+    cols["roll_rad"], cols["pitch_rad"], cols["yaw_rad"] = euler.T
+    cols["vel_east_mps"], cols["vel_north_mps"], cols["vel_up_mps"] = np.array([ground_velocity_enu(m) for m in odoms]).T
+    cols["airspeed_mps"] = np.array([math.sqrt(v.x ** 2 + v.y ** 2 + v.z ** 2) if (v := air.get(t)) else math.nan
+                                     for t in stamps])
+    cols["toggle_left"] = np.array([applied[t][0] if t in applied else math.nan for t in stamps])
+    cols["toggle_right"] = np.array([applied[t][1] if t in applied else math.nan for t in stamps])
+    cols["landed"] = (stamps >= landed_ns).astype(float) if landed_ns is not None else np.zeros(len(stamps))
+    return cols
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="parafoil-plot", description=__doc__)
+    parser.add_argument("bag", help="bag directory or .mcap file")
+    parser.add_argument("-o", "--output", required=True, help="PNG file to write")
+    args = parser.parse_args(argv)
+    try:
+        cols = bag_columns(args.bag)
+        setup = setup_of(args.bag)
+    except (OSError, ValueError) as error:
+        print(f"parafoil-plot: {error}", file=sys.stderr)
+        return 2
+    plot_flight(cols, args.output, f"debrief: {setup.get('scenario_path', args.bag)} ({setup.get('node', '')})")
+    print(f"wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,136 @@
+"""``parafoil-replay BAG [options] [--ros-args ...]``: republish a recorded run over DDS.
+
+The recorded CDR bytes go out with the recorded types, QoS and spacing, and /clock is published as
+it goes (the recorded one, or one made from the log times when /clock is filtered out), so a
+visualiser with use_sim_time:=true cannot tell it from a live run. Topics are renamed like
+``ros2 bag play --remap``: ``--remap /pose:=/other/pose`` or the standard
+``--ros-args -r /pose:=/other/pose``.
+"""
+import argparse
+import math
+import sys
+import time
+
+import yaml
+
+from .bag_files import messages_of
+
+SPIN_WAIT_S = 0.002  # the last moments before a message are busy-waited for sub-millisecond timing
+
+
+def qos_of(offered_yaml):
+    """The rclpy QoS of a recorded offered_qos_profiles string (first profile; defaults as rosbag2)."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    profile = (yaml.safe_load(offered_yaml) or [{}])[0] if offered_yaml else {}
+    return QoSProfile(
+        depth=int(profile.get("depth", 10)),
+        reliability=ReliabilityPolicy.BEST_EFFORT if profile.get("reliability") == "best_effort"
+        else ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if profile.get("durability") == "transient_local"
+        else DurabilityPolicy.VOLATILE)
+
+
+def wait_for_subscribers(node, publishers, wait_s, required_topics=(), settle_s=0.3):
+    """Wait (at most wait_s) until some subscriber is known, every subscriber the graph knows of is
+    matched to our publisher, each required topic has one, and that has held for settle_s: a
+    visualiser that is already running then receives the first message of every topic."""
+    deadline = time.monotonic() + wait_s
+    ready_since = None
+    while time.monotonic() < deadline:
+        known = {name: node.count_subscribers(p.topic_name) for name, p in publishers.items()}
+        ready = (sum(known.values()) > 0
+                 and all(publishers[t].get_subscription_count() >= n for t, n in known.items())
+                 and all(publishers[t].get_subscription_count() > 0 for t in required_topics if t in publishers))
+        if not ready:
+            ready_since = None
+        elif ready_since is None:
+            ready_since = time.monotonic()
+        elif time.monotonic() - ready_since >= settle_s:
+            return
+        time.sleep(0.02)
+
+
+def parser():
+    p = argparse.ArgumentParser(prog="parafoil-replay", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("bag", help="bag directory or .mcap file")
+    p.add_argument("--rate", type=float, default=1.0, help="playback speed (1 = as recorded)")
+    p.add_argument("--loop", action="store_true", help="start again at the end")
+    p.add_argument("--start-offset", type=float, default=0.0, help="skip this many seconds")
+    p.add_argument("--topics", nargs="+", help="only these topics (as recorded)")
+    p.add_argument("--remap", nargs="+", default=[], metavar="FROM:=TO",
+                   help="rename topics, like ros2 bag play --remap (same as --ros-args -r FROM:=TO)")
+    p.add_argument("--wait", type=float, default=2.0, help="seconds to wait for subscribers before starting (2)")
+    p.add_argument("--wait-for", nargs="+", default=[], metavar="TOPIC",
+                   help="within --wait, wait until each of these (recorded) topics has a matched subscriber")
+    return p
+
+
+def main(argv=None):
+    import rclpy
+    from rclpy.utilities import remove_ros_args
+    from rosgraph_msgs.msg import Clock
+
+    from ..ros_messages import stamp
+    from ..shutdown import StopRequest, init_rclpy
+    from .schema import message_class
+
+    argv = list(sys.argv if argv is None else ["parafoil-replay", *argv])
+    cli = parser()
+    args = cli.parse_args(remove_ros_args(argv)[1:])
+    if not (args.rate > 0 and math.isfinite(args.rate)):
+        cli.error("--rate must be a finite number > 0")
+    if not (args.start_offset >= 0 and math.isfinite(args.start_offset)):
+        cli.error("--start-offset must be a finite number >= 0")
+    for rule in args.remap:
+        if ":=" not in rule:
+            cli.error(f"--remap {rule}: expected FROM:=TO")
+    try:
+        messages = messages_of(args.bag, set(args.topics) if args.topics else None)
+    except (OSError, ValueError) as error:
+        print(f"parafoil-replay: {error}", file=sys.stderr)
+        return 2
+    if not messages:
+        print(f"parafoil-replay: {args.bag}: no messages to replay", file=sys.stderr)
+        return 2
+
+    ros_args = argv + (["--ros-args", *[a for rule in args.remap for a in ("-r", rule)]] if args.remap else [])
+    init_rclpy(ros_args)
+    node = rclpy.create_node("parafoil_replay")
+    publishers = {}
+    for m in messages:
+        if m.topic not in publishers:
+            publishers[m.topic] = node.create_publisher(message_class(m.type_name), m.topic, qos_of(m.qos))
+    clock = None if "/clock" in publishers else node.create_publisher(Clock, "/clock", 10)
+    first_ns = messages[0].log_time_ns + int(args.start_offset * 1e9)
+
+    def play_once(stop):
+        start = time.monotonic()
+        for m in messages:
+            if m.log_time_ns < first_ns:
+                continue
+            due = start + (m.log_time_ns - first_ns) / 1e9 / args.rate
+            while (left := due - time.monotonic()) > 0 and not stop.requested:
+                time.sleep(max(left - SPIN_WAIT_S, 0.0) if left > SPIN_WAIT_S else 0.0)
+            if stop.requested:
+                return
+            publishers[m.topic].publish(m.data)  # the recorded CDR bytes, unchanged
+            if clock is not None:
+                clock.publish(Clock(clock=stamp(m.log_time_ns)))
+
+    try:
+        with StopRequest() as stop:
+            wait_for_subscribers(node, publishers, args.wait, args.wait_for)
+            play_once(stop)
+            while args.loop and not stop.requested:
+                play_once(stop)
+            if not stop.requested:
+                time.sleep(0.5)  # reliable publishers deliver their last messages
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,119 @@
+"""``parafoil-resim BAG``: re-fly a recorded run and compare it with the recording.
+
+The model is rebuilt from the set-up stored in the bag (scenario and canopy files as loaded, the
+node's parameters) and driven by the same run core as the live node (session.Session): every
+recorded input (toggles as received, parameter changes) is applied at the sim time it was
+received, between the same two steps. Every recorded pose and twist must then match bit for bit.
+"""
+import argparse
+import json
+import sys
+
+from ..commands import BadToggleMessage, CommandSettings
+from ..model.canopy import parse_canopy
+from ..model.scenario import parse_scenario
+from .bag_files import messages_of, setup_of
+
+PARAMETER_EVENTS = "/parameter_events"
+
+
+def recorded_session(setup):
+    """A Session of the run a bag's set-up describes, and the node's parameters at its start."""
+    from ..session import Session
+    canopy = parse_canopy(setup["canopy_yaml"], "bag:canopy.yaml")
+    scenario = parse_scenario(setup["scenario_yaml"], setup["scenario_path"], canopy=canopy)
+    params = json.loads(setup["parameters_json"])
+    return Session(scenario, CommandSettings.from_parameters(params)), params
+
+
+def resimulate(bag):
+    """Re-fly a recorded run. Returns (states compared, first diverging step or None, detail)."""
+    from geometry_msgs.msg import PoseStamped, TwistStamped
+    from rcl_interfaces.msg import ParameterEvent
+    from rclpy.parameter import parameter_value_to_python
+    from rclpy.serialization import deserialize_message
+    from sensor_msgs.msg import Joy
+
+    from ..ros_messages import StateMessages, stamp_ns
+
+    setup = setup_of(bag)
+    if setup.get("run_start_stamp_ns", setup["first_stamp_ns"]) != setup["first_stamp_ns"]:
+        raise ValueError(f"{bag}: recording was switched on during the run, so its start is not on record "
+                         "and it cannot be re-simulated")
+    session, params = recorded_session(setup)
+    recorded = messages_of(bag)
+    poses = {}
+    twists = {}
+    inputs = []  # (log time, kind, message) in recorded order
+    for m in recorded:
+        if m.topic.endswith("/pose"):
+            pose = deserialize_message(m.data, PoseStamped)
+            poses[stamp_ns(pose.header.stamp)] = pose
+        elif m.topic.endswith("/twist"):
+            twist = deserialize_message(m.data, TwistStamped)
+            twists[stamp_ns(twist.header.stamp)] = twist
+        elif m.topic.endswith("/toggles"):
+            inputs.append((m.log_time_ns, "toggles", deserialize_message(m.data, Joy)))
+        elif m.topic == PARAMETER_EVENTS:
+            event = deserialize_message(m.data, ParameterEvent)
+            if event.node == setup["node"]:
+                inputs.append((m.log_time_ns, "parameters", event))
+    if not poses:
+        raise ValueError(f"{bag}: no pose messages")
+    stamps = sorted(poses)
+    first = stamps[0]
+    frame = session.start(first_stamp_ns=first)
+
+    def compare(frame):
+        """None if the frame's state is the recorded one, else what differs."""
+        if frame.clock_ns not in poses:
+            return None
+        expected = StateMessages(frame.observation, frame.clock_ns, session.origin_enu_m)
+        recorded_twist = twists.get(frame.clock_ns)
+        if expected.pose.pose != poses[frame.clock_ns].pose or (
+                recorded_twist is not None and expected.twist.twist != recorded_twist.twist):
+            return (f"t = {(frame.clock_ns - first) / 1e9:.2f} s: recorded {poses[frame.clock_ns].pose.position}, "
+                    f"re-simulated {expected.pose.pose.position}")
+        return None
+
+    def apply(kind, msg):
+        if kind == "toggles":
+            try:
+                session.receive_toggles(msg.axes)
+            except BadToggleMessage:
+                pass  # counted and dropped, as the node did
+        else:
+            for changed in msg.changed_parameters:
+                params[changed.name] = parameter_value_to_python(changed.value)
+            session.configure(CommandSettings.from_parameters(params))
+
+    step, next_input = 0, 0
+    while True:
+        while next_input < len(inputs) and inputs[next_input][0] <= session.clock_ns:
+            apply(*inputs[next_input][1:])  # received before the next step, as in the node
+            next_input += 1
+        if (detail := compare(frame)) is not None:
+            return step, step, f"step {step} ({detail})"
+        if session.clock_ns >= stamps[-1]:
+            return len(stamps), None, "identical"
+        frame = session.step()
+        step += 1
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="parafoil-resim", description=__doc__)
+    parser.add_argument("bag", help="bag directory or .mcap file")
+    args = parser.parse_args(argv)
+    try:
+        steps, diverged_at, detail = resimulate(args.bag)
+    except (OSError, ValueError, KeyError) as error:
+        print(f"parafoil-resim: {error}", file=sys.stderr)
+        return 2
+    if diverged_at is None:
+        print(f"{args.bag}: {steps} states re-simulated, identical to the recording (difference 0)")
+        return 0
+    print(f"{args.bag}: re-simulation diverges first at {detail}")
+    return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

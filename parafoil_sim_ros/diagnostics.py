@@ -1,0 +1,18 @@
+"""What the simulator reports on /diagnostics, without ROS: key-values and a level with its reason.
+
+The node wraps the result in a diagnostic_msgs/DiagnosticStatus once a second.
+"""
+OK, WARN, ERROR = "OK", "WARN", "ERROR"
+
+
+def simulator_status(session_values, recorder_values, pacing_values):
+    """(level, message, values): the worst condition decides the level, in this order."""
+    values = {**session_values, **recorder_values, **pacing_values}
+    recorder = str(recorder_values.get("recorder", ""))
+    if "diverged" in session_values:
+        return ERROR, session_values["diverged"], values
+    if recorder.startswith("stopped"):
+        return WARN, f"recording {recorder}; simulation continues", values
+    if session_values.get("command_timed_out"):
+        return WARN, "no toggle command within command_timeout_s: hands up", values
+    return OK, "paused" if session_values.get("paused") else "stepping", values

@@ -1,0 +1,81 @@
+"""The node's ROS parameters: defaults, descriptors, and which of them change live.
+
+Every parameter either applies while flying or is refused with the reason. rclpy checks each
+descriptor's type and range itself (at start-up and on ``ros2 param set``); ``refusal`` adds the
+rules a range cannot express.
+"""
+import math
+from dataclasses import dataclass, field
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+
+from .commands import CommandSettings
+
+COMMAND_PARAMETERS = ("toggle_axes", "toggle_input_range", "command_timeout_s")
+
+
+def _float_range(low, high):
+    return {"floating_point_range": [FloatingPointRange(from_value=float(low), to_value=float(high), step=0.0)]}
+
+
+def _int_range(low, high):
+    return {"integer_range": [IntegerRange(from_value=low, to_value=high, step=1)]}
+
+
+@dataclass(frozen=True)
+class Parameter:
+    name: str
+    default: object
+    description: str
+    ranges: dict = field(default_factory=dict)
+    fixed_because: str = ""  # empty: the parameter applies live
+
+    def descriptor(self):
+        when = f" [fixed at start-up: {self.fixed_because}]" if self.fixed_because else " [applies live]"
+        return ParameterDescriptor(description=self.description + when, **self.ranges)
+
+
+PARAMETERS = [
+    Parameter("scenario", "scenarios/default.yaml", "scenario file (relative paths: the package's config/)",
+              fixed_because="it builds the model and opens the run; restart the node with -p scenario:=FILE "
+                            "(the reset service restarts the same scenario)"),
+    Parameter("rate_hz", 100.0, "timer rate [Hz]; the model step stays the scenario's dt_s", _float_range(1, 1000)),
+    Parameter("real_time_factor", 1.0, "sim seconds per wall second; 0 runs as fast as possible",
+              _float_range(0, 1000)),
+    Parameter("command_timeout_s", 0.5, "sim seconds without toggles before they ease to hands up",
+              _float_range(0.01, 3600)),
+    Parameter("toggle_axes", [0, 1], "Joy axes indices of the left and right toggle"),
+    Parameter("toggle_input_range", [0.0, 1.0],
+              "Joy axis values at [hands up, full brake]; [1.0, -1.0] for a gamepad trigger"),
+    Parameter("record", True, "record every run to MCAP (false finishes the current bag; true starts one)"),
+    Parameter("bag_dir", "bags", "directory for recorded runs (a change applies from the next bag)"),
+    Parameter("publish_clock", True, "publish /clock (turn off on all but one instance sharing a graph)",
+              fixed_because="/clock must not stop or appear mid-run under nodes that use sim time"),
+    Parameter("max_catch_up_steps", 10, "steps one tick may run to catch up before counting an overrun",
+              _int_range(1, 1000)),
+    Parameter("realtime_priority", 0, "SCHED_FIFO priority for the node's threads (needs CAP_SYS_NICE); 0 = normal",
+              _int_range(0, 99), fixed_because="the scheduling class is set once, when the node starts"),
+]
+BY_NAME = {p.name: p for p in PARAMETERS}
+
+
+def refusal(name, value, current):
+    """Why setting NAME to VALUE (with the other values in ``current``) is refused, or None."""
+    parameter = BY_NAME.get(name)
+    if parameter is None:
+        return None  # rclpy's own parameters (use_sim_time, ...)
+    if parameter.fixed_because:
+        return f"{name} cannot change while running: {parameter.fixed_because}"
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"{name} must be finite, got {value}"
+    if name in COMMAND_PARAMETERS:
+        try:
+            CommandSettings.from_parameters({**current, name: value})
+        except ValueError as error:
+            return str(error)
+    if name == "real_time_factor" and value == 0 and current["realtime_priority"] > 0:
+        return ("real_time_factor 0 is refused with realtime_priority > 0: an unpaced loop at SCHED_FIFO "
+                "would starve the machine")
+    if name == "bag_dir" and not str(value).strip():
+        return "bag_dir must name a directory"
+    return None

@@ -1,0 +1,203 @@
+"""The run core: what one simulator instance does, with no ROS and no wall clock.
+
+A Session owns the commands and their watchdog, the sim clock, the stepping of the model, the
+phases and the events of each run. The live node, the headless runner and re-simulation of a
+recording all drive one, so a re-simulated run matches the live one by construction:
+
+    session = Session(scenario, CommandSettings(...))
+    frame = session.start()                  # the first state of run 0
+    session.receive_toggles(axes)            # inputs arrive between steps, at session.clock_ns
+    frame = session.step()                   # one fixed model step; publish and record the frame
+    frame = session.reset()                  # a new run from the scenario's initial state
+
+Sim time is integer nanoseconds. ``clock_ns`` is the stamp of the state last produced (never 0,
+and it keeps growing across resets, so /clock is monotonic); the command of the next step is the
+one in force at ``clock_ns``.
+"""
+from dataclasses import dataclass
+
+from .commands import CommandSettings, ToggleCommands
+from .model.simulator import SimulationDiverged
+
+FLYING = "flying"
+LANDED = "landed"
+# A run's recording ends one sim second after touchdown: the landed state is then on record.
+RUN_COMPLETE_AFTER_TOUCHDOWN_NS = 1_000_000_000
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something that happened at sim time clock_ns: touchdown, divergence, a finished run."""
+
+    kind: str   # "run_started", "touchdown", "diverged", "run_complete"
+    clock_ns: int
+    detail: str
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One produced state and what it means: every output (topics, bag, CSV) is made from it.
+
+    phase_changed is True on the first frame of a run and when the phase changes: the latched
+    phase topic is published then.
+    """
+
+    clock_ns: int
+    run_index: int
+    observation: object  # model.simulator.Observation
+    phase: str
+    phase_changed: bool
+    events: tuple = ()
+
+
+class Session:
+    """One simulator instance: runs of one scenario, stepped on request.
+
+    schedule, if given (a scenario's ToggleSchedule), commands the toggles by run time instead
+    of received messages: the headless runner flies a scenario this way.
+    """
+
+    def __init__(self, scenario, settings=None, schedule=None):
+        self.scenario = scenario
+        self.simulator = scenario.build_simulator()
+        self.commands = ToggleCommands(settings or CommandSettings())
+        self.schedule = schedule
+        self.dt_ns = int(round(scenario.dt_s * 1e9))
+        self.clock_ns = 0
+        self.run_index = -1
+        self.run_start_ns = None
+        self.paused = False
+        self.diverged = None
+        self.phase = None
+        self.touchdown_clock_ns = None
+        self.run_complete = False
+        self.frame = None
+
+    @property
+    def origin_enu_m(self):
+        """The map frame's origin: on the ground below the scenario's start."""
+        return (self.scenario.east_m, self.scenario.north_m, 0.0)
+
+    # -- inputs (between steps) ----------------------------------------------------------------
+    def receive_toggles(self, axes):
+        """A console's axes, received now; True if clamped. Raises BadToggleMessage if unusable."""
+        return self.commands.accept(axes, self.clock_ns)
+
+    def configure(self, settings):
+        """New toggle mapping or watchdog (live parameters); the latest command still holds."""
+        self.commands.settings = settings
+
+    def set_paused(self, paused):
+        self.paused = bool(paused)
+
+    # -- runs and steps ------------------------------------------------------------------------
+    def start(self, first_stamp_ns=None):
+        """The first state of the first run, stamped one step (or first_stamp_ns: re-simulating
+        a recording of a later run)."""
+        if first_stamp_ns is not None:
+            self.clock_ns = first_stamp_ns - self.dt_ns
+        return self._begin_run(self.simulator.observation)
+
+    def reset(self):
+        """A new run from the scenario's initial state, one step after the last state."""
+        self.simulator.reset()
+        self.commands.reset()
+        return self._begin_run(self.simulator.observation)
+
+    def step(self):
+        """Advance one model step with the command in force now; the new Frame.
+
+        A diverged model holds its last finite state until reset, and the run goes on being
+        published (the error is an event and stays in status()).
+        """
+        left, right = self.command()
+        self.clock_ns += self.dt_ns
+        events = []
+        if self.diverged is None:
+            try:
+                observation = self.simulator.step(left, right)
+            except SimulationDiverged as error:
+                self.diverged = error
+                events.append(Event("diverged", self.clock_ns, str(error)))
+                observation = self.simulator.observation
+        else:
+            observation = self.simulator.observation
+        return self._frame(observation, events)
+
+    def command(self):
+        """(left, right) for the next step: the schedule's at the run time, else the watchdog's."""
+        if self.schedule is not None:
+            return self.schedule.at(self.simulator.step_index * self.scenario.dt_s)
+        left, right, _ = self.commands.command(self.clock_ns)
+        return left, right
+
+    def _begin_run(self, observation):
+        self.run_index += 1
+        self.clock_ns += self.dt_ns  # the first stamp is one step: /clock is never 0
+        self.run_start_ns = self.clock_ns
+        self.diverged = None
+        self.phase = None
+        self.touchdown_clock_ns = None
+        self.run_complete = False
+        return self._frame(observation, [Event("run_started", self.clock_ns, f"run {self.run_index}")])
+
+    def _frame(self, observation, events):
+        phase = LANDED if observation.landed else FLYING
+        changed = phase != self.phase
+        self.phase = phase
+        if changed and phase == LANDED:
+            td = observation.touchdown
+            self.touchdown_clock_ns = self.clock_ns
+            events.append(Event("touchdown", self.clock_ns,
+                                f"touchdown at t = {td.t_s:.2f} s: vertical {td.vertical_speed_mps:.2f} m/s, "
+                                f"horizontal {td.horizontal_speed_mps:.2f} m/s"))
+        if (not self.run_complete and self.touchdown_clock_ns is not None
+                and self.clock_ns - self.touchdown_clock_ns >= RUN_COMPLETE_AFTER_TOUCHDOWN_NS):
+            self.run_complete = True
+            events.append(Event("run_complete", self.clock_ns, f"run {self.run_index} complete"))
+        self.frame = Frame(self.clock_ns, self.run_index, observation, phase, changed, tuple(events))
+        return self.frame
+
+    # -- status ---------------------------------------------------------------------------------
+    def status(self):
+        """What the run core knows, as diagnostics key-values (units in the keys)."""
+        observation = self.frame.observation
+        _, _, timed_out = self.commands.command(self.clock_ns)
+        age = self.commands.age_s(self.clock_ns)
+        counters = self.commands.counters
+        values = {
+            "sim_time_s": self.clock_ns / 1e9,
+            "run": self.run_index,
+            "phase": self.phase,
+            "paused": self.paused,
+            "command_age_s": "none yet" if age is None else f"{age:.3f}",
+            "command_timed_out": timed_out,
+            "commands_received": counters.received,
+            "commands_rejected": counters.rejected,
+            "commands_clamped": counters.clamped,
+            "command_timeouts": counters.timeouts,
+            "toggle_left": observation.toggles.left,
+            "toggle_right": observation.toggles.right,
+            "altitude_m": observation.height_m,
+        }
+        if observation.touchdown is not None:
+            values["touchdown_vertical_mps"] = observation.touchdown.vertical_speed_mps
+            values["touchdown_horizontal_mps"] = observation.touchdown.horizontal_speed_mps
+        if self.diverged:
+            values["diverged"] = str(self.diverged)
+        return values
+
+
+def run_scenario(scenario):
+    """Fly a scenario headless with its toggle schedule: the Observations from t = 0 to
+    touchdown or duration_s. Raises SimulationDiverged at the step that made the state non-finite."""
+    session = Session(scenario, schedule=scenario.toggles)
+    observations = [session.start().observation]
+    for _ in range(int(round(scenario.duration_s / scenario.dt_s))):
+        frame = session.step()
+        if session.diverged is not None:
+            raise session.diverged
+        observations.append(frame.observation)
+        if frame.observation.landed:
+            break
+    return observations
