@@ -23,13 +23,13 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- Not in rosdep's Debian keys under these names: install with pip (requirements.txt). -->
-  <exec_depend>python3-numba-pip</exec_depend>
-  <exec_depend>python3-mcap-pip</exec_depend>
-  <exec_depend>python3-zstandard</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-pydantic</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <!-- mcap and zstandard (and rosbags for the tests) have no rosdep keys: the README says how to
+       install them with pip from requirements.txt on a full ROS 2 install. -->
 
   <test_depend>python3-pytest</test_depend>
-  <test_depend>python3-rosbags-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

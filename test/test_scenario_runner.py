@@ -42,6 +42,9 @@ def test_shipped_scenarios_load(name):
     assert scenario.canopy.name == "ra1"
 
 
+BASE = "canopy: ../canopies/ra1.yaml\npayload_mass_kg: 80\ninitial: {altitude_m: 10}\nduration_s: 1\ntoggles: [[0, 0, 0]]\n"
+
+
 @pytest.mark.parametrize("text, key", [
     ("payload_mass_kg: 80\ninitial: {altitude_m: 10}\nduration_s: 1\ntoggles: [[0, 0, 0]]", "canopy"),
     ("canopy: ../canopies/ra1.yaml\npayload_mass_kg: 300\ninitial: {altitude_m: 10}\nduration_s: 1\n"
@@ -54,9 +57,17 @@ def test_shipped_scenarios_load(name):
      "wind_enu_mps: [.nan, 0, 0]\ntoggles: [[0, 0, 0]]", r"wind_enu_mps\[0\]"),
     ("canopy: ../canopies/missing.yaml\npayload_mass_kg: 80\ninitial: {altitude_m: 10}\nduration_s: 1\n"
      "toggles: [[0, 0, 0]]", "cannot read"),
+    (BASE + "turbulence: {intensity: strong}\n", "turbulence.intensity"),
+    (BASE + "turbulence: {intensity: light, seed: abc}\n", "turbulence.seed"),
+    (BASE + "turbulence: {intensity: light, seed: 1.7}\n", "turbulence.seed"),  # not silently 1
+    (BASE + "turbulence: {intensity: light, seed: -2}\n", "turbulence.seed"),
+    (BASE + "wind_shear: {roughness_length_m: 0.03}\n", "wind_shear.reference_height_m"),
+    (BASE + "dt_s: true\n", "dt_s"),
+    (BASE + "atmosphere: venus\n", "atmosphere"),
+    (BASE.replace("duration_s: 1", "duration_s: .inf"), "duration_s"),
 ])
-def test_invalid_scenarios_are_rejected_naming_the_key(text, key):
-    with pytest.raises(ScenarioFileError, match=key):
+def test_invalid_scenarios_are_rejected_naming_the_file_and_key(text, key):
+    with pytest.raises(ScenarioFileError, match=f"bad.yaml: .*{key}"):
         parse_scenario(text, "bad.yaml", CONFIG / "scenarios")
 
 

@@ -31,7 +31,6 @@ Payload: a bluff body, drag only, F = -1/2 rho CD S |v| v at the payload's own v
 """
 import math
 from collections import namedtuple
-from dataclasses import fields
 
 import numpy as np
 from numba import njit
@@ -45,20 +44,20 @@ MIN_AIRSPEED_MPS = 1e-6
 
 # The canopy file's aerodynamic values, flattened into one namedtuple for the compiled derivative:
 # the geometry it needs, every Aerodynamics coefficient under its own name, the stall and the
-# payload drag. Built from the dataclasses' fields, so a coefficient is named in one place.
+# payload drag. Built from the file sections' fields, so a coefficient is named in one place.
 GEOMETRY_FIELDS = ("area_m2", "span_m", "chord_m", "rigging_angle_rad")
 STALL_FIELDS = {"alpha_stall_rad": "alpha_stall_rad",
                 "alpha_stall_drop_full_brake_rad": "alpha_stall_drop_full_brake_rad",
                 "stall_blend_width_rad": "blend_width_rad", "CD_post_stall": "CD_post_stall"}
 PAYLOAD_FIELDS = {"payload_drag_area_m2": "drag_area_m2", "payload_drag_coefficient": "drag_coefficient"}
-AeroParameters = namedtuple("AeroParameters", [*GEOMETRY_FIELDS, *(f.name for f in fields(Aerodynamics)),
+AeroParameters = namedtuple("AeroParameters", [*GEOMETRY_FIELDS, *Aerodynamics.model_fields,
                                                *STALL_FIELDS, *PAYLOAD_FIELDS])
 
 
 def aero_parameters(canopy):
     """AeroParameters of a loaded Canopy."""
     values = {name: getattr(canopy.geometry, name) for name in GEOMETRY_FIELDS}
-    values.update({f.name: getattr(canopy.aerodynamics, f.name) for f in fields(Aerodynamics)})
+    values.update({name: getattr(canopy.aerodynamics, name) for name in Aerodynamics.model_fields})
     values.update({name: getattr(canopy.stall, key) for name, key in STALL_FIELDS.items()})
     values.update({name: getattr(canopy.payload, key) for name, key in PAYLOAD_FIELDS.items()})
     return AeroParameters(**values)

@@ -1,190 +1,128 @@
 """Canopy files: the parameters of one canopy-and-rigging system, loaded and validated.
 
 A canopy file is YAML with the sections below; every key carries its unit in its name, and
-every vector is in the body frame (FRD: x forward, y right, z down). Unknown keys are refused,
-so a value in the wrong unit (``rigging_angle_deg``) or a typo cannot be silently ignored.
-``assumptions`` maps a dotted key to the rule used to choose it, for every value that is not
-published; the loader checks that each named key exists.
+every vector is in the body frame (FRD: x forward, y right, z down). ``assumptions`` maps a
+dotted key to the rule used to choose it, for every value that is not published; the loader
+checks that each named key exists. Validation is files.py's: unknown keys, missing keys,
+non-finite or non-numeric values and the physical rules below are refused naming the key.
 """
-from dataclasses import dataclass, fields
+from typing import Optional
 
 import numpy as np
+from pydantic import PrivateAttr, field_validator, model_validator
 
-from .yaml_files import finite_number, read_text, yaml_mapping
+from .files import FileSection, Number, Vector3, bounded, read_text, rule, validate, yaml_mapping
+
+POSITIVE = rule(lambda v: v > 0, "must be > 0")
+NON_NEGATIVE = rule(lambda v: v >= 0, "must be >= 0")
 
 
 class CanopyFileError(ValueError):
     """A canopy file that cannot be used; the message names the file and the key."""
 
 
-@dataclass(frozen=True)
-class Geometry:
-    area_m2: float
-    span_m: float
-    chord_m: float
-    thickness_m: float
-    arc_height_m: float
-    rigging_angle_rad: float
+class Geometry(FileSection):
+    area_m2: POSITIVE
+    span_m: POSITIVE
+    chord_m: POSITIVE
+    thickness_m: POSITIVE
+    arc_height_m: NON_NEGATIVE
+    rigging_angle_rad: rule(lambda v: abs(v) < 0.6, "must be a few degrees, given in rad (|value| < 0.6)")
 
 
-@dataclass(frozen=True)
-class MassDistribution:
-    canopy_mass_kg: float
-    canopy_inertia_kgm2: tuple          # 3x3 about the canopy centre, FRD
-    canopy_centre_from_payload_m: tuple  # vector payload c.g. -> canopy aerodynamic centre, FRD
+class MassDistribution(FileSection):
+    canopy_mass_kg: POSITIVE
+    canopy_inertia_kgm2: list[Vector3]           # 3x3 about the canopy centre, FRD
+    canopy_centre_from_payload_m: Vector3        # vector payload c.g. -> canopy aerodynamic centre, FRD
+
+    @field_validator("canopy_inertia_kgm2")
+    @classmethod
+    def _symmetric_positive_definite(cls, rows):
+        inertia = np.array(rows, dtype=float)
+        if inertia.shape != (3, 3):
+            raise ValueError("must be a 3x3 matrix")
+        if not np.allclose(inertia, inertia.T) or np.any(np.linalg.eigvalsh(inertia) <= 0):
+            raise ValueError("must be symmetric positive definite")
+        return rows
 
 
-@dataclass(frozen=True)
-class PayloadDrag:
-    drag_area_m2: float
-    drag_coefficient: float
-    max_suspended_mass_kg: float
+class PayloadDrag(FileSection):
+    drag_area_m2: NON_NEGATIVE
+    drag_coefficient: NON_NEGATIVE
+    max_suspended_mass_kg: POSITIVE
 
 
-@dataclass(frozen=True)
-class Aerodynamics:
+class Aerodynamics(FileSection):
     """Lingard-style coefficients (per rad; roll and yaw normalised by span, pitch by chord)."""
 
-    CL0: float
-    CL_alpha: float
-    CL_delta_s: float
-    CD0: float
-    CD_alpha2: float
-    CD_delta_s: float
-    CY_beta: float
-    Cl_beta: float
-    Cl_p: float
-    Cl_r: float
-    Cl_delta_a: float
-    Cm0: float
-    Cm_alpha: float
-    Cm_q: float
-    Cn_beta: float
-    Cn_p: float
-    Cn_r: float
-    Cn_delta_a: float
+    CL0: Number
+    CL_alpha: rule(lambda v: v > 0, "lift slope must be > 0")
+    CL_delta_s: Number
+    CD0: POSITIVE
+    CD_alpha2: NON_NEGATIVE
+    CD_delta_s: Number
+    CY_beta: rule(lambda v: v <= 0, "side force must oppose sideslip (<= 0, beta > 0 is wind from the right)")
+    Cl_beta: Number
+    Cl_p: rule(lambda v: v < 0, "roll damping must be < 0")
+    Cl_r: Number
+    Cl_delta_a: Number
+    Cm0: Number
+    Cm_alpha: Number
+    Cm_q: rule(lambda v: v < 0, "pitch damping must be < 0")
+    Cn_beta: Number
+    Cn_p: Number
+    Cn_r: rule(lambda v: v < 0, "yaw damping must be < 0")
+    Cn_delta_a: Number
 
 
-@dataclass(frozen=True)
-class Stall:
+class Stall(FileSection):
     """Stall angle, lowered by the brakes (see aerodynamics.stall_fraction)."""
 
-    alpha_stall_rad: float
-    alpha_stall_drop_full_brake_rad: float
-    blend_width_rad: float
-    CD_post_stall: float
+    alpha_stall_rad: bounded(gt=0, lt=1.5)
+    alpha_stall_drop_full_brake_rad: NON_NEGATIVE
+    blend_width_rad: POSITIVE
+    CD_post_stall: POSITIVE
 
 
-@dataclass(frozen=True)
-class Controls:
-    toggle_rate_limit_per_s: float
+class Controls(FileSection):
+    toggle_rate_limit_per_s: POSITIVE
 
 
-@dataclass(frozen=True)
-class Canopy:
+SECTIONS = ("geometry", "mass", "payload", "aerodynamics", "stall", "controls")
+
+
+class Canopy(FileSection):
     name: str
+    description: Optional[str] = None
+    sources: Optional[list[str]] = None
     geometry: Geometry
     mass: MassDistribution
     payload: PayloadDrag
     aerodynamics: Aerodynamics
     stall: Stall
     controls: Controls
-    assumptions: dict
-    source_text: str  # the file as loaded, kept so a recording can reproduce the run
+    assumptions: dict[str, str] = {}
+    _source_text: str = PrivateAttr(default="")
 
+    @property
+    def source_text(self):
+        """The file as loaded, kept so a recording can reproduce the run."""
+        return self._source_text
 
-SECTIONS = {
-    "geometry": Geometry,
-    "mass": MassDistribution,
-    "payload": PayloadDrag,
-    "aerodynamics": Aerodynamics,
-    "stall": Stall,
-    "controls": Controls,
-}
-
-# (key, test, what the test demands); checked after types, so values are numbers here.
-RULES = [
-    ("geometry.area_m2", lambda v: v > 0, "must be > 0"),
-    ("geometry.span_m", lambda v: v > 0, "must be > 0"),
-    ("geometry.chord_m", lambda v: v > 0, "must be > 0"),
-    ("geometry.thickness_m", lambda v: v > 0, "must be > 0"),
-    ("geometry.arc_height_m", lambda v: v >= 0, "must be >= 0"),
-    ("geometry.rigging_angle_rad", lambda v: abs(v) < 0.6, "must be a few degrees, given in rad (|value| < 0.6)"),
-    ("mass.canopy_mass_kg", lambda v: v > 0, "must be > 0"),
-    ("payload.drag_area_m2", lambda v: v >= 0, "must be >= 0"),
-    ("payload.drag_coefficient", lambda v: v >= 0, "must be >= 0"),
-    ("payload.max_suspended_mass_kg", lambda v: v > 0, "must be > 0"),
-    ("aerodynamics.CL_alpha", lambda v: v > 0, "lift slope must be > 0"),
-    ("aerodynamics.CD0", lambda v: v > 0, "must be > 0"),
-    ("aerodynamics.CD_alpha2", lambda v: v >= 0, "must be >= 0"),
-    ("aerodynamics.CY_beta", lambda v: v <= 0, "side force must oppose sideslip (<= 0, beta > 0 is wind from the right)"),
-    ("aerodynamics.Cl_p", lambda v: v < 0, "roll damping must be < 0"),
-    ("aerodynamics.Cm_q", lambda v: v < 0, "pitch damping must be < 0"),
-    ("aerodynamics.Cn_r", lambda v: v < 0, "yaw damping must be < 0"),
-    ("stall.alpha_stall_rad", lambda v: 0 < v < 1.5, "must be in (0, 1.5) rad"),
-    ("stall.alpha_stall_drop_full_brake_rad", lambda v: v >= 0, "must be >= 0"),
-    ("stall.blend_width_rad", lambda v: v > 0, "must be > 0"),
-    ("stall.CD_post_stall", lambda v: v > 0, "must be > 0"),
-    ("controls.toggle_rate_limit_per_s", lambda v: v > 0, "must be > 0"),
-]
-
-
-def _array(path, key, value, shape):
-    try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise CanopyFileError(f"{path}: {key} must be a numeric array of shape {shape}") from None
-    if array.shape != shape or not np.all(np.isfinite(array)):
-        raise CanopyFileError(f"{path}: {key} must be a finite array of shape {shape}, got {value!r}")
-    return tuple(map(tuple, array)) if array.ndim == 2 else tuple(array)
-
-
-def _section(path, name, cls, raw):
-    if not isinstance(raw, dict):
-        raise CanopyFileError(f"{path}: section {name} is missing or not a mapping")
-    wanted = {f.name for f in fields(cls)}
-    for key in raw:
-        if key not in wanted:
-            raise CanopyFileError(f"{path}: unknown key {name}.{key} (expected one of {sorted(wanted)})")
-    values = {}
-    for key in sorted(wanted):
-        if key not in raw:
-            raise CanopyFileError(f"{path}: missing key {name}.{key}")
-        dotted = f"{name}.{key}"
-        if key == "canopy_inertia_kgm2":
-            values[key] = _array(path, dotted, raw[key], (3, 3))
-        elif key == "canopy_centre_from_payload_m":
-            values[key] = _array(path, dotted, raw[key], (3,))
-        else:
-            values[key] = finite_number(path, dotted, raw[key], CanopyFileError)
-    return cls(**values)
+    @model_validator(mode="after")
+    def _assumptions_name_real_keys(self):
+        for dotted in self.assumptions:
+            section, _, key = dotted.partition(".")
+            if section not in SECTIONS or key not in type(getattr(self, section)).model_fields:
+                raise ValueError(f"assumptions names unknown key {dotted}")
+        return self
 
 
 def parse_canopy(text, path="<canopy>"):
     """Build a Canopy from YAML text; raise CanopyFileError naming the offending key."""
-    raw = yaml_mapping(text, path, CanopyFileError)
-    allowed = set(SECTIONS) | {"name", "description", "sources", "assumptions"}
-    for key in raw:
-        if key not in allowed:
-            raise CanopyFileError(f"{path}: unknown top-level key {key}")
-    if not isinstance(raw.get("name"), str):
-        raise CanopyFileError(f"{path}: missing key name (a string)")
-    sections = {name: _section(path, name, cls, raw.get(name)) for name, cls in SECTIONS.items()}
-    for dotted, test, demand in RULES:
-        section, key = dotted.split(".")
-        if not test(getattr(sections[section], key)):
-            raise CanopyFileError(f"{path}: {dotted} {demand}, got {getattr(sections[section], key)}")
-    inertia = np.array(sections["mass"].canopy_inertia_kgm2)
-    if not np.allclose(inertia, inertia.T) or np.any(np.linalg.eigvalsh(inertia) <= 0):
-        raise CanopyFileError(f"{path}: mass.canopy_inertia_kgm2 must be symmetric positive definite")
-    assumptions = raw.get("assumptions") or {}
-    if not isinstance(assumptions, dict):
-        raise CanopyFileError(f"{path}: assumptions must map a dotted key to the rule used")
-    for dotted in assumptions:
-        section, _, key = str(dotted).partition(".")
-        if section not in sections or not hasattr(sections[section], key):
-            raise CanopyFileError(f"{path}: assumptions names unknown key {dotted}")
-    return Canopy(name=raw["name"], assumptions=dict(assumptions), source_text=text, **sections)
+    canopy = validate(Canopy, yaml_mapping(text, path, CanopyFileError), path, CanopyFileError)
+    canopy._source_text = text
+    return canopy
 
 
 def load_canopy(path):

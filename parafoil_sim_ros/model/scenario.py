@@ -7,7 +7,7 @@ Keys (YAML; every vector in REP-103 ENU, every angle as named):
     initial: {altitude_m: 1000, east_m: 0, north_m: 0, heading_deg: 0}   # compass bearing
     wind_enu_mps: [0, 0, 0]
     atmosphere: isa                     # or seed_linear
-    turbulence: {intensity: light, seed: 1}              # optional (MIL-F-8785C Dryden)
+    turbulence: {intensity: light, seed: 1}              # optional (MIL-F-8785C Dryden); seed >= 0
     wind_shear: {roughness_length_m: 0.03, reference_height_m: 100}   # optional log law
     ground_elevation_m: 0               # optional, density altitude of the ground
     dt_s: 0.01                          # optional, model step
@@ -17,13 +17,15 @@ Keys (YAML; every vector in REP-103 ENU, every angle as named):
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated, Literal, Optional
 
 import numpy as np
+from pydantic import Field, field_validator, model_validator
 
 from .canopy import CanopyFileError, load_canopy
+from .files import FileSection, Integer, Number, bounded, read_text, validate, yaml_mapping
 from .simulator import DEFAULT_STEP_S, ParafoilSimulator
 from .wind import DrydenTurbulence, WindField, WindShear
-from .yaml_files import finite_number, read_text, yaml_mapping
 
 
 class ScenarioFileError(ValueError):
@@ -74,28 +76,52 @@ class Scenario:
             ground_elevation_m=self.ground_elevation_m)
 
 
-KEYS = {"canopy", "payload_mass_kg", "initial", "wind_enu_mps", "atmosphere", "turbulence", "wind_shear",
-        "ground_elevation_m", "dt_s", "duration_s", "toggles"}
+class Initial(FileSection):
+    altitude_m: bounded(gt=0, le=20000.0)
+    east_m: Number = 0.0
+    north_m: Number = 0.0
+    heading_deg: Number = 0.0  # compass bearing: 0 north, 90 east
 
 
-def _finite(path, key, value, low=-math.inf, high=math.inf):
-    return finite_number(path, key, value, ScenarioFileError, low, high)
+class Turbulence(FileSection):
+    intensity: Literal["light", "moderate", "severe"]
+    seed: Annotated[Integer, Field(ge=0)] = 0
 
 
-def _toggles(path, raw):
-    if not isinstance(raw, list) or not raw:
-        raise ScenarioFileError(f"{path}: toggles must be a non-empty list of [t_s, left, right]")
-    rows = []
-    for i, row in enumerate(raw):
-        if not isinstance(row, list) or len(row) != 3:
-            raise ScenarioFileError(f"{path}: toggles[{i}] must be [t_s, left, right], got {row!r}")
-        rows.append([_finite(path, f"toggles[{i}][0] (t_s)", row[0], 0.0),
-                     _finite(path, f"toggles[{i}][1] (left)", row[1], 0.0, 1.0),
-                     _finite(path, f"toggles[{i}][2] (right)", row[2], 0.0, 1.0)])
-    table = np.array(rows)
-    if np.any(np.diff(table[:, 0]) < 0):
-        raise ScenarioFileError(f"{path}: toggles times must not decrease")
-    return ToggleSchedule(table[:, 0], table[:, 1], table[:, 2])
+class WindShearKeys(FileSection):
+    roughness_length_m: bounded(ge=1e-5)
+    reference_height_m: Number
+
+    @model_validator(mode="after")
+    def _above_the_roughness(self):
+        if not self.reference_height_m >= 2 * self.roughness_length_m:
+            raise ValueError("wind_shear.reference_height_m must be at least twice roughness_length_m")
+        return self
+
+
+WIND_COMPONENT = bounded(ge=-60.0, le=60.0)
+TOGGLE = bounded(ge=0.0, le=1.0)
+
+
+class ScenarioFile(FileSection):
+    canopy: str                                   # relative to the scenario file
+    payload_mass_kg: bounded(gt=0.0)
+    initial: Initial
+    wind_enu_mps: Annotated[list[WIND_COMPONENT], Field(min_length=3, max_length=3)] = [0.0, 0.0, 0.0]
+    atmosphere: Literal["isa", "seed_linear"] = "isa"
+    turbulence: Optional[Turbulence] = None
+    wind_shear: Optional[WindShearKeys] = None
+    ground_elevation_m: bounded(ge=-500.0, le=8000.0) = 0.0
+    dt_s: bounded(ge=1e-4, le=0.1) = DEFAULT_STEP_S
+    duration_s: bounded(ge=0.0, le=86400.0)
+    toggles: Annotated[list[tuple[bounded(ge=0.0), TOGGLE, TOGGLE]], Field(min_length=1)]  # [t_s, left, right]
+
+    @field_validator("toggles")
+    @classmethod
+    def _times_do_not_decrease(cls, rows):
+        if any(later[0] < earlier[0] for earlier, later in zip(rows, rows[1:])):
+            raise ValueError("toggles times must not decrease")
+        return rows
 
 
 def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None):
@@ -104,57 +130,23 @@ def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None):
     canopy, if given, is used instead of reading the file the scenario names (re-simulating a
     recording uses the canopy stored in the bag).
     """
-    raw = yaml_mapping(text, path, ScenarioFileError)
-    for key in raw:
-        if key not in KEYS:
-            raise ScenarioFileError(f"{path}: unknown key {key} (expected one of {sorted(KEYS)})")
-    for key in ("canopy", "payload_mass_kg", "initial", "duration_s", "toggles"):
-        if key not in raw:
-            raise ScenarioFileError(f"{path}: missing key {key}")
+    keys = validate(ScenarioFile, yaml_mapping(text, path, ScenarioFileError), path, ScenarioFileError)
     try:
-        canopy = canopy or load_canopy(Path(base_dir) / str(raw["canopy"]))
+        canopy = canopy or load_canopy(Path(base_dir) / keys.canopy)
     except CanopyFileError as error:
         raise ScenarioFileError(f"{path}: canopy: {error}") from None
-    initial = raw["initial"]
-    if not isinstance(initial, dict):
-        raise ScenarioFileError(f"{path}: initial must be a mapping")
-    for key in initial:
-        if key not in ("altitude_m", "east_m", "north_m", "heading_deg"):
-            raise ScenarioFileError(f"{path}: unknown key initial.{key}")
-    if "altitude_m" not in initial:
-        raise ScenarioFileError(f"{path}: missing key initial.altitude_m")
-    wind = raw.get("wind_enu_mps", [0.0, 0.0, 0.0])
-    if not isinstance(wind, list) or len(wind) != 3:
-        raise ScenarioFileError(f"{path}: wind_enu_mps must be [east, north, up] in m/s, got {wind!r}")
-    atmosphere = raw.get("atmosphere", "isa")
-    if atmosphere not in ("isa", "seed_linear"):
-        raise ScenarioFileError(f"{path}: atmosphere must be isa or seed_linear, got {atmosphere!r}")
-    turbulence = raw.get("turbulence")
-    if turbulence is not None and (not isinstance(turbulence, dict) or "intensity" not in turbulence
-                                   or set(turbulence) - {"intensity", "seed"}):
-        raise ScenarioFileError(f"{path}: turbulence must be {{intensity: light|moderate|severe, seed: N}}")
-    shear = raw.get("wind_shear")
-    if shear is not None:
-        if not isinstance(shear, dict) or set(shear) != {"roughness_length_m", "reference_height_m"}:
-            raise ScenarioFileError(f"{path}: wind_shear must be {{roughness_length_m, reference_height_m}}")
-        z0 = _finite(path, "wind_shear.roughness_length_m", shear["roughness_length_m"], 1e-5)
-        _finite(path, "wind_shear.reference_height_m", shear["reference_height_m"], 2 * z0)
-    payload_mass = _finite(path, "payload_mass_kg", raw["payload_mass_kg"], 1e-3)
-    if payload_mass > canopy.payload.max_suspended_mass_kg:
-        raise ScenarioFileError(f"{path}: payload_mass_kg {payload_mass} exceeds the canopy's "
+    if keys.payload_mass_kg > canopy.payload.max_suspended_mass_kg:
+        raise ScenarioFileError(f"{path}: payload_mass_kg {keys.payload_mass_kg} exceeds the canopy's "
                                 f"max_suspended_mass_kg {canopy.payload.max_suspended_mass_kg}")
+    table = np.array(keys.toggles, dtype=float)
     return Scenario(
-        path=str(path), source_text=text, canopy=canopy, payload_mass_kg=payload_mass,
-        altitude_m=_finite(path, "initial.altitude_m", initial["altitude_m"], 1e-3, 20000.0),
-        east_m=_finite(path, "initial.east_m", initial.get("east_m", 0.0)),
-        north_m=_finite(path, "initial.north_m", initial.get("north_m", 0.0)),
-        heading_deg=_finite(path, "initial.heading_deg", initial.get("heading_deg", 0.0)),
-        wind_enu_mps=tuple(_finite(path, f"wind_enu_mps[{i}]", w, -60.0, 60.0) for i, w in enumerate(wind)),
-        atmosphere=atmosphere, turbulence=turbulence, wind_shear=shear,
-        ground_elevation_m=_finite(path, "ground_elevation_m", raw.get("ground_elevation_m", 0.0), -500.0, 8000.0),
-        dt_s=_finite(path, "dt_s", raw.get("dt_s", DEFAULT_STEP_S), 1e-4, 0.1),
-        duration_s=_finite(path, "duration_s", raw["duration_s"], 0.0, 86400.0),
-        toggles=_toggles(path, raw["toggles"]),
+        path=str(path), source_text=text, canopy=canopy, payload_mass_kg=keys.payload_mass_kg,
+        altitude_m=keys.initial.altitude_m, east_m=keys.initial.east_m, north_m=keys.initial.north_m,
+        heading_deg=keys.initial.heading_deg, wind_enu_mps=tuple(keys.wind_enu_mps), atmosphere=keys.atmosphere,
+        turbulence=keys.turbulence.model_dump() if keys.turbulence else None,
+        wind_shear=keys.wind_shear.model_dump() if keys.wind_shear else None,
+        ground_elevation_m=keys.ground_elevation_m, dt_s=keys.dt_s, duration_s=keys.duration_s,
+        toggles=ToggleSchedule(table[:, 0], table[:, 1], table[:, 2]),
     )
 
 

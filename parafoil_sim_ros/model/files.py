@@ -1,0 +1,90 @@
+"""The one validation layer of the model's YAML files (canopies, scenarios), on pydantic v2.
+
+Every section is a ``FileSection``: unknown keys are refused (a unit typo such as
+``rigging_angle_deg`` cannot be silently ignored), numbers must be finite and really numbers
+(``seed: 1.7`` is not an integer, ``true`` is not a number), and every error names the file and
+the dotted key. Each caller passes its own error class, so a canopy problem is a CanopyFileError
+and a scenario problem a ScenarioFileError, with one wording for both.
+"""
+from pathlib import Path
+from typing import Annotated
+
+import yaml
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, ValidationError
+
+# A finite real number: ints are accepted, strings and booleans are not.
+Number = Annotated[float, Strict()]
+# An integer: 1.7, 1.0 and "1" are refused.
+Integer = Annotated[int, Strict()]
+Vector3 = Annotated[list[Number], Field(min_length=3, max_length=3)]
+
+
+def bounded(ge=None, gt=None, le=None, lt=None):
+    """A Number within the given bounds."""
+    return Annotated[float, Strict(), Field(ge=ge, gt=gt, le=le, lt=lt)]
+
+
+def rule(test, demand):
+    """A Number that must pass ``test``; ``demand`` says what it must be (the error message)."""
+    def check(value):
+        if not test(value):
+            raise ValueError(demand)
+        return value
+    return Annotated[float, Strict(), AfterValidator(check)]
+
+
+class FileSection(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+def read_text(path, what, error_cls):
+    """The text of file `path`, or error_cls("PATH: cannot read WHAT: reason")."""
+    try:
+        return Path(path).read_text()
+    except OSError as error:
+        raise error_cls(f"{path}: cannot read {what}: {error.strerror}") from None
+    except UnicodeDecodeError:
+        raise error_cls(f"{path}: cannot read {what}: not a text file") from None
+
+
+def yaml_mapping(text, path, error_cls):
+    """The top-level mapping of YAML text, or error_cls naming what is wrong."""
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        raise error_cls(f"{path}: not valid YAML: {error}") from None
+    if not isinstance(raw, dict):
+        raise error_cls(f"{path}: top level must be a mapping")
+    return raw
+
+
+def dotted(location):
+    """('toggles', 2, 1) -> 'toggles[2][1]'; ('initial', 'altitude_m') -> 'initial.altitude_m'."""
+    text = ""
+    for part in location:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text
+
+
+def describe(path, error):
+    """One line per problem of a pydantic ValidationError, each naming the file and the key."""
+    lines = []
+    for problem in error.errors(include_url=False):
+        key = dotted(problem["loc"])
+        kind = problem["type"]
+        if kind == "missing":
+            lines.append(f"{path}: missing key {key}")
+        elif kind == "extra_forbidden":
+            lines.append(f"{path}: unknown key {key}")
+        else:
+            message = problem["msg"].removeprefix("Value error, ")
+            lines.append(f"{path}: {key}: {message}, got {problem['input']!r}" if key else f"{path}: {message}")
+    return "\n".join(lines)
+
+
+def validate(model_cls, raw, path, error_cls):
+    """model_cls built from a parsed mapping, or error_cls listing every problem."""
+    try:
+        return model_cls.model_validate(raw)
+    except ValidationError as error:
+        raise error_cls(describe(path, error)) from None
