@@ -21,13 +21,12 @@ from nav_msgs.msg import Odometry
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Joy
 from std_msgs.msg import String
-from rclpy.utilities import remove_ros_args
 from std_srvs.srv import Trigger
 from geometry_msgs.msg import Vector3Stamped
 
 from .frames import euler_from_quaternion
 from .ros_messages import compass_heading_deg, ground_velocity_enu
-from .shutdown import StopRequest, init_rclpy
+from .cli import StopRequest, init_rclpy, split_ros_args
 
 PULL_STEP = 0.05         # toggle travel per key press
 PUBLISH_PERIOD_S = 0.05  # 20 Hz, like joy_node's autorepeat: toggles are levels, keep sending them
@@ -115,12 +114,12 @@ def run(screen, console, stop):
 
 
 def main(argv=None):
-    argv = list(sys.argv if argv is None else ["parafoil-console", *argv])
+    own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
     parser = argparse.ArgumentParser(prog="parafoil-console", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.parse_args(remove_ros_args(argv)[1:])
+    parser.parse_args(own)
     with StopRequest() as stop:
-        init_rclpy(argv)
+        init_rclpy(ros_args)
         node = rclpy.create_node("parafoil_console")
         try:
             curses.wrapper(run, Console(node), stop)

@@ -6,6 +6,7 @@ events; pacing.py decides how many fixed steps a timer tick owes; each frame goe
 are refused with a reason. Every topic name is relative except /clock, /diagnostics, /tf and
 /parameter_events, so ``--ros-args -r __ns:=/jumper1`` runs another trainee beside the first.
 """
+import array
 import os
 import sys
 import time
@@ -35,7 +36,7 @@ from .parameters import COMMAND_PARAMETERS, PARAMETERS, refusal
 from .paths import resolve_config_path
 from .ros_messages import StateMessages, stamp
 from .session import Session
-from .shutdown import StopRequest, init_rclpy
+from .cli import StopRequest, init_rclpy, split_ros_args
 
 try:  # tf2_msgs ships with a full ROS 2 install, not as a PyPI wheel
     from tf2_msgs.msg import TFMessage
@@ -55,6 +56,11 @@ OFFERED = {id(STATE_QOS): ("reliable", "volatile", 10), id(COMMAND_QOS): ("best_
 DIAGNOSTICS_PERIOD_S = 1.0
 LOG_THROTTLE_S = 2.0
 LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
+
+
+def plain(value):
+    """A parameter value as plain Python (rclpy gives arrays as array.array), so it stores as JSON."""
+    return list(value) if isinstance(value, (array.array, tuple)) else value
 
 
 class StartupError(RuntimeError):
@@ -123,7 +129,7 @@ class ParafoilSimNode(Node):
                 self.declare_parameter(parameter.name, parameter.default, parameter.descriptor())
             except ParameterException as error:
                 raise StartupError(f"parameter {parameter.name}: {error}") from None
-            values[parameter.name] = self.get_parameter(parameter.name).value
+            values[parameter.name] = plain(self.get_parameter(parameter.name).value)
         return values
 
     def _publisher(self, msg_type, name, qos):
@@ -236,7 +242,7 @@ class ParafoilSimNode(Node):
 
     def _apply_parameters(self, parameters):
         """Each accepted change takes effect now; it is recorded, so re-simulation honours it."""
-        changed = {p.name: p.value for p in parameters if p.name in self.params}
+        changed = {p.name: plain(p.value) for p in parameters if p.name in self.params}
         self.params.update(changed)
         if changed.keys() & set(COMMAND_PARAMETERS):
             self.session.configure(CommandSettings.from_parameters(self.params))
@@ -293,10 +299,15 @@ def make_executor():
         return SingleThreadedExecutor()
 
 
-def main(args=None):
+def main(argv=None):
+    own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
+    if own:
+        print(f"parafoil-sim: cannot start: unexpected arguments {own}; the node takes only "
+              "--ros-args (e.g. --ros-args -p real_time_factor:=2.0 -r __ns:=/jumper1)", file=sys.stderr)
+        return 2
     with StopRequest() as stop:
         try:
-            init_rclpy(sys.argv if args is None else args)
+            init_rclpy(ros_args)
         except Exception as error:  # noqa: BLE001 - rcl's argument parser raises RCLError
             print(f"parafoil-sim: cannot start: bad ROS arguments: {error}", file=sys.stderr)
             return 2

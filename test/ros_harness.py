@@ -76,6 +76,7 @@ class Visualiser:
     def __init__(self, name="test_visualiser"):
         self.node = rclpy.create_node(name)
         self.messages = defaultdict(list)
+        self._clients = {}
         self.lock = threading.Lock()
         self.executor = EventsExecutor()  # lower per-message overhead than the single-threaded one
         self.executor.add_node(self.node)
@@ -112,14 +113,19 @@ class Visualiser:
         raise AssertionError(f"timed out waiting for {count} message(s) on {topic}")
 
     def call(self, srv_type, name, request, timeout_s=10.0):
-        client = self.node.create_client(srv_type, name)
-        assert client.wait_for_service(timeout_sec=timeout_s), f"service {name} not available"
+        """One service call. Clients are kept: a fresh client's reply reader may not yet be matched
+        by the server when wait_for_service returns (the reply is then lost), so each new client
+        waits for the match to settle once."""
+        client = self._clients.get((srv_type, name))
+        if client is None:
+            client = self._clients[(srv_type, name)] = self.node.create_client(srv_type, name)
+            assert client.wait_for_service(timeout_sec=timeout_s), f"service {name} not available"
+            time.sleep(0.3)
         future = client.call_async(request)
         deadline = time.monotonic() + timeout_s
         while not future.done() and time.monotonic() < deadline:
             time.sleep(0.01)
         assert future.done(), f"service {name} did not answer"
-        self.node.destroy_client(client)
         return future.result()
 
     def close(self):

@@ -1,4 +1,4 @@
-"""Lissaman & Brown apparent mass against the check values of reference/physics.md section 3.1."""
+"""Lissaman & Brown apparent mass against check values computed from the published formulas (docs/model.md section 3)."""
 import math
 
 import numpy as np
@@ -33,6 +33,6 @@ def test_lissaman_brown_matches_physics_md_check_values(geom, mass, inertia, rto
 
 
 def test_normal_apparent_mass_of_ra1_is_about_the_system_mass(ra1):
-    # physics.md 3.1: "about the whole system mass" for an RA-1-size canopy at 80 kg.
+    # docs/model.md section 3: "about the whole system mass" for an RA-1-size canopy at 80 kg.
     mass_per_rho, _ = lissaman_brown_per_rho(ra1.geometry)
     assert 0.8 < RHO * mass_per_rho[2] / 87.0 < 1.2

@@ -25,7 +25,7 @@ def test_shipped_canopies_load_with_their_assumptions_listed(ra1, research_2kg):
 
 
 def test_research_2kg_reproduces_published_set_a_mass_properties(research_2kg):
-    # physics.md 2.2 set A: 2.2 kg, I about the c.g., aero centre (0,0,-1.2), payload (0,0,0.1).
+    # set A as published (docs/model.md section 7): 2.2 kg, I about the c.g., aero centre (0,0,-1.2), payload (0,0,0.1).
     props = system_mass_properties(research_2kg, 2.0308)
     assert props.mass_kg == pytest.approx(2.2, abs=1e-9)
     np.testing.assert_allclose(props.inertia_kgm2, [[1.68, 0, 0.09], [0, 0.80, 0], [0.09, 0, 0.32]], atol=2e-4)

@@ -1,4 +1,4 @@
-"""The equations of motion and RK4 against results from outside the code (physics.md section 6)."""
+"""The equations of motion and RK4 against results from outside the code (docs/model.md section 2)."""
 import math
 
 import numpy as np
@@ -77,7 +77,7 @@ def test_closed_form_free_fall_is_a_parabola(ra1):
 
 
 def test_heave_from_rest_accelerates_at_weight_over_mass_plus_normal_apparent_mass(ra1):
-    # physics.md 6: with apparent mass only in heave (r_am = 0), dw/dt = m g / (m + rho C).
+    # docs/model.md section 2: with apparent mass only in heave (r_am = 0), dw/dt = m g / (m + rho C).
     base = system_mass_properties(ra1, 80.0)
     props = MassProperties(base.mass_kg, base.inertia_kgm2, np.zeros(3), np.zeros(3),
                            base.apparent_mass_per_rho_m3, base.apparent_inertia_per_rho_m5)

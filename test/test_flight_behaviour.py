@@ -63,7 +63,7 @@ def test_seed_demo_asymmetric_right_toggle_gives_a_steady_right_spiral(ra1):
 
 
 def test_descent_rate_is_higher_in_a_turn_than_in_straight_glide(ra1):
-    # dropzone.com Skydiving Handbook (physics.md 5): descent rate always increases in a turn.
+    # dropzone.com Skydiving Handbook (docs/model.md section 8): descent rate always increases in a turn.
     # Compared at the same time (so the same air density), and growing with the toggle.
     straight = sink(fly(ParafoilSimulator(ra1, 80.0, altitude_m=1000.0), lambda t: (0.0, 0.0), 40.0)[-1])
     turning = [sink(fly(ParafoilSimulator(ra1, 80.0, altitude_m=1000.0), lambda t: (0.0, right), 40.0)[-1])
@@ -106,7 +106,7 @@ def test_held_full_brakes_stall_and_releasing_the_toggles_recovers(ra1):
 
 
 def test_ra1_at_80kg_matches_published_glide_ratio_and_implied_speeds(ra1):
-    # physics.md 2.1 / 5: L/D about 4; at 24 N/m^2 and rho 1.225, V 7.4-8.7 m/s, sink 1.8-2.7 m/s.
+    # docs/model.md sections 7-8: L/D about 4; at 24 N/m^2 and rho 1.225, V 7.4-8.7 m/s, sink 1.8-2.7 m/s.
     props = system_mass_properties(ra1, 80.0)
     v_air, pitch = trim_glide(aero_parameters(ra1), props, 1.225)
     gamma = math.atan2(v_air[2], v_air[0]) - pitch  # flight-path angle below the horizon
@@ -117,7 +117,7 @@ def test_ra1_at_80kg_matches_published_glide_ratio_and_implied_speeds(ra1):
 
 
 def test_research_parafoil_matches_its_published_glide_speeds(research_2kg):
-    # physics.md 2.2 set A: 4.82 m/s horizontal, 1.515 m/s vertical at delta_s 0.
+    # set A's own simulation (docs/model.md section 7): 4.82 m/s horizontal, 1.515 m/s vertical at delta_s 0.
     props = system_mass_properties(research_2kg, 2.0308)
     v_air, pitch = trim_glide(aero_parameters(research_2kg), props, 1.225)
     gamma = math.atan2(v_air[2], v_air[0]) - pitch

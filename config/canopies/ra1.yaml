@@ -1,14 +1,14 @@
 # RA-1-like military ram-air canopy (Airborne Systems "Intruder"), the seed's canopy.
-# Published: max suspended load ~204 kg (450 lb), glide ratio 4:1 (reference/physics.md 2.1, 5);
+# Published: max suspended load ~204 kg (450 lb), glide ratio 4:1 (docs/model.md section 7);
 # area from the seed's 24 N/m^2 at 80 kg. Span, chord, rigging, lines, mass and all
 # coefficients of the RA-1 are not public: each chosen value is listed under `assumptions`
 # with the rule used.
 name: ra1
 description: RA-1-like ram-air canopy, S 32.7 m^2, AR 2 (assumed), L/D about 4.
 sources:
-  - "reference/physics.md section 2.1 (military.com KitUp 2013; kdhnews 2013; seed wing loading)"
-  - "Rimani et al. 2022, Aerospace 9:823, Table 1: sizing rules (via reference/physics.md 2.1)"
-  - "reference/physics.md section 2.2 set A and set C: coefficient starting points"
+  - "military.com KitUp, Dec 2013 (load); Killeen Daily Herald, Nov 2013 (glide 4:1); Gunasinghe et al. 2017 (24 N/m^2)"
+  - "Rimani et al. 2022, Aerospace 9:823, Table 1: sizing rules"
+  - "set A (yuliangzhong/6dof_parafoil_simulation) and Montalvo & Costello 2015: coefficient starting points"
 geometry:
   area_m2: 32.7
   span_m: 8.09
@@ -54,31 +54,31 @@ assumptions:
   geometry.span_m: "b = sqrt(S AR) with AR 2.0 assumed (Rimani 2022 Table 1)"
   geometry.chord_m: "c = sqrt(S / AR) with AR 2.0"
   geometry.thickness_m: "t = 0.15 c (Rimani 2022 range 0.10-0.15 c)"
-  geometry.arc_height_m: "a = 0.1 b (physics.md 3.1 RA-1-like check case)"
+  geometry.arc_height_m: "a = 0.1 b (the RA-1-like case of docs/model.md section 3)"
   geometry.rigging_angle_rad: "not public; 0, the coefficients are taken about body axes"
-  mass.canopy_mass_kg: "Hook 3 areal density 5.3 kg / 25 m^2 (physics.md 2.2 F) times 32.7 m^2"
+  mass.canopy_mass_kg: "Hook 3 areal density 5.3 kg / 25 m^2 (Hook 3 manual, via pfheatwole/glidersim) times 32.7 m^2"
   mass.canopy_inertia_kgm2: "thin plate b x c of the canopy mass: m b^2/12, m c^2/12, m (b^2 + c^2)/12"
   mass.canopy_centre_from_payload_m: "line length R = 0.6 b plus harness 0.15 R (Rimani 2022 lower bounds)"
   payload.drag_area_m2: "jumper with equipment, frontal area 0.5 m^2"
   payload.drag_coefficient: "bluff body, 1.0"
-  aerodynamics.CL0: "set A (physics.md 2.2), a Lingard-style ram-air polar"
+  aerodynamics.CL0: "set A (docs/model.md section 7), a Lingard-style ram-air polar"
   aerodynamics.CL_alpha: "set A"
   aerodynamics.CL_delta_s: "set C (Montalvo & Costello 2015) CL_delta 0.7: strong enough for a flare"
   aerodynamics.CD0: "chosen so the 80 kg trim glides at L/D 4.1, the published RA-1 figure (4:1)"
   aerodynamics.CD_alpha2: "set A"
   aerodynamics.CD_delta_s: "0.2, between set C (0.064) and set A (0.43): set A's value bleeds the speed a flare needs"
-  aerodynamics.CY_beta: "set A's magnitude 0.23, signed to oppose sideslip as in Ghoreyshi's CFD (physics.md 2.2 E)"
+  aerodynamics.CY_beta: "set A's magnitude 0.23, signed to oppose sideslip as in Ghoreyshi et al.'s CFD (seed paper, Table 1)"
   aerodynamics.Cl_beta: "set B"
   aerodynamics.Cl_p: "set A / B"
   aerodynamics.Cl_r: "set B"
   aerodynamics.Cl_delta_a: "set A"
-  aerodynamics.Cm0: "chosen so the 80 kg trim gives L/D 4.1 at 8.2 m/s (sea level), within physics.md 2.1's 7.4-8.7 m/s"
+  aerodynamics.Cm0: "chosen so the 80 kg trim gives L/D 4.1 at 8.2 m/s (sea level), within the 7.4-8.7 m/s implied by 24 N/m^2 (docs/model.md section 8)"
   aerodynamics.Cm_alpha: "set A / B"
   aerodynamics.Cm_q: "set A / B"
-  aerodynamics.Cn_beta: "Ghoreyshi closed-wing CFD C_Mz_beta 0.0252 (physics.md 2.2 E): directionally stable"
+  aerodynamics.Cn_beta: "Ghoreyshi et al. closed-wing CFD C_Mz_beta 0.0252 (seed paper, Table 1): directionally stable"
   aerodynamics.Cn_p: "set B"
   aerodynamics.Cn_r: "set A / B"
-  aerodynamics.Cn_delta_a: "chosen so full asymmetric toggle turns 360 deg in about 10 s (MC1-1B: 8.8 s, physics.md 5)"
+  aerodynamics.Cn_delta_a: "chosen so full asymmetric toggle turns 360 deg in about 10 s (MC1-1B: 8.8 s, globalsecurity.org)"
   stall.alpha_stall_rad: "1.0 rad hands up: above the stalled-glide angle of attack (0.83 rad), so releasing the toggles always recovers"
   stall.alpha_stall_drop_full_brake_rad: "0.72: full brakes stall at 0.28 rad, reached about 1.5 s into a held full flare"
   stall.blend_width_rad: "0.02 rad (1 deg): an abrupt, but continuous, break"

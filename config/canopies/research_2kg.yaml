@@ -1,11 +1,11 @@
-# Small research parafoil, 2.2 kg system: coefficient set A of reference/physics.md section 2.2
+# Small research parafoil, 2.2 kg system: coefficient set A (docs/model.md section 7)
 # (yuliangzhong/6dof_parafoil_simulation ParamSetup.m), used as published. Scenario payload mass
 # 2.0308 kg reproduces the published system mass and inertia.
 name: research_2kg
 description: Small research parafoil (set A), 2.2 kg system, published coefficients.
 sources:
-  - "reference/physics.md section 2.2 set A (yuliangzhong/6dof_parafoil_simulation ParamSetup.m)"
-  - "reference/physics.md section 3.1 (Lissaman & Brown 1993) for apparent mass"
+  - "yuliangzhong/6dof_parafoil_simulation, ParamSetup.m (set A)"
+  - "Lissaman & Brown 1993, AIAA-93-1236, for apparent mass"
 geometry:
   area_m2: 1.5
   span_m: 1.88
@@ -56,7 +56,7 @@ assumptions:
   mass.canopy_mass_kg: "derived from the published c.g. positions, see the comment above"
   mass.canopy_inertia_kgm2: "derived from the published total inertia, see the comment above"
   payload.max_suspended_mass_kg: "not published; 1.4 x the published system mass"
-  aerodynamics.CY_beta: "set A's magnitude 0.23; sign chosen so the side force opposes sideslip, as in Ghoreyshi's CFD (-0.08, physics.md 2.2 E): with +0.23 in our convention (force = q S CY_beta beta) lateral motion diverges"
+  aerodynamics.CY_beta: "set A's magnitude 0.23; sign chosen so the side force opposes sideslip, as in Ghoreyshi et al.'s CFD (-0.08, seed paper Table 1): with +0.23 in our convention (force = q S CY_beta beta) lateral motion diverges"
   aerodynamics.Cl_beta: "not in set A; 0"
   aerodynamics.Cl_r: "not in set A; 0"
   aerodynamics.Cn_beta: "not in set A; 0"

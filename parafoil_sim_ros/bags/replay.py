@@ -68,16 +68,15 @@ def parser():
 
 def main(argv=None):
     import rclpy
-    from rclpy.utilities import remove_ros_args
     from rosgraph_msgs.msg import Clock
 
+    from ..cli import StopRequest, init_rclpy, split_ros_args
     from ..ros_messages import stamp
-    from ..shutdown import StopRequest, init_rclpy
     from .schema import message_class
 
-    argv = list(sys.argv if argv is None else ["parafoil-replay", *argv])
+    own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
     cli = parser()
-    args = cli.parse_args(remove_ros_args(argv)[1:])
+    args = cli.parse_args(own)
     if not (args.rate > 0 and math.isfinite(args.rate)):
         cli.error("--rate must be a finite number > 0")
     if not (args.start_offset >= 0 and math.isfinite(args.start_offset)):
@@ -94,8 +93,7 @@ def main(argv=None):
         print(f"parafoil-replay: {args.bag}: no messages to replay", file=sys.stderr)
         return 2
 
-    ros_args = argv + (["--ros-args", *[a for rule in args.remap for a in ("-r", rule)]] if args.remap else [])
-    init_rclpy(ros_args)
+    init_rclpy(ros_args + [a for rule in args.remap for a in ("-r", rule)])
     node = rclpy.create_node("parafoil_replay")
     publishers = {}
     for m in messages:

@@ -1,7 +1,7 @@
 """Aerodynamic forces and moments of the canopy and the payload, about the system c.g., FRD.
 
 Canopy (Lingard 1995 style, as used by Gunasinghe et al. 2017 and the coefficient sets of
-reference/physics.md section 2.2)::
+docs/model.md section 4)::
 
     alpha_c = alpha + mu                       (mu: rigging angle, body x to canopy chord)
     CL = CL0 + CL_alpha alpha_c + CL_delta_s delta_s

@@ -3,7 +3,7 @@
 Two laws, chosen by name (scenario key ``atmosphere``):
 
 * ``isa``: the U.S. Standard Atmosphere 1976 troposphere and lower stratosphere
-  (NOAA/NASA/USAF 1976, eqs. 23, 33a, 33b; constants as in reference/physics.md section 4).
+  (NOAA/NASA/USAF 1976, eqs. 23, 33a, 33b; constants in docs/model.md section 5).
 * ``seed_linear``: the seed's law rho = 1.2 - h/17500 (Gunasinghe et al. 2017). It gives only
   density; pressure and temperature are reported from the ISA so air-data topics stay defined.
 """

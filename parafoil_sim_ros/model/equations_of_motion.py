@@ -31,7 +31,7 @@ The derivative is a pure function compiled with numba: the RK4 kernel calls it f
 step, and the compiled form is what makes the model run hundreds of times faster than real time.
 Verification (test/test_equations_of_motion.py): closed-form motion under prescribed loads,
 conservation of body + fluid energy and impulse in torque-free motion, and F/(m + rho C) for
-heave from rest (reference/physics.md section 6).
+heave from rest (docs/model.md section 2).
 """
 from typing import NamedTuple
 

@@ -37,7 +37,7 @@ def point_mass_inertia(mass_kg, r_m):
 def lissaman_brown_per_rho(geometry):
     """Apparent masses A, B, C [m^3] and inertias I_A, I_B, I_C [m^5] per unit air density.
 
-    Lissaman & Brown 1993, AIAA-93-1236, as restated in reference/physics.md section 3.1, with
+    Lissaman & Brown 1993, AIAA-93-1236, as restated in docs/model.md section 3, with
     a* = a/b (arc height / span), t* = t/c and AR = b/c. The known bugs of public code are
     avoided: the relative values a*, t* are used where the formulas want them, a*^2 (not a^3),
     and 8/3 in floating point.

@@ -7,7 +7,7 @@ part scales below ``reference_height_m`` by the neutral log law
 (e.g. Stull, *An Introduction to Boundary Layer Meteorology*, 1988, eq. 9.7.5b).
 
 Turbulence follows the Dryden forming filters of MIL-F-8785C as restated in
-reference/physics.md section 4 (JSBSim FGWinds convention): scales and intensities from the
+docs/model.md section 6 (JSBSim FGWinds convention): scales and intensities from the
 low-altitude model below 1000 ft, constant L = 1750 ft and the exceedance-table intensity above
 2000 ft, linearly blended between. The u filter is first order and is stepped exactly (a
 Gauss-Markov process with the spectrum's variance and correlation time L/V); the v and w
@@ -25,7 +25,7 @@ KT_MPS = 0.514444
 # Wind at 20 ft (MIL-F-8785C low-altitude model) for each named intensity [kt].
 W20_KT = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
 # High-altitude sigma [ft/s] from the exceedance table at 2000 ft; midpoints of the ranges in
-# reference/physics.md section 4 (light 6.6-7.4, moderate 8.6-10.6). Severe: MIL-F-8785C
+# MIL-F-8785C's exceedance table as JSBSim codes it (light 6.6-7.4, moderate 8.6-10.6). Severe: MIL-F-8785C
 # figure 10 at 2000 ft. Assumption: midpoint of the quoted range.
 SIGMA_HIGH_FTPS = {"light": 7.0, "moderate": 9.6, "severe": 15.0}
 LOW_ALTITUDE_FT = 1000.0

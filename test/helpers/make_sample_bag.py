@@ -1,0 +1,52 @@
+"""Re-record bags/sample_toggles, the short run the tests and the README use:
+
+    ./dev run python test/helpers/make_sample_bag.py
+
+The default jump for about 8 s with a scripted console (right toggle, both, a NaN message that the
+node rejects, release) and one live parameter change (command_timeout_s), stopped with Ctrl-C.
+"""
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+import rclpy  # noqa: E402
+from rcl_interfaces.srv import SetParameters  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+
+import ros_harness as rh  # noqa: E402
+from conftest import REPO  # noqa: E402
+from parafoil_sim_ros.bags.bag_files import mcap_file, recover  # noqa: E402
+
+TARGET = REPO / "bags" / "sample_toggles"
+
+
+def main():
+    rclpy.init()
+    visualiser = rh.Visualiser("sample_maker")
+    with tempfile.TemporaryDirectory() as tmp:
+        with rh.running_node(params={"record": "true", "bag_dir": tmp}):
+            time.sleep(1.0)
+            console = rh.console("/toggles", "reliable", "2.0:0,0.4", "once:nan,0", "2.0:0.3,0.3", "2.0:0,0")
+            time.sleep(3.0)
+            request = SetParameters.Request(parameters=[Parameter("command_timeout_s", value=1.0).to_parameter_msg()])
+            assert visualiser.call(SetParameters, "/parafoil_sim/set_parameters", request).results[0].successful
+            assert console.wait(30) == 0
+            time.sleep(1.0)
+        (bag,) = [p for p in Path(tmp).iterdir() if p.is_dir()]
+        shutil.rmtree(TARGET, ignore_errors=True)
+        TARGET.mkdir(parents=True)
+        shutil.copy(mcap_file(bag), TARGET / f"{TARGET.name}.mcap")
+    kept, complete = recover(TARGET)  # rewritten under its new name, indexed, with metadata.yaml
+    assert complete
+    print(f"{TARGET}: {kept} messages, {(TARGET / f'{TARGET.name}.mcap').stat().st_size / 1e3:.0f} kB")
+    visualiser.close()
+    rclpy.shutdown()
+
+
+if __name__ == "__main__":
+    main()

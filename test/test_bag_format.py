@@ -1,0 +1,159 @@
+"""Recorded bags as rosbag2 (Jazzy and later) reads them: metadata.yaml decoded by a C++ program
+against Debian's yaml-cpp that mirrors rosbag2's version-9 decoder, the MCAP "rosbag2" metadata
+record, and RIHS01 type hashes that are the hash of the schema embedded in the bag (REP-2011)."""
+import copy
+import hashlib
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from mcap.reader import make_reader
+
+import ros_harness as rh
+from conftest import REPO
+from parafoil_sim_ros.bags.bag_files import INFINITE_DURATION, mcap_file, recover
+from parafoil_sim_ros.bags.schema import SEPARATOR
+
+pytestmark = pytest.mark.usefixtures("ros")
+SAMPLE = REPO / "bags" / "sample_toggles"
+CHECKER_SOURCE = REPO / "test" / "helpers" / "rosbag2_metadata_check.cpp"
+
+
+@pytest.fixture(scope="module")
+def checker(tmp_path_factory):
+    """The compiled rosbag2 metadata decoder (g++ and libyaml-cpp-dev: ./dev test installs them)."""
+    if shutil.which("g++") is None or not Path("/usr/include/yaml-cpp/yaml.h").exists():
+        pytest.fail("g++ and Debian's libyaml-cpp-dev are needed (./dev test installs them)")
+    binary = tmp_path_factory.mktemp("checker") / "rosbag2_metadata_check"
+    subprocess.run(["g++", "-std=c++17", "-O1", "-o", str(binary), str(CHECKER_SOURCE), "-lyaml-cpp"], check=True)
+    return binary
+
+
+def decode(checker, path, bare=False):
+    """(return code, {topic: line}, summary line, stderr) of the C++ decoder on a metadata file."""
+    result = subprocess.run([str(checker), str(path), *(["--bare"] if bare else [])], capture_output=True, text=True)
+    topics = {line.split()[1]: line for line in result.stdout.splitlines() if line.startswith("topic ")}
+    summary = next((line for line in result.stdout.splitlines() if line.startswith("bag ")), "")
+    return result.returncode, topics, summary, result.stderr
+
+
+@pytest.fixture(scope="module")
+def recorded_bag(tmp_path_factory, ros):
+    """A short live run recorded by the node, with toggles from a console, stopped by Ctrl-C."""
+    bag_dir = tmp_path_factory.mktemp("bags")
+    with rh.running_node(params={"record": "true", "bag_dir": bag_dir}):
+        trainee = rh.console("/toggles", "best_effort", "1.5:0.2,0.5")
+        assert trainee.wait(30) == 0
+    (bag,) = [p for p in bag_dir.iterdir() if p.is_dir()]
+    return bag
+
+
+def rihs01(type_name):
+    """REP-2011 type hash recomputed from the type description the package installs."""
+    package, _, type_ = type_name.split("/")
+    description = json.loads((Path(sys.prefix) / "share" / package / "msg" / f"{type_}.json").read_text())
+    hashable = copy.deepcopy(description["type_description_msg"])
+    for td in [hashable["type_description"], *hashable["referenced_type_descriptions"]]:
+        for field in td["fields"]:
+            field.pop("default_value", None)
+    text = json.dumps(hashable, ensure_ascii=True, allow_nan=False, indent=None, separators=(", ", ": "))
+    return "RIHS01_" + hashlib.sha256(text.encode()).hexdigest(), description["type_hashes"][0]["hash_string"]
+
+
+def schema_field_names(schema_text):
+    """{type: [field names]} of a ros2msg schema: the top-level type and every MSG: section."""
+    sections = schema_text.split(SEPARATOR + "\n")
+    out = {}
+    for i, section in enumerate(sections):
+        lines = section.splitlines()
+        name = None if i == 0 else lines.pop(0).removeprefix("MSG: ")
+        fields = []
+        for line in lines:
+            line = line.split("#", 1)[0].strip()
+            if line and "=" not in line:  # constants are not fields of the type description
+                fields.append(line.split()[1])
+        out[name] = fields
+    return out
+
+
+def test_metadata_yaml_decodes_with_rosbag2s_version_9_rules(checker, recorded_bag):
+    code, topics, summary, stderr = decode(checker, recorded_bag / "metadata.yaml")
+    assert code == 0, stderr
+    info = yaml.safe_load((recorded_bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert f"messages={info['message_count']} counted={info['message_count']}" in summary
+    assert "version=9" in summary and "distro=kilted" in summary
+    infinite = f"{INFINITE_DURATION['sec']}.{INFINITE_DURATION['nsec']}"
+    assert infinite == "9223372036.854775807"  # RMW_DURATION_INFINITE as rosbag2 writes it
+    for topic in ("/pose", "/odom", "/clock", "/toggles", "/phase", "/diagnostics"):
+        assert f"deadline={infinite} lifespan={infinite}" in topics[topic]
+        assert "hash=RIHS01_" in topics[topic]
+    assert "depth=1 reliability=reliable durability=transient_local" in topics["/phase"]
+    assert "depth=10 reliability=best_effort durability=volatile" in topics["/toggles"]
+    assert "depth=10 reliability=reliable durability=volatile" in topics["/pose"]
+
+
+def test_the_decoder_refuses_the_string_form_rosbag2_cannot_read(checker, recorded_bag, tmp_path):
+    # The encoding of metadata versions < 9 under version 9 (what the project wrote before): refused.
+    info = yaml.safe_load((recorded_bag / "metadata.yaml").read_text())
+    for topic in info["rosbag2_bagfile_information"]["topics_with_message_count"]:
+        topic["topic_metadata"]["offered_qos_profiles"] = yaml.safe_dump(topic["topic_metadata"]["offered_qos_profiles"])
+    (tmp_path / "metadata.yaml").write_text(yaml.safe_dump(info))
+    code, _, _, stderr = decode(checker, tmp_path / "metadata.yaml")
+    assert code == 1 and "bad conversion" in stderr
+
+
+def test_the_mcap_file_carries_rosbag2s_metadata_record_and_type_hashes(checker, recorded_bag, tmp_path):
+    with open(mcap_file(recorded_bag), "rb") as stream:
+        reader = make_reader(stream)
+        records = {m.name: m.metadata for m in reader.iter_metadata()}
+        summary = reader.get_summary()
+    assert records["rosbag2"]["ROS_DISTRO"] == "kilted"
+    (tmp_path / "serialized.yaml").write_text(records["rosbag2"]["serialized_metadata"])
+    code, topics, _, stderr = decode(checker, tmp_path / "serialized.yaml", bare=True)
+    assert code == 0, stderr
+    assert set(topics) == {c.topic for c in summary.channels.values()}
+    assert {m.name for m in summary.metadata_indexes} >= {"rosbag2", "parafoil_sim_setup"}
+    assert {a.name for a in summary.attachment_indexes} == {"scenario.yaml", "canopy.yaml"}
+    for channel in summary.channels.values():
+        schema = summary.schemas[channel.schema_id]
+        computed, installed = rihs01(schema.name)
+        assert channel.metadata["topic_type_hash"] == computed == installed, channel.topic
+        assert f"hash={computed}" in topics[channel.topic]
+        assert isinstance(yaml.safe_load(channel.metadata["offered_qos_profiles"]), list)  # string in MCAP
+
+
+def test_each_type_hash_describes_the_schema_embedded_in_the_bag(recorded_bag):
+    with open(mcap_file(recorded_bag), "rb") as stream:
+        summary = make_reader(stream).get_summary()
+    for schema in summary.schemas.values():
+        package, _, type_ = schema.name.split("/")
+        description = json.loads((Path(sys.prefix) / "share" / package / "msg" / f"{type_}.json").read_text())
+        described = {td["type_name"]: [f["name"] for f in td["fields"]]
+                     for td in [description["type_description_msg"]["type_description"],
+                                *description["type_description_msg"]["referenced_type_descriptions"]]}
+        embedded = schema_field_names(schema.data.decode())
+        assert embedded.pop(None) == described[schema.name]
+        for short_name, fields in embedded.items():  # MSG: pkg/Type sections
+            pkg, typ = short_name.split("/")
+            assert fields == described[f"{pkg}/msg/{typ}"], (schema.name, short_name)
+
+
+def test_recovered_and_shipped_bags_decode_too(checker, recorded_bag, tmp_path):
+    crashed = tmp_path / "crashed"
+    crashed.mkdir()
+    data = mcap_file(recorded_bag).read_bytes()
+    (crashed / "crashed.mcap").write_bytes(data[: len(data) * 2 // 3])  # a kill -9 mid-chunk
+    kept, complete = recover(crashed)
+    assert kept > 0 and not complete
+    for bag in (crashed, SAMPLE):
+        code, topics, _, stderr = decode(checker, bag / "metadata.yaml")
+        assert code == 0, (bag, stderr)
+        assert all(re.search(r"hash=RIHS01_[0-9a-f]{64}", line) for line in topics.values()), bag
+    with open(mcap_file(SAMPLE), "rb") as stream:
+        summary = make_reader(stream).get_summary()
+    assert summary.metadata_indexes and summary.attachment_indexes, "Foxglove lists the run's set-up"

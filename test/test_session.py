@@ -1,0 +1,112 @@
+"""The ROS-free run core: commands and watchdog in sim time, the clock, phases and events, and the
+headless runner built on it. No DDS here: the node only wires this to topics."""
+import math
+
+import pytest
+
+from conftest import CONFIG
+from parafoil_sim_ros.commands import BadToggleMessage, CommandSettings
+from parafoil_sim_ros.model.scenario import load_scenario
+from parafoil_sim_ros.session import FLYING, LANDED, Session, run_scenario
+
+DT_NS = 10_000_000
+
+
+@pytest.fixture(scope="module")
+def default_scenario():
+    return load_scenario(CONFIG / "scenarios" / "default.yaml")
+
+
+@pytest.fixture(scope="module")
+def low_scenario(tmp_path_factory):
+    """RA-1 from 15 m in calm air: touchdown within a few seconds."""
+    path = tmp_path_factory.mktemp("scenarios") / "low.yaml"
+    path.write_text(f"canopy: {CONFIG / 'canopies' / 'ra1.yaml'}\npayload_mass_kg: 80\n"
+                    "initial: {altitude_m: 15}\nduration_s: 60\ntoggles: [[0, 0, 0]]\n")
+    return load_scenario(path)
+
+
+def test_clock_starts_one_step_in_and_never_goes_back_across_resets(default_scenario):
+    session = Session(default_scenario)
+    first = session.start()
+    assert first.clock_ns == DT_NS and first.phase_changed and first.phase == FLYING
+    assert [e.kind for e in first.events] == ["run_started"]
+    stamps = [session.step().clock_ns for _ in range(5)]
+    assert stamps == [DT_NS * k for k in range(2, 7)]
+    again = session.reset()
+    assert again.clock_ns == 7 * DT_NS and again.run_index == 1 and again.phase_changed
+    assert again.observation.step_index == 0  # the model starts over; sim time does not
+
+
+def test_watchdog_eases_to_hands_up_after_the_timeout_in_sim_time(default_scenario):
+    session = Session(default_scenario, CommandSettings(command_timeout_s=0.5))
+    session.start()
+    session.receive_toggles([0.0, 1.0])
+    received_ns = session.clock_ns
+    while session.clock_ns - received_ns <= 500_000_000:
+        assert session.command() == (0.0, 1.0)
+        session.step()
+    assert session.command() == (0.0, 0.0)
+    assert session.status()["command_timed_out"] and session.commands.counters.timeouts == 1
+    session.receive_toggles([0.4, 0.0])  # fresh toggles take over again
+    assert session.command() == (0.4, 0.0) and not session.status()["command_timed_out"]
+
+
+def test_bad_messages_are_counted_and_the_last_command_holds(default_scenario):
+    session = Session(default_scenario)
+    session.start()
+    session.receive_toggles([0.3, 0.6])
+    for bad in ([0.5], [math.nan, 0.0], [0.0, math.inf]):
+        with pytest.raises(BadToggleMessage):
+            session.receive_toggles(bad)
+    assert session.receive_toggles([0.0, 1.7]) is True  # clamped
+    assert session.command() == (0.0, 1.0)
+    counters = session.commands.counters
+    assert (counters.received, counters.rejected, counters.clamped) == (5, 3, 1)
+
+
+def test_live_settings_remap_the_next_messages(default_scenario):
+    session = Session(default_scenario)
+    session.start()
+    session.configure(CommandSettings(toggle_axes=(2, 5), toggle_input_range=(1.0, -1.0)))
+    session.receive_toggles([0, 0, 1.0, 0, 0, -1.0])  # gamepad triggers: left at rest, right fully in
+    assert session.command() == (0.0, 1.0)
+    with pytest.raises(ValueError, match="toggle_axes"):
+        CommandSettings(toggle_axes=(1, 1))
+
+
+def test_touchdown_then_the_run_completes_one_sim_second_later(low_scenario):
+    session = Session(low_scenario)
+    session.start()
+    kinds = []
+    while not session.run_complete:
+        frame = session.step()
+        kinds += [(e.kind, frame.clock_ns) for e in frame.events]
+        assert session.clock_ns < 60e9
+    (touchdown_ns,) = [t for kind, t in kinds if kind == "touchdown"]
+    (complete_ns,) = [t for kind, t in kinds if kind == "run_complete"]
+    assert complete_ns - touchdown_ns == 1_000_000_000
+    assert session.phase == LANDED and frame.observation.touchdown.vertical_speed_mps > 0
+
+
+def test_the_runner_flies_the_schedule_by_run_time_through_the_same_core(low_scenario, default_scenario):
+    observations = run_scenario(low_scenario)
+    assert observations[-1].landed and observations[0].t_s == 0.0
+    # The same steps by hand with the schedule's (constant) command give the same states, bit for bit.
+    session = Session(low_scenario)
+    session.start()
+    for expected in observations[1:]:
+        assert (session.step().observation.x == expected.x).all()
+
+
+def test_a_diverged_model_holds_its_last_state_and_reports_it(default_scenario, monkeypatch):
+    session = Session(default_scenario)
+    session.start()
+    session.step()
+    held = session.frame.observation
+    from parafoil_sim_ros.model import simulator
+    monkeypatch.setattr(simulator, "propagate", lambda x, *a, **k: x * math.nan)
+    frame = session.step()
+    assert [e.kind for e in frame.events] == ["diverged"] and frame.observation is held
+    assert "non-finite" in session.status()["diverged"]
+    assert session.step().clock_ns == frame.clock_ns + DT_NS  # still published, still counting
