@@ -157,3 +157,30 @@ def test_recovered_and_shipped_bags_decode_too(checker, recorded_bag, tmp_path):
     with open(mcap_file(SAMPLE), "rb") as stream:
         summary = make_reader(stream).get_summary()
     assert summary.metadata_indexes and summary.attachment_indexes, "Foxglove lists the run's set-up"
+
+
+def test_recorded_cdr_is_exactly_as_long_as_its_content():
+    # rosbags refuses a message with bytes past its content; rclpy's ParameterValue has 8 (cdr.py).
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    from nav_msgs.msg import Odometry
+    from rcl_interfaces.msg import ParameterEvent
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import deserialize_message, serialize_message
+    from rosbags.typesys import Stores, get_typestore
+    from sensor_msgs.msg import Joy
+
+    from parafoil_sim_ros.bags.cdr import cdr_length
+    for msg in (Joy(axes=[0.1, 0.2], buttons=[1]), Odometry(child_frame_id="base_link"),
+                DiagnosticArray(status=[DiagnosticStatus(name="a", values=[KeyValue(key="k", value="v")])])):
+        assert cdr_length(msg) == len(serialize_message(msg)), type(msg)  # agrees where rclpy is exact
+    event = ParameterEvent(node="/parafoil_sim", changed_parameters=[
+        Parameter(name, value=value).to_parameter_msg()
+        for name, value in (("toggle_axes", [2, 3]), ("real_time_factor", 2.5), ("record", False),
+                            ("bag_dir", "bags"), ("toggle_input_range", [1.0, -1.0]))])
+    data = serialize_message(event)
+    trimmed = data[:cdr_length(event)]
+    assert len(trimmed) < len(data)
+    decoded = get_typestore(Stores.ROS2_KILTED).deserialize_cdr(trimmed, "rcl_interfaces/msg/ParameterEvent")
+    assert [p.name for p in decoded.changed_parameters][0] == "toggle_axes"
+    assert list(decoded.changed_parameters[0].value.integer_array_value) == [2, 3]
+    assert deserialize_message(trimmed, ParameterEvent) == event

@@ -191,7 +191,7 @@ def test_resimulation_reports_the_first_diverging_step(tmp_path):
                                                                 ids[("s", record.schema_id)], record.metadata)
             elif kind == "Message":
                 writer.add_message(ids[("c", record.channel_id)], record.log_time, record.data, record.publish_time)
-            elif isinstance(record, Metadata):
+            elif isinstance(record, Metadata) and record.name == SETUP_METADATA:
                 metadata = dict(record.metadata)
                 metadata["canopy_yaml"] = metadata["canopy_yaml"].replace("CD0: 0.125", "CD0: 0.126")
                 writer.add_metadata(record.name, metadata)

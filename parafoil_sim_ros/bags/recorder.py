@@ -12,15 +12,19 @@ import threading
 import time
 from pathlib import Path
 
+from rcl_interfaces.msg import ParameterEvent
 from rclpy.serialization import serialize_message
 
 from .bag_files import (SETUP_METADATA, BagSummary, TopicCount, add_rosbag2_metadata, bag_metadata, open_writer,
                         qos_profiles, qos_yaml, write_metadata_yaml)
+from .cdr import cdr_length
 from .schema import schema_text, type_hash, type_name
 
 FLUSH_PERIOD_S = 1.0
 MAX_QUEUED = 50_000  # ~5 s of every topic at 100 Hz: beyond that the disk is not keeping up
 _CLOSE = object()
+# Types rclpy serializes with bytes beyond their content (see cdr.py): trimmed, so every reader reads them.
+OVERSIZED_TYPES = (ParameterEvent,)
 
 
 class BagRecorder:
@@ -94,7 +98,10 @@ class BagRecorder:
                 "offered_qos_profiles": qos_yaml(profiles), "topic_type_hash": type_hash(name)})
             self._channels[topic] = channel
             self._summary.topics[topic] = TopicCount(name, profiles, type_hash(name))
-        self._writer.add_message(channel, log_time_ns, serialize_message(msg), log_time_ns)
+        data = serialize_message(msg)
+        if type(msg) in OVERSIZED_TYPES:
+            data = data[:cdr_length(msg)]
+        self._writer.add_message(channel, log_time_ns, data, log_time_ns)
         self._summary.add(topic, log_time_ns)
         self.written += 1
 
