@@ -134,7 +134,7 @@ class ParafoilSimNode(Node):
 
     def _publisher(self, msg_type, name, qos):
         publisher = self.create_publisher(msg_type, name, qos)
-        self._offered[publisher] = OFFERED[id(qos)]
+        self._offered[publisher] = (publisher.topic_name, OFFERED[id(qos)])  # resolved name, looked up once
         return publisher
 
     def _tick_period_s(self):
@@ -186,7 +186,8 @@ class ParafoilSimNode(Node):
 
     # -- recording ------------------------------------------------------------------------------
     def _record(self, publisher, msg):
-        self.recordings.record(publisher.topic_name, msg, self.session.clock_ns, self._offered[publisher])
+        topic, qos = self._offered[publisher]
+        self.recordings.record(topic, msg, self.session.clock_ns, qos)
 
     def _start_recording(self, frame):
         """A bag for the frame's run from this frame on (mid-run if record was just switched on)."""
