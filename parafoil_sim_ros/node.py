@@ -254,6 +254,7 @@ class ParafoilSimNode(Node):
             self.pacer.max_catch_up_steps = changed["max_catch_up_steps"]
         if changed.keys() & {"rate_hz", "real_time_factor"}:
             self.tick_timer.timer_period_ns = int(self._tick_period_s() * 1e9)
+            self.pacer.stats.clear_periods()  # period percentiles describe the new timer only
         if "bag_dir" in changed:
             self.recordings.set_bag_dir(changed["bag_dir"])
         if "record" in changed:

@@ -23,6 +23,10 @@ class TickStats:
     overruns: int = 0
     steps: int = 0
 
+    def clear_periods(self):
+        self.periods_s.clear()
+        self.durations_s.clear()
+
     def record(self, period_s, duration_s):
         for series, value in ((self.periods_s, period_s), (self.durations_s, duration_s)):
             series.append(value)

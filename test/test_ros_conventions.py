@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 import pytest
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from mcap.reader import make_reader
 from mcap.writer import Writer
@@ -92,8 +93,13 @@ def test_malformed_ros_arguments_are_reported_without_a_traceback():
     assert "Traceback" not in result.stderr
 
 
+def diagnostics(msg):
+    return {kv.key: kv.value for kv in msg.status[0].values}
+
+
 def test_live_parameters_apply_and_the_others_are_refused_with_a_reason(visualiser):
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
     visualiser.subscribe(Joy, "/toggles/applied")
     with rh.running_node():
         visualiser.wait_for("/clock", 50)
@@ -101,7 +107,9 @@ def test_live_parameters_apply_and_the_others_are_refused_with_a_reason(visualis
         assert set_parameters(visualiser, real_time_factor=4.0) == [(True, "")]
         assert sim_rate(visualiser) == pytest.approx(4.0, rel=0.15)
         assert set_parameters(visualiser, real_time_factor=1.0, rate_hz=50.0) == [(True, ""), (True, "")]
-        assert sim_rate(visualiser) == pytest.approx(1.0, rel=0.15)
+        assert sim_rate(visualiser) == pytest.approx(1.0, rel=0.15)  # two steps a tick now
+        visualiser.wait_for("/diagnostics", predicate=lambda m: abs(
+            float(diagnostics(m)["period_p50_ms"]) - 20.0) < 2.0, timeout_s=5.0)  # the timer runs at 50 Hz
 
         # toggle_axes: a console whose right toggle is axis 3 turns the canopy only once mapped.
         trainee = rh.console("/toggles", "reliable", "1.0:0,0,0,0.8")
