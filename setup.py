@@ -29,13 +29,13 @@ setup(
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
-            "parafoil-sim = parafoil_sim_ros.node:main",
-            "parafoil-sim-run = parafoil_sim_ros.run_scenario:main",
-            "parafoil-console = parafoil_sim_ros.console:main",
-            "parafoil-bag-recover = parafoil_sim_ros.bags.recover:main",
-            "parafoil-replay = parafoil_sim_ros.bags.replay:main",
-            "parafoil-resim = parafoil_sim_ros.bags.resim:main",
-            "parafoil-plot = parafoil_sim_ros.bags.plot:main",
+            "parafoil-sim = parafoil_sim_ros.cli:sim",
+            "parafoil-sim-run = parafoil_sim_ros.cli:sim_run",
+            "parafoil-console = parafoil_sim_ros.cli:console",
+            "parafoil-bag-recover = parafoil_sim_ros.cli:bag_recover",
+            "parafoil-replay = parafoil_sim_ros.cli:replay",
+            "parafoil-resim = parafoil_sim_ros.cli:resim",
+            "parafoil-plot = parafoil_sim_ros.cli:plot",
         ],
     },
 )

@@ -4,13 +4,16 @@ Arguments: ``--ros-args ... [--]`` blocks go to rclpy (remapping, -p, logging), 
 tool's own argparse; split here rather than with rclpy's remove_ros_args, which also takes bare
 ``a:=b`` tokens (rcl's deprecated remap syntax) that a tool's own ``--remap FROM:=TO`` uses.
 
-Stops: Ctrl-C and SIGTERM ask to stop, and the loop stops.
+Stops: Ctrl-C and SIGTERM ask to stop, and the loop stops. Before an executable has installed its
+handlers (while it imports rclpy, numba and the model), Ctrl-C ends it quietly: the console scripts
+are the launchers below, which import the tool's module only when they run.
 
 rclpy's own handlers shut the context down from inside the signal, so a publish that is under way
 at that moment fails ("publisher's context is invalid") with a traceback. Each executable here
 instead inits rclpy with its signal handlers off and installs these, which only set a flag: the
 main loop sees it between callbacks, closes what it has open (the bag) and then shuts rclpy down.
 """
+import importlib
 import signal
 
 
@@ -56,3 +59,22 @@ def init_rclpy(args):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
     rclpy.init(args=["--ros-args", *args] if args else [], signal_handler_options=SignalHandlerOptions.NO)
+
+
+def _launcher(module):
+    def run():
+        try:
+            return importlib.import_module(module).main()
+        except KeyboardInterrupt:  # Ctrl-C during start-up, before StopRequest: nothing to close yet
+            return 130
+    run.__doc__ = f"The console script of {module}."
+    return run
+
+
+sim = _launcher("parafoil_sim_ros.node")
+sim_run = _launcher("parafoil_sim_ros.run_scenario")
+console = _launcher("parafoil_sim_ros.console")
+bag_recover = _launcher("parafoil_sim_ros.bags.recover")
+replay = _launcher("parafoil_sim_ros.bags.replay")
+resim = _launcher("parafoil_sim_ros.bags.resim")
+plot = _launcher("parafoil_sim_ros.bags.plot")

@@ -8,6 +8,7 @@ import sys
 import threading
 import time
 from collections import defaultdict
+from pathlib import Path
 
 import rclpy
 from rclpy.experimental import EventsExecutor
@@ -25,12 +26,17 @@ BEST_EFFORT = QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
+def command(name):
+    """An installed console script of this package (what a user runs), e.g. command("parafoil-sim")."""
+    return str(Path(sys.executable).parent / name)
+
+
 def start_node(*ros_args, namespace=None, params=None, log=None, preexec_fn=None):
     """The simulator node as a separate process (recording off unless params say otherwise).
 
     Its output goes to a pipe that stop() reads, so keep runs short or pass a log file.
     """
-    args = [sys.executable, "-m", "parafoil_sim_ros.node", "--ros-args", "-p", "record:=false"]
+    args = [command("parafoil-sim"), "--ros-args", "-p", "record:=false"]
     for name, value in (params or {}).items():
         args += ["-p", f"{name}:={value}"]
     if namespace:

@@ -4,7 +4,6 @@ import os
 import pty
 import struct
 import subprocess
-import sys
 import termios
 import threading
 import time
@@ -54,7 +53,7 @@ class Terminal:
 def test_console_keys_change_the_toggles_the_node_reports(visualiser):
     visualiser.subscribe(Joy, "/toggles/applied")
     with rh.running_node():
-        terminal = Terminal(sys.executable, "-m", "parafoil_sim_ros.console")
+        terminal = Terminal(rh.command("parafoil-console"))
         terminal.wait_for_text("altitude")
         terminal.wait_for_text("flying")  # the latched phase (curses redraws only what changed)
         terminal.type("l" * 10)  # ten presses of the right toggle: half brake

@@ -4,7 +4,6 @@ import resource
 import shutil
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -36,9 +35,13 @@ STATE_TOPICS = {"/pose": "geometry_msgs/msg/PoseStamped", "/twist": "geometry_ms
                 "/air_data/temperature": "sensor_msgs/msg/Temperature", "/toggles/applied": "sensor_msgs/msg/Joy"}
 
 
+TOOLS = {"recover": "parafoil-bag-recover", "replay": "parafoil-replay", "resim": "parafoil-resim",
+         "plot": "parafoil-plot"}
+
+
 def tool(name, *args, timeout=120):
-    """One of the bag tools (parafoil_sim_ros.bags.NAME) as its own process, as a user runs it."""
-    return subprocess.run([sys.executable, "-m", f"parafoil_sim_ros.bags.{name}", *map(str, args)], cwd=REPO,
+    """One of the bag tools as its own process, the installed command a user runs."""
+    return subprocess.run([rh.command(TOOLS[name]), *map(str, args)], cwd=REPO,
                           env={**os.environ, **rh.ROS_ENV}, capture_output=True, text=True, timeout=timeout)
 
 
@@ -235,7 +238,7 @@ def test_sigterm_loses_nothing_and_leaves_an_indexed_bag(tmp_path, visualiser):
 
 
 def test_replay_stops_cleanly_on_ctrl_c():
-    replay = subprocess.Popen([sys.executable, "-m", "parafoil_sim_ros.bags.replay", str(SAMPLE), "--loop", "--wait", "0"], cwd=REPO,
+    replay = subprocess.Popen([rh.command("parafoil-replay"), str(SAMPLE), "--loop", "--wait", "0"], cwd=REPO,
                               env={**os.environ, **rh.ROS_ENV}, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     time.sleep(2.5)
     replay.send_signal(signal.SIGINT)

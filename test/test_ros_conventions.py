@@ -68,6 +68,18 @@ def test_ctrl_c_always_ends_cleanly_with_the_bag_closed(tmp_path, visualiser):
     assert diverged_at is None and steps > 100, detail
 
 
+@pytest.mark.parametrize("args, delay_s", [(["parafoil-sim", "--ros-args", "-p", "record:=false"], 0.3),
+                                           (["parafoil-sim", "--ros-args", "-p", "record:=false"], 1.0),
+                                           (["parafoil-replay", str(SAMPLE)], 0.3)])
+def test_ctrl_c_during_start_up_ends_quietly(args, delay_s):
+    process = subprocess.Popen([rh.command(args[0]), *args[1:]], cwd=REPO, env={**os.environ, **rh.ROS_ENV},
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    time.sleep(delay_s)  # while it imports rclpy, numba and the model
+    code, output = rh.stop(process)
+    assert code in (0, 130), output
+    assert not any(word in output for word in CRASH_WORDS), output
+
+
 @pytest.mark.parametrize("argument, named", [
     ("real_time_factor:=-1.0", "real_time_factor"),
     ("rate_hz:=fast", "rate_hz"),
@@ -78,7 +90,7 @@ def test_ctrl_c_always_ends_cleanly_with_the_bag_closed(tmp_path, visualiser):
     ("scenario:=scenarios/missing.yaml", "missing.yaml"),
 ])
 def test_a_bad_parameter_value_is_named_without_a_traceback(argument, named):
-    result = subprocess.run([sys.executable, "-m", "parafoil_sim_ros.node", "--ros-args", "-p", "record:=false",
+    result = subprocess.run([rh.command("parafoil-sim"), "--ros-args", "-p", "record:=false",
                              "-p", argument], cwd=REPO, env={**os.environ, **rh.ROS_ENV}, capture_output=True,
                             text=True, timeout=60)
     assert result.returncode == 2
@@ -87,7 +99,7 @@ def test_a_bad_parameter_value_is_named_without_a_traceback(argument, named):
 
 
 def test_malformed_ros_arguments_are_reported_without_a_traceback():
-    result = subprocess.run([sys.executable, "-m", "parafoil_sim_ros.node", "--ros-args", "-p", "rate_hz"],
+    result = subprocess.run([rh.command("parafoil-sim"), "--ros-args", "-p", "rate_hz"],
                             cwd=REPO, env={**os.environ, **rh.ROS_ENV}, capture_output=True, text=True, timeout=60)
     assert result.returncode == 2 and "bad ROS arguments" in result.stderr, result.stderr
     assert "Traceback" not in result.stderr
@@ -180,7 +192,7 @@ def test_live_changes_are_recorded_and_resimulation_honours_them(tmp_path, visua
 def test_console_takes_standard_ros_arguments(visualiser):
     visualiser.subscribe(Joy, "/jumper2/toggles/applied")
     with rh.running_node(namespace="/jumper2"):
-        terminal = Terminal(sys.executable, "-m", "parafoil_sim_ros.console", "--ros-args", "-r", "__ns:=/jumper2")
+        terminal = Terminal(rh.command("parafoil-console"), "--ros-args", "-r", "__ns:=/jumper2")
         terminal.wait_for_text("/jumper2")
         terminal.wait_for_text("altitude")
         terminal.type("a" * 4)
@@ -193,7 +205,7 @@ def test_console_takes_standard_ros_arguments(visualiser):
 def test_replay_renames_topics_like_ros2_bag_play(visualiser, how):
     visualiser.subscribe(PoseStamped, "/other/pose")
     visualiser.subscribe(PoseStamped, "/pose")
-    result = subprocess.run([sys.executable, "-m", "parafoil_sim_ros.bags.replay", str(SAMPLE), "--rate", "8",
+    result = subprocess.run([rh.command("parafoil-replay"), str(SAMPLE), "--rate", "8",
                              "--topics", "/pose", "--wait", "10", "--wait-for", "/pose", *how], cwd=REPO,
                             env={**os.environ, **rh.ROS_ENV}, capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr

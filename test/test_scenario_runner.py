@@ -2,6 +2,7 @@
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,7 +17,7 @@ REQUIRED = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_ra
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "parafoil_sim_ros.run_scenario", *map(str, args)],
+    return subprocess.run([str(Path(sys.executable).parent / "parafoil-sim-run"), *map(str, args)],
                           capture_output=True, text=True, cwd=REPO, timeout=300)
 
 
