@@ -120,13 +120,15 @@ def test_pause_stops_clock_and_stepping_and_reset_restarts_the_run(visualiser):
         visualiser.wait_for("/pose", 200)
         assert visualiser.call(SetBool, "/pause", SetBool.Request(data=True)).success
         time.sleep(0.3)
+        paused_at_ns = stamp_ns(visualiser.get("/pose")[-1][1].header.stamp)
         visualiser.clear()
         time.sleep(1.0)
         assert visualiser.get("/clock") == [] and visualiser.get("/pose") == []
         assert visualiser.call(SetBool, "/pause", SetBool.Request(data=False)).success
         resumed = visualiser.wait_for("/pose", 20)
-        altitude_before_reset = resumed[-1].pose.position.z
-        assert altitude_before_reset < 1000.0 - 1.0
+        # stepping goes on from where it stopped (altitude is no test: light turbulence may lift the canopy)
+        assert stamp_ns(resumed[0].header.stamp) == paused_at_ns + DT_NS
+        assert abs(resumed[-1].pose.position.x) > 1.0  # it has flown from the origin
         assert visualiser.call(Trigger, "/reset", Trigger.Request()).success
         after = visualiser.wait_for("/pose", predicate=lambda m: m.pose.position.z > 999.5, timeout_s=5)
         assert after[0].pose.position.x == pytest.approx(0.0, abs=1e-9)
