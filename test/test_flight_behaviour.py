@@ -116,6 +116,30 @@ def test_ra1_at_80kg_matches_published_glide_ratio_and_implied_speeds(ra1):
     assert 1.8 <= airspeed * math.sin(gamma) <= 2.7
 
 
+def test_research_parafoil_full_one_sided_turn_matches_its_source_simulations_0_19_radps(research_2kg):
+    # set A's own simulation reports a maximum turn rate of 0.19 rad/s with delta_s = (l + r) / 2
+    # (docs/model.md section 7); with min(l, r) this model turned at 0.233 rad/s.
+    assert research_2kg.controls.brake_mapping == "mean"
+    sim = ParafoilSimulator(research_2kg, 2.0308, altitude_m=500.0)
+    turning = fly(sim, lambda t: (0.0, 1.0), 60.0)[-1000:]  # the steady spiral, after the entry
+    yaw_rate = np.mean([np.diff(np.unwrap([compass_heading(o) for o in turning])) / sim.dt_s])
+    assert yaw_rate == pytest.approx(0.19, rel=0.05)
+
+
+def test_the_brake_pitching_moment_is_cm_delta_s_times_q_s_c(research_2kg):
+    # Closed form: with the brakes' lift and drag increments removed, pulling both toggles changes
+    # only the pitching moment about the canopy, by q S c Cm_delta_s.
+    from parafoil_sim_ros.model.aerodynamics import canopy_loads
+    aero = aero_parameters(research_2kg)._replace(CL_delta_s=0.0, CD_delta_s=0.0, Cm_delta_s=-0.05,
+                                                  alpha_stall_drop_full_brake_rad=0.0)
+    r, v, omega, rho = np.array([0.0, 0.0, -1.2]), np.array([4.9, 0.0, 0.6]), np.zeros(3), 1.2
+    force_up, moment_up = canopy_loads(aero, r, v, omega, rho, 0.0, 0.0)
+    force_braked, moment_braked = canopy_loads(aero, r, v, omega, rho, 1.0, 0.0)
+    q_s = 0.5 * rho * float(v @ v) * aero.area_m2
+    np.testing.assert_allclose(force_braked, force_up, atol=1e-12)
+    np.testing.assert_allclose(moment_braked - moment_up, [0.0, q_s * aero.chord_m * -0.05, 0.0], atol=1e-9)
+
+
 def test_research_parafoil_matches_its_published_glide_speeds(research_2kg):
     # set A's own simulation (docs/model.md section 7): 4.82 m/s horizontal, 1.515 m/s vertical at delta_s 0.
     props = system_mass_properties(research_2kg, 2.0308)

@@ -39,6 +39,7 @@ aerodynamics:
   Cm0: -0.08
   Cm_alpha: -0.72
   Cm_q: -1.49
+  Cm_delta_s: 0.0
   Cn_beta: 0.0252
   Cn_p: -0.082
   Cn_r: -0.27
@@ -50,6 +51,7 @@ stall:
   CD_post_stall: 1.0
 controls:
   toggle_rate_limit_per_s: 4.0
+  brake_mapping: min
 assumptions:
   geometry.span_m: "b = sqrt(S AR) with AR 2.0 assumed (Rimani 2022 Table 1)"
   geometry.chord_m: "c = sqrt(S / AR) with AR 2.0"
@@ -84,3 +86,5 @@ assumptions:
   stall.blend_width_rad: "0.02 rad (1 deg): an abrupt, but continuous, break"
   stall.CD_post_stall: "1.0, a deflating canopy between flat plate (1.2) and round canopy (0.75)"
   controls.toggle_rate_limit_per_s: "full travel in 0.25 s, a fast human arm stroke"
+  controls.brake_mapping: "min, as Slegers & Costello 2003 map toggles; Cm0, CD0 and Cn_delta_a were calibrated with it"
+  aerodynamics.Cm_delta_s: "0 while Cm0, CD0 and the stall are calibrated without it; Ghoreyshi et al.'s closed wing (C_My_delta -0.0465 per rad of one trailing edge, seed paper Table 1; both edges near 45 deg at full brake) would give about -0.073, which with today's brake-lowered stall angle keeps full brakes from stalling: it lands with the re-derived RA-1 set"

@@ -40,6 +40,7 @@ aerodynamics:
   Cm0: 0.1
   Cm_alpha: -0.72
   Cm_q: -1.49
+  Cm_delta_s: 0.0
   Cn_beta: 0.0
   Cn_p: 0.0
   Cn_r: -0.27
@@ -51,6 +52,7 @@ stall:
   CD_post_stall: 1.0
 controls:
   toggle_rate_limit_per_s: 4.0
+  brake_mapping: mean
 assumptions:
   geometry.rigging_angle_rad: "not in set A; 0 (the set's coefficients are taken to be about body axes)"
   mass.canopy_mass_kg: "derived from the published c.g. positions, see the comment above"
@@ -66,3 +68,4 @@ assumptions:
   stall.blend_width_rad: "not published; 0.05 rad (3 deg) transition"
   stall.CD_post_stall: "not published; 1.0, a deflating canopy between flat plate (1.2) and round canopy (0.75)"
   controls.toggle_rate_limit_per_s: "not published; full travel in 0.25 s, a fast human arm stroke"
+  aerodynamics.Cm_delta_s: "set A's source has no brake pitching moment: 0"

@@ -8,7 +8,7 @@ docs/model.md section 4)::
     CD = CD0 + CD_alpha2 alpha_c^2 + CD_delta_s delta_s
     CY = CY_beta beta
     Cl = Cl_beta beta + Cl_p p b/2V + Cl_r r b/2V + Cl_delta_a delta_a      (times q S b)
-    Cm = Cm0 + Cm_alpha alpha_c + Cm_q q c/2V                              (times q S c)
+    Cm = Cm0 + Cm_alpha alpha_c + Cm_q q c/2V + Cm_delta_s delta_s         (times q S c)
     Cn = Cn_beta beta + Cn_p p b/2V + Cn_r r b/2V + Cn_delta_a delta_a      (times q S b)
 
 Lift is normal to the canopy's air-relative velocity in the body x-z plane, drag opposite to it,
@@ -124,7 +124,7 @@ def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, d
     moment = np.array([
         q_s * b * (aero.Cl_beta * beta + aero.Cl_delta_a * delta_a)
         + rate_scale * b * b * (aero.Cl_p * p + aero.Cl_r * r),
-        q_s * c * (aero.Cm0 + aero.Cm_alpha * alpha_c) + rate_scale * c * c * aero.Cm_q * q,
+        q_s * c * (aero.Cm0 + aero.Cm_alpha * alpha_c + aero.Cm_delta_s * delta_s) + rate_scale * c * c * aero.Cm_q * q,
         q_s * b * (aero.Cn_beta * beta + aero.Cn_delta_a * delta_a)
         + rate_scale * b * b * (aero.Cn_p * p + aero.Cn_r * r),
     ])

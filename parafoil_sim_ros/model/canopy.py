@@ -6,7 +6,7 @@ dotted key to the rule used to choose it, for every value that is not published;
 checks that each named key exists. Validation is files.py's: unknown keys, missing keys,
 non-finite or non-numeric values and the physical rules below are refused naming the key.
 """
-from typing import Optional
+from typing import Literal, Optional
 
 import numpy as np
 from pydantic import PrivateAttr, field_validator, model_validator
@@ -69,6 +69,7 @@ class Aerodynamics(FileSection):
     Cm0: Number
     Cm_alpha: Number
     Cm_q: rule(lambda v: v < 0, "pitch damping must be < 0")
+    Cm_delta_s: Number  # brake (trailing-edge) pitching moment per unit delta_s
     Cn_beta: Number
     Cn_p: Number
     Cn_r: rule(lambda v: v < 0, "yaw damping must be < 0")
@@ -86,6 +87,7 @@ class Stall(FileSection):
 
 class Controls(FileSection):
     toggle_rate_limit_per_s: POSITIVE
+    brake_mapping: Literal["min", "mean"]  # delta_s from the toggles, as the coefficients' source defines it
 
 
 SECTIONS = ("geometry", "mass", "payload", "aerodynamics", "stall", "controls")

@@ -25,7 +25,7 @@ from .integrator import CLASSIC_RK4, propagate
 from .mass_properties import system_mass_properties
 from .rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler
 from .state import OMEGA, QUATERNION, VELOCITY, make_state, normalized
-from .toggles import TogglePositions, check_toggle, rate_limited
+from .toggles import TogglePositions, check_toggle, deflections, rate_limited
 from .wind import WindField
 
 DEFAULT_STEP_S = 0.01
@@ -153,7 +153,8 @@ class ParafoilSimulator:
         if abs(air.rho_kgpm3 / self._mass_rho - 1.0) > RHO_REFACTOR_TOLERANCE:
             self._mass_rho = air.rho_kgpm3
             self._mass = generalized_mass(self.mass_props, air.rho_kgpm3)
-        inputs = StepInputs(wind, air.rho_kgpm3, self.toggles.delta_s, self.toggles.delta_a, *self._mass)
+        delta_s, delta_a = deflections(self.toggles, self.canopy.controls.brake_mapping)
+        inputs = StepInputs(wind, air.rho_kgpm3, delta_s, delta_a, *self._mass)
         x_next = propagate(self.x, dt, self.table.a, self.table.b, self.mass_props, self.aero, inputs)
         if not np.all(np.isfinite(x_next)):
             names = ["north", "east", "down", "qw", "qx", "qy", "qz", "u", "v", "w", "p", "q", "r"]
@@ -190,7 +191,8 @@ class ParafoilSimulator:
         # the stall state the loads see: judged at the canopy, not at the c.g.
         _, alpha_canopy, _ = air_angles(canopy_air_velocity(self.mass_props.r_canopy_from_cg_m, v_air,
                                                             self.x[OMEGA]))
-        sigma = stall_fraction(self.aero, alpha_canopy + self.aero.rigging_angle_rad, self.toggles.delta_s)
+        delta_s, _ = deflections(self.toggles, self.canopy.controls.brake_mapping)
+        sigma = stall_fraction(self.aero, alpha_canopy + self.aero.rigging_angle_rad, delta_s)
         return Observation(self.step_index, self.step_index * self.dt_s, self.x.copy(), self.toggles,
                            airspeed, alpha, beta, sigma, v_air, np.asarray(wind_ned, float).copy(),
                            air.rho_kgpm3, air.pressure_pa, air.temperature_k,

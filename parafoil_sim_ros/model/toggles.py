@@ -1,10 +1,14 @@
 """Brake toggles: the trainee's two hands, rate-limited, mapped to symmetric and asymmetric deflection.
 
-Toggle positions are in [0, 1]: 0 hands up, 1 full brake. Conventions (documented in the README):
-    delta_s = min(left, right)        symmetric deflection (braking, flare)
-    delta_a = right - left            asymmetric deflection; > 0 turns right
-as in Slegers & Costello 2003 (JGCD 26(6)): the part both hands pull together brakes, the
-difference steers, so one toggle alone steers without braking the whole canopy.
+Toggle positions are in [0, 1]: 0 hands up, 1 full brake. The asymmetric deflection is always
+    delta_a = right - left            > 0 turns right
+and the symmetric one follows the canopy file's ``controls.brake_mapping``, matched to the source
+of its coefficients (a coefficient set is only valid with the mapping it was derived with):
+    min:  delta_s = min(left, right)        the part both hands pull together brakes, so one
+                                            toggle alone steers without braking (Slegers &
+                                            Costello 2003, JGCD 26(6))
+    mean: delta_s = (left + right) / 2      one toggle also brakes half the canopy (the source
+                                            simulation of coefficient set A, AeroFM)
 A real arm cannot move a toggle instantly: each toggle follows its command at no more than the
 canopy file's ``toggle_rate_limit_per_s`` (full travel per second).
 """
@@ -26,13 +30,14 @@ class TogglePositions:
     left: float
     right: float
 
-    @property
-    def delta_s(self):
-        return min(self.left, self.right)
 
-    @property
-    def delta_a(self):
-        return self.right - self.left
+BRAKE_MAPPINGS = {"min": lambda left, right: min(left, right),
+                  "mean": lambda left, right: 0.5 * (left + right)}
+
+
+def deflections(positions, brake_mapping):
+    """(delta_s, delta_a) of toggle positions under a canopy's brake mapping."""
+    return BRAKE_MAPPINGS[brake_mapping](positions.left, positions.right), positions.right - positions.left
 
 
 def _follow(position, command, max_change):
