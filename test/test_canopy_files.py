@@ -47,7 +47,6 @@ def test_research_2kg_reproduces_published_set_a_mass_properties(research_2kg):
     (lambda raw: raw["mass"].update(canopy_centre_from_payload_m=[0, 0]), "mass.canopy_centre_from_payload_m"),
     (lambda raw: raw.pop("stall"), "stall"),
     (lambda raw: raw["controls"].update(brake_mapping="average"), "controls.brake_mapping"),
-    (lambda raw: raw["controls"].pop("brake_mapping"), "controls.brake_mapping"),
     (lambda raw: raw["assumptions"].update({"geometry.wingspan": "x"}), "geometry.wingspan"),
 ])
 def test_invalid_canopy_is_rejected_naming_the_key(change, key):

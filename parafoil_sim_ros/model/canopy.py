@@ -69,7 +69,9 @@ class Aerodynamics(FileSection):
     Cm0: Number
     Cm_alpha: Number
     Cm_q: rule(lambda v: v < 0, "pitch damping must be < 0")
-    Cm_delta_s: Number  # brake (trailing-edge) pitching moment per unit delta_s
+    # Brake (trailing-edge) pitching moment per unit delta_s. Defaults to 0, as files (and recorded
+    # runs) from before it existed flew, so they still re-simulate exactly.
+    Cm_delta_s: Number = 0.0
     Cn_beta: Number
     Cn_p: Number
     Cn_r: rule(lambda v: v < 0, "yaw damping must be < 0")
@@ -87,7 +89,9 @@ class Stall(FileSection):
 
 class Controls(FileSection):
     toggle_rate_limit_per_s: POSITIVE
-    brake_mapping: Literal["min", "mean"]  # delta_s from the toggles, as the coefficients' source defines it
+    # delta_s from the toggles, as the coefficients' source defines it (toggles.py); "min" is how
+    # files from before this key flew.
+    brake_mapping: Literal["min", "mean"] = "min"
 
 
 SECTIONS = ("geometry", "mass", "payload", "aerodynamics", "stall", "controls")
