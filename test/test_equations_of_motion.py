@@ -8,7 +8,8 @@ from parafoil_sim_ros.model.aerodynamics import aero_parameters
 from parafoil_sim_ros.model.equations_of_motion import fluid_kinetic_energy_j, state_derivative, step_inputs
 from parafoil_sim_ros.model.integrator import CLASSIC_RK4, propagate
 from parafoil_sim_ros.model.mass_properties import MassProperties, system_mass_properties
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler
+from parafoil_sim_ros.model.rotation import (dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler,
+                                             quaternion_multiply)
 from parafoil_sim_ros.model.state import make_state
 
 H = 0.01
@@ -137,10 +138,55 @@ def test_rk4_error_falls_sixteen_fold_when_the_step_halves(ra1):
     assert all(12.0 < r < 20.0 for r in ratios), (errors, ratios)
 
 
-def test_quaternion_norm_stays_one_while_tumbling(ra1):
-    props, aero, inputs = rigid(ra1, 1.225)
-    x = make_state(np.zeros(3), quaternion_from_euler(1.0, 0.5, -2.0), np.array([1.0, 2.0, 3.0]),
-                   np.array([2.0, -3.0, 5.0]))
-    for _ in range(100):
-        x = fly(x, props, aero, inputs, 1.0)
-        assert abs(np.linalg.norm(x[3:7]) - 1.0) < 1e-14
+def test_closed_form_steady_spin_about_a_principal_axis_gives_the_exponential_attitude(ra1):
+    # Torque free, about a principal axis (the RA-1 system inertia is diagonal): omega stays constant
+    # and the attitude is q(t) = q0 (x) (cos(w t / 2), 0, 0, sin(w t / 2)), exactly.
+    props, aero, inputs = rigid(ra1)
+    assert np.count_nonzero(props.inertia_kgm2 - np.diag(np.diag(props.inertia_kgm2))) == 0
+    rate, t = 0.7, 30.0
+    q0 = quaternion_from_euler(0.4, -0.3, 1.2)
+    x = fly(make_state(np.zeros(3), q0, np.zeros(3), np.array([0.0, 0.0, rate])), props, aero, inputs, t)
+    expected = quaternion_multiply(q0, np.array([math.cos(rate * t / 2), 0.0, 0.0, math.sin(rate * t / 2)]))
+    np.testing.assert_allclose(x[3:7] * np.sign(x[3] * expected[0]), expected, atol=1e-9)
+    np.testing.assert_allclose(x[10:13], [0.0, 0.0, rate], atol=1e-12)
+
+
+def scaled_canopy(canopy, length_ratio):
+    """The canopy Froude-scaled: lengths x L, areas x L^2, masses x L^3, inertias x L^5."""
+    g, m, p = canopy.geometry, canopy.mass, canopy.payload
+    L = length_ratio
+    return canopy.model_copy(update={
+        "geometry": g.model_copy(update={"area_m2": g.area_m2 * L ** 2, "span_m": g.span_m * L,
+                                         "chord_m": g.chord_m * L, "thickness_m": g.thickness_m * L,
+                                         "arc_height_m": g.arc_height_m * L}),
+        "mass": m.model_copy(update={"canopy_mass_kg": m.canopy_mass_kg * L ** 3,
+                                     "canopy_inertia_kgm2": (np.array(m.canopy_inertia_kgm2) * L ** 5).tolist(),
+                                     "canopy_centre_from_payload_m": (np.array(m.canopy_centre_from_payload_m) * L).tolist()}),
+        "payload": p.model_copy(update={"drag_area_m2": p.drag_area_m2 * L ** 2})})
+
+
+@pytest.mark.parametrize("length_ratio", [0.25, 3.0])
+def test_froude_scaling_at_constant_density_scales_every_derivative(ra1, length_ratio):
+    # Froude similarity (the DLR paper's scaling of its cargo model): at the same density and g,
+    # lengths x L, masses x L^3, inertias x L^5 and time x sqrt(L) give the same motion, so at the
+    # scaled state (position x L, velocity x sqrt(L), rate / sqrt(L)) every derivative scales:
+    # dp/dt x sqrt(L), dq/dt / sqrt(L), dv/dt x 1, dw/dt / L. Aerodynamics, payload drag, apparent
+    # mass and inertia, wind (x sqrt(L)) and brakes all take part.
+    L = length_ratio
+    wind = np.array([2.0, -1.5, 0.3])
+    x = make_state(np.array([10.0, -4.0, -300.0]), quaternion_from_euler(0.2, -0.15, 0.7),
+                   np.array([8.0, 0.6, 2.1]), np.array([0.08, -0.05, 0.12]))
+    derivatives = []
+    for ratio, canopy in ((1.0, ra1), (L, scaled_canopy(ra1, L))):
+        props = system_mass_properties(canopy, 80.0 * ratio ** 3)
+        inputs = step_inputs(props, 1.1, wind * math.sqrt(ratio), delta_s=0.3, delta_a=0.4)
+        state = x.copy()
+        state[0:3] *= ratio
+        state[7:10] *= math.sqrt(ratio)
+        state[10:13] /= math.sqrt(ratio)
+        derivatives.append(state_derivative(state, props, aero_parameters(canopy), inputs))
+    base, scaled = derivatives
+    np.testing.assert_allclose(scaled[0:3], base[0:3] * math.sqrt(L), rtol=1e-10)
+    np.testing.assert_allclose(scaled[3:7], base[3:7] / math.sqrt(L), rtol=1e-10, atol=1e-15)
+    np.testing.assert_allclose(scaled[7:10], base[7:10], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(scaled[10:13], base[10:13] / L, rtol=1e-9, atol=1e-12)

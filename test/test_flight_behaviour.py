@@ -31,14 +31,25 @@ def compass_heading(o):
     return o.euler_ned_rad[2]
 
 
-def test_seed_demo_no_brakes_stays_in_the_vertical_plane_of_the_heading(ra1):
-    heading = math.radians(30.0)
-    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, heading_rad=heading, atmosphere="seed_linear")
-    track = np.array([o.x[0:2] for o in fly(sim, lambda t: (0.0, 0.0), 120.0)])
-    cross_track = -track[:, 0] * math.sin(heading) + track[:, 1] * math.cos(heading)
-    along_track = track[:, 0] * math.cos(heading) + track[:, 1] * math.sin(heading)
-    assert np.max(np.abs(cross_track)) < 1e-6
-    assert along_track[-1] > 900.0  # it glided, ~8 m/s for 120 s
+def test_galilean_invariance_a_constant_wind_leaves_the_air_relative_flight_unchanged(ra1):
+    # In a uniform, steady wind the canopy flies the same air-relative history (attitude, rates,
+    # airspeed, angles) as in still air, and its ground track is the still-air track plus W t:
+    # true of the physics whatever the coefficients, and broken by any term that mixes ground and
+    # air velocity (the apparent mass, the payload drag, the canopy's own velocity).
+    wind_ned = np.array([3.0, -2.0, 0.0])
+    turn_and_brake = lambda t: (0.3, 0.3) if t < 20.0 else (0.1, 0.7)  # noqa: E731
+    runs = []
+    for wind in (np.zeros(3), wind_ned):
+        sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, heading_rad=0.5, wind=WindField(wind))
+        runs.append(fly(sim, turn_and_brake, 60.0))
+    still, windy = runs
+    for a, b in zip(still[::250], windy[::250]):
+        np.testing.assert_allclose(b.x[3:7], a.x[3:7], atol=1e-9)      # attitude
+        np.testing.assert_allclose(b.x[10:13], a.x[10:13], atol=1e-9)  # body rates
+        assert (b.airspeed_mps, b.alpha_rad, b.beta_rad) == pytest.approx((a.airspeed_mps, a.alpha_rad, a.beta_rad),
+                                                                           abs=1e-9)
+        np.testing.assert_allclose(b.x[0:3] - a.x[0:3], wind_ned * b.t_s, atol=1e-6)
+    assert abs(still[-1].x[10 + 2]) > 0.05  # it was turning, not flying straight
 
 
 def test_seed_demo_half_brakes_slow_the_glide_and_it_recovers_after_release(ra1):
@@ -105,7 +116,7 @@ def test_held_full_brakes_stall_and_releasing_the_toggles_recovers(ra1):
     assert sink(recovered) == pytest.approx(glide_sink, rel=0.1)
 
 
-def test_ra1_at_80kg_matches_published_glide_ratio_and_implied_speeds(ra1):
+def test_calibration_ra1_at_80kg_trims_at_the_glide_ratio_cd0_and_cm0_were_tuned_to(ra1):
     # docs/model.md sections 7-8: L/D about 4; at 24 N/m^2 and rho 1.225, V 7.4-8.7 m/s, sink 1.8-2.7 m/s.
     props = system_mass_properties(ra1, 80.0)
     v_air, pitch = trim_glide(aero_parameters(ra1), props, 1.225)
