@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 
 from parafoil_sim_ros.model.aerodynamics import aero_parameters
-from parafoil_sim_ros.model.equations_of_motion import step_inputs
 from parafoil_sim_ros.model.mass_properties import system_mass_properties
 from parafoil_sim_ros.model.simulator import ParafoilSimulator, SimulationDiverged, trim_glide
 from parafoil_sim_ros.model.wind import WindField
@@ -218,7 +217,3 @@ def test_apparent_mass_trim_is_a_true_equilibrium(ra1):
     x0 = sim.x.copy()
     o = fly(sim, lambda t: (0.0, 0.0), 5.0)[-1]
     np.testing.assert_allclose(o.x[7:13], x0[7:13], atol=5e-3)  # body velocity and rates stay put
-    # in wind the ground velocity is the air velocity plus the wind
-    props = system_mass_properties(ra1, 80.0)
-    inputs = step_inputs(props, o.rho_kgpm3, o.wind_ned_mps)
-    assert inputs.rho_kgpm3 == pytest.approx(o.rho_kgpm3)

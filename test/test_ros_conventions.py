@@ -3,7 +3,6 @@ clean Ctrl-C, bad -p values named without a traceback, live parameters applied o
 reason (and recorded, so re-simulation honours them), --ros-args on every executable."""
 import os
 import subprocess
-import sys
 import time
 
 import numpy as np

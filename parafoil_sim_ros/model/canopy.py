@@ -15,6 +15,12 @@ from .files import FileSection, Number, Vector3, bounded, read_text, rule, valid
 
 POSITIVE = rule(lambda v: v > 0, "must be > 0")
 NON_NEGATIVE = rule(lambda v: v >= 0, "must be >= 0")
+RIGGING_ANGLE = rule(lambda v: abs(v) < 0.6, "must be a few degrees, given in rad (|value| < 0.6)")
+LIFT_SLOPE = rule(lambda v: v > 0, "lift slope must be > 0")
+SIDE_FORCE_SLOPE = rule(lambda v: v <= 0, "side force must oppose sideslip (<= 0, beta > 0 is wind from the right)")
+ROLL_DAMPING = rule(lambda v: v < 0, "roll damping must be < 0")
+PITCH_DAMPING = rule(lambda v: v < 0, "pitch damping must be < 0")
+YAW_DAMPING = rule(lambda v: v < 0, "yaw damping must be < 0")
 
 
 class CanopyFileError(ValueError):
@@ -27,7 +33,7 @@ class Geometry(FileSection):
     chord_m: POSITIVE
     thickness_m: POSITIVE
     arc_height_m: NON_NEGATIVE
-    rigging_angle_rad: rule(lambda v: abs(v) < 0.6, "must be a few degrees, given in rad (|value| < 0.6)")
+    rigging_angle_rad: RIGGING_ANGLE
 
 
 class MassDistribution(FileSection):
@@ -56,25 +62,25 @@ class Aerodynamics(FileSection):
     """Lingard-style coefficients (per rad; roll and yaw normalised by span, pitch by chord)."""
 
     CL0: Number
-    CL_alpha: rule(lambda v: v > 0, "lift slope must be > 0")
+    CL_alpha: LIFT_SLOPE
     CL_delta_s: Number
     CD0: POSITIVE
     CD_alpha2: NON_NEGATIVE
     CD_delta_s: Number
-    CY_beta: rule(lambda v: v <= 0, "side force must oppose sideslip (<= 0, beta > 0 is wind from the right)")
+    CY_beta: SIDE_FORCE_SLOPE
     Cl_beta: Number
-    Cl_p: rule(lambda v: v < 0, "roll damping must be < 0")
+    Cl_p: ROLL_DAMPING
     Cl_r: Number
     Cl_delta_a: Number
     Cm0: Number
     Cm_alpha: Number
-    Cm_q: rule(lambda v: v < 0, "pitch damping must be < 0")
+    Cm_q: PITCH_DAMPING
     # Brake (trailing-edge) pitching moment per unit delta_s. Defaults to 0, as files (and recorded
     # runs) from before it existed flew, so they still re-simulate exactly.
     Cm_delta_s: Number = 0.0
     Cn_beta: Number
     Cn_p: Number
-    Cn_r: rule(lambda v: v < 0, "yaw damping must be < 0")
+    Cn_r: YAW_DAMPING
     Cn_delta_a: Number
 
 
