@@ -81,14 +81,42 @@ def test_heave_from_rest_accelerates_at_weight_over_mass_plus_normal_apparent_ma
     # docs/model.md section 2: with apparent mass only in heave (r_am = 0), dw/dt = m g / (m + rho C).
     base = system_mass_properties(ra1, 80.0)
     props = MassProperties(base.mass_kg, base.inertia_kgm2, np.zeros(3), np.zeros(3),
-                           base.apparent_mass_per_rho_m3, base.apparent_inertia_per_rho_m5)
+                           base.fluid_mass_per_rho_m3, base.fluid_inertia_per_rho_m5)
     rho = 1.225
     inputs = step_inputs(props, rho, np.zeros(3), aerodynamics_on=False)
     x0 = make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3), np.zeros(3))
     x_dot = state_derivative(x0, props, aero_parameters(ra1), inputs)
-    c = props.apparent_mass_per_rho_m3[2]
+    c = props.fluid_mass_per_rho_m3[2]  # Lissaman & Brown's C plus the enclosed volume
     assert x_dot[9] == pytest.approx(props.mass_kg * 9.80665 / (props.mass_kg + rho * c), rel=1e-12)
     assert x_dot[9] < 0.6 * 9.80665  # the RA-1's normal apparent mass is about the system mass
+
+
+def test_enclosed_air_adds_its_mass_at_the_canopy_to_the_inertia_about_the_cg(ra1):
+    # Parallel-axis theorem: the air inside the cells (rho V at the canopy centre r) adds
+    # rho V (|r|^2 1 - r r^T) plus its own cuboid inertia to the rotational block of the generalized
+    # mass, and rho V to the translational one; its weight is cancelled by buoyancy.
+    from parafoil_sim_ros.model.equations_of_motion import generalized_mass
+    empty = ra1.model_copy(update={"mass": ra1.mass.model_copy(update={"enclosed_air_volume_m3": 0.0})})
+    rho, volume = 1.225, ra1.mass.enclosed_air_volume_m3
+    with_air, without = system_mass_properties(ra1, 80.0), system_mass_properties(empty, 80.0)
+    difference = np.linalg.inv(generalized_mass(with_air, rho)[2]) - np.linalg.inv(generalized_mass(without, rho)[2])
+    r = with_air.r_canopy_from_cg_m
+    g = ra1.geometry
+    b, c, t = g.span_m, g.chord_m, g.thickness_m
+    own = rho * volume / 12.0 * np.diag([b * b + t * t, c * c + t * t, b * b + c * c])
+    np.testing.assert_allclose(difference[:3, :3], rho * volume * np.eye(3), atol=1e-9)
+    np.testing.assert_allclose(difference[3:, 3:], rho * volume * (r @ r * np.eye(3) - np.outer(r, r)) + own, atol=1e-7)
+    assert rho * volume == pytest.approx(16.5, rel=0.01)  # 0.68 t c b of air, 2.4 times the fabric
+    assert with_air.mass_kg == without.mass_kg  # no weight: buoyancy cancels it
+
+
+def test_enclosed_air_being_isotropic_leaves_the_steady_glide_unchanged(ra1):
+    # v x (rho V v) = 0: an isotropic added mass has no Munk moment, so the trim cannot move.
+    empty = ra1.model_copy(update={"mass": ra1.mass.model_copy(update={"enclosed_air_volume_m3": 0.0})})
+    from parafoil_sim_ros.model.simulator import trim_glide
+    trims = [trim_glide(aero_parameters(canopy), system_mass_properties(canopy, 80.0), 1.225) for canopy in (ra1, empty)]
+    np.testing.assert_allclose(trims[0][0], trims[1][0], atol=1e-8)
+    assert trims[0][1] == pytest.approx(trims[1][1], abs=1e-9)
 
 
 def body_and_fluid_invariants(x, props, inputs):
@@ -152,7 +180,7 @@ def test_closed_form_steady_spin_about_a_principal_axis_gives_the_exponential_at
 
 
 def scaled_canopy(canopy, length_ratio):
-    """The canopy Froude-scaled: lengths x L, areas x L^2, masses x L^3, inertias x L^5."""
+    """The canopy Froude-scaled: lengths x L, areas x L^2, volumes and masses x L^3, inertias x L^5."""
     g, m, p = canopy.geometry, canopy.mass, canopy.payload
     L = length_ratio
     return canopy.model_copy(update={
@@ -161,7 +189,8 @@ def scaled_canopy(canopy, length_ratio):
                                          "arc_height_m": g.arc_height_m * L}),
         "mass": m.model_copy(update={"canopy_mass_kg": m.canopy_mass_kg * L ** 3,
                                      "canopy_inertia_kgm2": (np.array(m.canopy_inertia_kgm2) * L ** 5).tolist(),
-                                     "canopy_centre_from_payload_m": (np.array(m.canopy_centre_from_payload_m) * L).tolist()}),
+                                     "canopy_centre_from_payload_m": (np.array(m.canopy_centre_from_payload_m) * L).tolist(),
+                                     "enclosed_air_volume_m3": m.enclosed_air_volume_m3 * L ** 3}),
         "payload": p.model_copy(update={"drag_area_m2": p.drag_area_m2 * L ** 2})})
 
 

@@ -20,6 +20,7 @@ mass:
   canopy_mass_kg: 7.0
   canopy_inertia_kgm2: [[38.2, 0.0, 0.0], [0.0, 9.5, 0.0], [0.0, 0.0, 47.7]]
   canopy_centre_from_payload_m: [0.0, 0.0, -5.6]
+  enclosed_air_volume_m3: 13.47
 payload:
   drag_area_m2: 0.5
   drag_coefficient: 1.0
@@ -86,5 +87,6 @@ assumptions:
   stall.blend_width_rad: "0.02 rad (1 deg): an abrupt, but continuous, break"
   stall.CD_post_stall: "1.0, a deflating canopy between flat plate (1.2) and round canopy (0.75)"
   controls.toggle_rate_limit_per_s: "full travel in 0.25 s, a fast human arm stroke"
+  mass.enclosed_air_volume_m3: "0.68 t c b, the inflated volume of a ram-air canopy (Lingard 1995; Lissaman & Brown 1993): 16.5 kg of air at sea level"
   controls.brake_mapping: "min, as Slegers & Costello 2003 map toggles; Cm0, CD0 and Cn_delta_a were calibrated with it"
   aerodynamics.Cm_delta_s: "0 while Cm0, CD0 and the stall are calibrated without it; Ghoreyshi et al.'s closed wing (C_My_delta -0.0465 per rad of one trailing edge, seed paper Table 1; both edges near 45 deg at full brake) would give about -0.073, which with today's brake-lowered stall angle keeps full brakes from stalling: it lands with the re-derived RA-1 set"

@@ -21,6 +21,7 @@ mass:
   canopy_mass_kg: 0.1692
   canopy_inertia_kgm2: [[1.41604, 0.0, 0.09], [0.0, 0.53604, 0.0], [0.09, 0.0, 0.32]]
   canopy_centre_from_payload_m: [0.0, 0.0, -1.3]
+  enclosed_air_volume_m3: 0.0
 payload:
   drag_area_m2: 0.06
   drag_coefficient: 3.2
@@ -69,3 +70,4 @@ assumptions:
   stall.CD_post_stall: "not published; 1.0, a deflating canopy between flat plate (1.2) and round canopy (0.75)"
   controls.toggle_rate_limit_per_s: "not published; full travel in 0.25 s, a fast human arm stroke"
   aerodynamics.Cm_delta_s: "set A's source has no brake pitching moment: 0"
+  mass.enclosed_air_volume_m3: "set A's source carries no enclosed air (0.68 t c b would be 0.077 m^3, 0.09 kg): 0, to fly as its published figures were computed"

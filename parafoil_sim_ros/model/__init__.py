@@ -1,1 +1,17 @@
-"""The parafoil flight model: pure numpy/numba, never imports rclpy (see simulator.py for the order)."""
+"""The parafoil flight model: pure numpy/numba, never imports rclpy (see simulator.py for the order).
+
+The compiled kernels are cached by numba, but numba invalidates a cached function only when its
+own file changes, not when a function or a NamedTuple it calls into (in another file) does: a
+stale kernel then crashes or, worse, computes with an old layout. So the cache lives in a
+directory named after a hash of every model source file, and any change to the model starts a
+fresh cache. Set before numba is imported (it reads NUMBA_CACHE_DIR once); a NUMBA_CACHE_DIR set
+by the user is kept.
+"""
+import hashlib
+import os
+from pathlib import Path
+
+_SOURCES = sorted(Path(__file__).parent.glob("*.py"))
+_DIGEST = hashlib.sha1(b"".join(p.read_bytes() for p in _SOURCES)).hexdigest()[:16]
+os.environ.setdefault("NUMBA_CACHE_DIR", str(
+    Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "parafoil_sim_ros" / "numba" / _DIGEST))

@@ -40,6 +40,8 @@ class MassDistribution(FileSection):
     canopy_mass_kg: POSITIVE
     canopy_inertia_kgm2: list[Vector3]           # 3x3 about the canopy centre, FRD
     canopy_centre_from_payload_m: Vector3        # vector payload c.g. -> canopy aerodynamic centre, FRD
+    # Air inside the inflated cells (mass_properties.py); 0 for files from before the key, as they flew.
+    enclosed_air_volume_m3: NON_NEGATIVE = 0.0
 
     @field_validator("canopy_inertia_kgm2")
     @classmethod

@@ -71,8 +71,8 @@ class StepInputs(NamedTuple):
 
 def generalized_mass(mass_props, rho_kgpm3):
     """(M_a diag (3,), I_a diag (3,), inverse (6, 6)) of the module docstring at density rho."""
-    m_a = rho_kgpm3 * mass_props.apparent_mass_per_rho_m3
-    i_a = rho_kgpm3 * mass_props.apparent_inertia_per_rho_m5
+    m_a = rho_kgpm3 * mass_props.fluid_mass_per_rho_m3
+    i_a = rho_kgpm3 * mass_props.fluid_inertia_per_rho_m5
     s_r = skew(mass_props.r_canopy_from_cg_m)
     ma_matrix = np.diag(m_a)
     matrix = np.block([

@@ -1,7 +1,13 @@
-"""Rigid mass properties and Lissaman & Brown apparent mass of the canopy-payload system.
+"""Rigid mass properties and the air that moves with the canopy-payload system.
 
-The system is one rigid body (seed assumption). Its reference point is the system centre of
-gravity; every vector here is in body axes FRD, measured from that c.g.
+The system is one rigid body (seed assumption). Its reference point is the c.g. of the solid
+masses; every vector here is in body axes FRD, measured from that c.g. Two kinds of air move with
+the canopy and both act at its centre, so they enter the equations of motion in one place
+(equations_of_motion.py) as the fluid mass and inertia:
+- the apparent mass of the surrounding air (Lissaman & Brown 1993), and
+- the air enclosed in the inflated cells: a real mass rho V that moves with the canopy, with its
+  weight cancelled by buoyancy (gravity acts on the solid mass only). Being isotropic it adds no
+  steady (Munk) moment, only mass and, at its offset from the c.g., inertia.
 """
 import math
 from typing import NamedTuple
@@ -16,16 +22,17 @@ class MassProperties(NamedTuple):
     inertia_kgm2 : array (3, 3), about the c.g., FRD [kg m^2]
     r_canopy_from_cg_m : array (3,), c.g. -> canopy aerodynamic and apparent-mass centre [m]
     r_payload_from_cg_m : array (3,), c.g. -> payload c.g. [m]
-    apparent_mass_per_rho_m3 : array (3,), Lissaman & Brown A, B, C divided by rho [m^3]
-    apparent_inertia_per_rho_m5 : array (3,), I_A, I_B, I_C divided by rho [m^5]
+    fluid_mass_per_rho_m3 : array (3,), apparent mass A, B, C plus the enclosed volume, per rho [m^3]
+    fluid_inertia_per_rho_m5 : array (3,), apparent inertia I_A, I_B, I_C plus the enclosed air's
+        inertia about the canopy centre, per rho [m^5]
     """
 
     mass_kg: float
     inertia_kgm2: np.ndarray
     r_canopy_from_cg_m: np.ndarray
     r_payload_from_cg_m: np.ndarray
-    apparent_mass_per_rho_m3: np.ndarray
-    apparent_inertia_per_rho_m5: np.ndarray
+    fluid_mass_per_rho_m3: np.ndarray
+    fluid_inertia_per_rho_m5: np.ndarray
 
 
 def point_mass_inertia(mass_kg, r_m):
@@ -60,6 +67,17 @@ def lissaman_brown_per_rho(geometry):
     return mass, inertia
 
 
+def enclosed_air_per_rho(geometry, volume_m3):
+    """Mass [m^3] and inertia about the canopy centre [m^5] of the enclosed air, per unit density.
+
+    The mass acts equally along every axis; the inertia is that of a uniform cuboid span x chord x
+    thickness of that mass (the inflated cells fill the canopy's planform to its thickness).
+    """
+    b, c, t = geometry.span_m, geometry.chord_m, geometry.thickness_m
+    return (np.full(3, float(volume_m3)),
+            volume_m3 / 12.0 * np.array([b * b + t * t, c * c + t * t, b * b + c * c]))
+
+
 def system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2=None):
     """Combine the canopy file's canopy with a payload of the scenario's mass.
 
@@ -79,4 +97,6 @@ def system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2=None):
     inertia = (np.array(canopy.mass.canopy_inertia_kgm2) + point_mass_inertia(m_canopy, r_canopy)
                + payload_inertia + point_mass_inertia(payload_mass_kg, r_payload))
     apparent_mass, apparent_inertia = lissaman_brown_per_rho(canopy.geometry)
-    return MassProperties(mass_kg, inertia, r_canopy, r_payload, apparent_mass, apparent_inertia)
+    air_mass, air_inertia = enclosed_air_per_rho(canopy.geometry, canopy.mass.enclosed_air_volume_m3)
+    return MassProperties(mass_kg, inertia, r_canopy, r_payload, apparent_mass + air_mass,
+                          apparent_inertia + air_inertia)
