@@ -32,7 +32,7 @@ from .diagnostics import simulator_status
 from .model.canopy import CanopyFileError
 from .model.scenario import ScenarioFileError, load_scenario
 from .pacing import Pacer
-from .parameters import COMMAND_PARAMETERS, PARAMETERS, refusal
+from .parameters import COMMAND_PARAMETERS, PARAMETERS, SIM_TIME_REFUSAL, refusal
 from .paths import resolve_config_path
 from .ros_messages import StateMessages, stamp
 from .session import Session
@@ -54,6 +54,7 @@ OFFERED = {id(STATE_QOS): ("reliable", "volatile", 10), id(COMMAND_QOS): ("best_
            id(LATCHED_QOS): ("reliable", "transient_local", 1), id(TF_QOS): ("reliable", "volatile", 100),
            id(PARAMETER_EVENTS_QOS): ("reliable", "volatile", 1000)}
 DIAGNOSTICS_PERIOD_S = 1.0
+UNPACED_MAX_BACKLOG = 5_000  # messages (about 5 sim seconds): at real_time_factor 0 the writer sets the pace
 LOG_THROTTLE_S = 2.0
 LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
 
@@ -130,6 +131,8 @@ class ParafoilSimNode(Node):
             except ParameterException as error:
                 raise StartupError(f"parameter {parameter.name}: {error}") from None
             values[parameter.name] = plain(self.get_parameter(parameter.name).value)
+        if self.get_parameter("use_sim_time").value:
+            raise StartupError(SIM_TIME_REFUSAL)
         return values
 
     def _publisher(self, msg_type, name, qos):
@@ -155,10 +158,14 @@ class ParafoilSimNode(Node):
         start = time.monotonic()
         due = self.pacer.steps_due(start)
         steps = 0
-        while (steps < due) if due is not None else self.pacer.budget_left(start, time.monotonic()):
+        while (steps < due) if due is not None else self._unpaced_may_step(start):
             self._output(self.session.step())
             steps += 1
         self.pacer.done(steps, start, time.monotonic())
+
+    def _unpaced_may_step(self, tick_start_s):
+        """As fast as possible, but never faster than the recorder writes: everything is recorded."""
+        return self.pacer.budget_left(tick_start_s, time.monotonic()) and self.recordings.backlog() < UNPACED_MAX_BACKLOG
 
     def _output(self, frame):
         """Publish and record one frame, then act on its events."""

@@ -57,13 +57,17 @@ PARAMETERS = [
               _int_range(0, 99), fixed_because="the scheduling class is set once, when the node starts"),
 ]
 BY_NAME = {p.name: p for p in PARAMETERS}
+SIM_TIME_REFUSAL = ("use_sim_time must stay false here: the simulator owns sim time (it publishes /clock); "
+                    "set use_sim_time:=true on the nodes that consume it")
 
 
 def refusal(name, value, current):
     """Why setting NAME to VALUE (with the other values in ``current``) is refused, or None."""
+    if name == "use_sim_time":
+        return SIM_TIME_REFUSAL if value else None
     parameter = BY_NAME.get(name)
     if parameter is None:
-        return None  # rclpy's own parameters (use_sim_time, ...)
+        return None  # rclpy's own other parameters
     if parameter.fixed_because:
         return f"{name} cannot change while running: {parameter.fixed_because}"
     if isinstance(value, float) and not math.isfinite(value):

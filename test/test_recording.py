@@ -245,3 +245,19 @@ def test_replay_stops_cleanly_on_ctrl_c():
     output, _ = replay.communicate(timeout=15)
     assert replay.returncode == 0, output
     assert "Traceback" not in output
+
+
+def test_a_recorder_that_falls_behind_stops_taking_messages_but_finishes_the_bag(tmp_path, monkeypatch):
+    # A full queue is not a broken disk: what was accepted is written and the file is indexed.
+    from std_msgs.msg import String
+    from parafoil_sim_ros.bags import recorder as recorder_module
+    monkeypatch.setattr(recorder_module, "MAX_QUEUED", 10)
+    recorder = recorder_module.BagRecorder(tmp_path / "run", {"k": "v"}, {}, "test")
+    for i in range(2000):
+        recorder.record("/chatter", String(data=str(i)), 1_000 + i, ("reliable", "volatile", 10))
+    recorder.close()
+    assert recorder.state.startswith("stopped: disk too slow") and recorder.dropped > 0
+    assert (tmp_path / "run" / "metadata.yaml").exists()
+    messages, _ = rosbags_read(tmp_path / "run")
+    assert len(messages["/chatter"]) == recorder.written == 2000 - recorder.dropped
+    assert [m.data for _, m in messages["/chatter"]] == [str(i) for i in range(recorder.written)]

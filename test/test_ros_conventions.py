@@ -62,7 +62,11 @@ def test_ctrl_c_always_ends_cleanly_with_the_bag_closed(tmp_path, visualiser):
         (bag,) = bag_dirs(bag_dir)
         assert (bag / "metadata.yaml").exists(), "finished, not left for recovery"
         with open(mcap_file(bag), "rb") as stream:
-            assert make_reader(stream).get_summary().chunk_indexes
+            reader = make_reader(stream)
+            assert reader.get_summary().chunk_indexes
+            poses = [m.log_time for _, channel, m in reader.iter_messages(topics=["/pose"])]
+        # flat out, the writer sets the pace: every step is on record, none dropped
+        assert len(poses) > 100 and np.all(np.diff(poses) == 10_000_000)
     steps, diverged_at, detail = resimulate(bag)
     assert diverged_at is None and steps > 100, detail
 
@@ -87,6 +91,7 @@ def test_ctrl_c_during_start_up_ends_quietly(args, delay_s):
     ("toggle_axes:=[0]", "toggle_axes"),
     ("toggle_input_range:=[1.0, 1.0]", "toggle_input_range"),
     ("scenario:=scenarios/missing.yaml", "missing.yaml"),
+    ("use_sim_time:=true", "use_sim_time"),  # the simulator owns sim time
 ])
 def test_a_bad_parameter_value_is_named_without_a_traceback(argument, named):
     result = subprocess.run([rh.command("parafoil-sim"), "--ros-args", "-p", "record:=false",
@@ -136,7 +141,8 @@ def test_live_parameters_apply_and_the_others_are_refused_with_a_reason(visualis
                                     ("publish_clock", False, "/clock"),
                                     ("realtime_priority", 10, "start"),
                                     ("toggle_axes", [1, 1], "two different"),
-                                    ("command_timeout_s", -1.0, "command_timeout_s")]:
+                                    ("command_timeout_s", -1.0, "command_timeout_s"),
+                                    ("use_sim_time", True, "owns sim time")]:
             ((successful, why),) = set_parameters(visualiser, **{name: value})
             assert not successful and reason in why, (name, why)
         ((successful, why),) = set_parameters(visualiser, rate_hz=5000.0)  # outside the descriptor's range

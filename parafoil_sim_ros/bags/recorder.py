@@ -4,7 +4,9 @@ The node hands over message objects (already published, never mutated afterwards
 sim-time stamps; the thread serialises them to CDR, writes zstd chunks and flushes (and fsyncs)
 at least once a second, so a kill -9 loses at most the last second and a power loss no more.
 A write error (a full disk, a file-size limit) or a queue that outgrows what a slow disk can take
-stops the recording cleanly; the simulation goes on and diagnostics say why.
+stops the recording cleanly; the simulation goes on and diagnostics say why. After a full queue the
+file is still sound: what was queued is written and the bag is finished with its indexes. After a
+write error it is closed as it stands, and the next start-up recovers it.
 """
 import os
 import queue
@@ -37,6 +39,7 @@ class BagRecorder:
         self.written = 0
         self.dropped = 0
         self._queue = queue.SimpleQueue()
+        self._disk_ok = True  # False after a write error: nothing more is written to the file
         self._summary = BagSummary()
         self._channels = {}
         self._schemas = {}
@@ -58,8 +61,14 @@ class BagRecorder:
             return
         if self._queue.qsize() > MAX_QUEUED:
             self._stop(f"stopped: disk too slow ({self._queue.qsize()} messages waiting)")
+            self.dropped += 1
             return
         self._queue.put((topic, msg, log_time_ns, qos))
+
+    @property
+    def backlog(self):
+        """Messages queued and not yet written."""
+        return self._queue.qsize()
 
     def close(self):
         """Write what is queued, finish the file (summary and indexes) and metadata.yaml."""
@@ -78,13 +87,13 @@ class BagRecorder:
             if item is _CLOSE:
                 break
             try:
-                if item is not None and self.state == "recording":
-                    self._write(*item)
-                if time.monotonic() >= next_flush and self.state == "recording":
+                if item is not None and self._disk_ok:
+                    self._write(*item)  # accepted before any stop: still written
+                if time.monotonic() >= next_flush and self._disk_ok:
                     self._flush()
                     next_flush = time.monotonic() + FLUSH_PERIOD_S
             except OSError as error:
-                self._stop(f"stopped: {error.strerror or error}")
+                self._stop(f"stopped: {error.strerror or error}", disk_ok=False)
         self._finish()
 
     def _write(self, topic, msg, log_time_ns, qos):
@@ -109,22 +118,24 @@ class BagRecorder:
         self._writer.flush()
         os.fsync(self._stream.fileno())
 
-    def _stop(self, reason):
+    def _stop(self, reason, disk_ok=True):
         if self.state == "recording":
             self.state = reason
+        self._disk_ok = self._disk_ok and disk_ok
 
     def _finish(self):
-        if self.state == "recording":
+        if self._disk_ok:
             try:
                 metadata = bag_metadata(self.mcap_path.name, self._summary)
                 add_rosbag2_metadata(self._writer, metadata)
                 self._writer.finish()
                 self._stream.close()
                 write_metadata_yaml(self.bag_path, metadata)
-                self.state = "closed"
+                if self.state == "recording":
+                    self.state = "closed"
                 return
             except OSError as error:
-                self._stop(f"stopped: {error.strerror or error}")
+                self._stop(f"stopped: {error.strerror or error}", disk_ok=False)
         try:  # a failed disk: keep what was flushed; the next start-up recovers the bag
             self._stream.close()
         except OSError:

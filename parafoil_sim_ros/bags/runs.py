@@ -79,6 +79,10 @@ class RunRecordings:
         for finishing in self._finishing:
             finishing.join()
 
+    def backlog(self):
+        """Messages the current bag's writer has still to write (0 when not recording)."""
+        return self.recorder.backlog if self.recorder is not None else 0
+
     def status(self):
         """Diagnostics key-values."""
         r = self.recorder
