@@ -86,7 +86,7 @@ def test_heave_from_rest_accelerates_at_weight_over_mass_plus_normal_apparent_ma
     inputs = step_inputs(props, rho, np.zeros(3), aerodynamics_on=False)
     x0 = make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3), np.zeros(3))
     x_dot = state_derivative(x0, props, aero_parameters(ra1), inputs)
-    c = props.fluid_mass_per_rho_m3[2]  # Lissaman & Brown's C plus the enclosed volume
+    c = props.fluid_mass_per_rho_m3[2, 2]  # Lissaman & Brown's C plus the enclosed volume
     assert x_dot[9] == pytest.approx(props.mass_kg * 9.80665 / (props.mass_kg + rho * c), rel=1e-12)
     assert x_dot[9] < 0.6 * 9.80665  # the RA-1's normal apparent mass is about the system mass
 
@@ -124,8 +124,8 @@ def body_and_fluid_invariants(x, props, inputs):
     c_b2n = dcm_body_to_ned(x[3:7])
     v, omega = x[7:10], x[10:13]
     r_am = props.r_canopy_from_cg_m
-    impulse_p = inputs.apparent_mass_kg * (v + np.cross(omega, r_am))
-    impulse_h = inputs.apparent_inertia_kgm2 * omega + np.cross(r_am, impulse_p)
+    impulse_p = inputs.fluid_mass_kg @ (v + np.cross(omega, r_am))
+    impulse_h = inputs.fluid_inertia_kgm2 @ omega + np.cross(r_am, impulse_p)
     energy = 0.5 * props.mass_kg * v @ v + 0.5 * omega @ props.inertia_kgm2 @ omega + fluid_kinetic_energy_j(
         x, props, inputs)
     linear = c_b2n @ (props.mass_kg * v + impulse_p)
@@ -219,3 +219,38 @@ def test_froude_scaling_at_constant_density_scales_every_derivative(ra1, length_
     np.testing.assert_allclose(scaled[3:7], base[3:7] / math.sqrt(L), rtol=1e-10, atol=1e-15)
     np.testing.assert_allclose(scaled[7:10], base[7:10], rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(scaled[10:13], base[10:13] / L, rtol=1e-9, atol=1e-12)
+
+
+def rigged(canopy, rigging_angle_rad):
+    return canopy.model_copy(update={"geometry": canopy.geometry.model_copy(update={"rigging_angle_rad": rigging_angle_rad})})
+
+
+def test_a_rigged_canopy_resists_most_along_its_own_normal_not_the_bodys(ra1):
+    # Lissaman & Brown's masses belong to the canopy's axes: chord x_c = (cos mu, 0, -sin mu) and
+    # normal z_c = (sin mu, 0, cos mu) in body axes for a chord pitched nose-up by mu. Along each the
+    # body-axis fluid mass must give back that axis's value; across them, nothing.
+    mu = -0.21  # set B's -12 deg
+    props, level = system_mass_properties(rigged(ra1, mu), 80.0), system_mass_properties(ra1, 80.0)
+    x_c, y_c, z_c = np.array([math.cos(mu), 0, -math.sin(mu)]), np.array([0, 1.0, 0]), np.array([math.sin(mu), 0, math.cos(mu)])
+    m, m0 = props.fluid_mass_per_rho_m3, level.fluid_mass_per_rho_m3
+    assert x_c @ m @ x_c == pytest.approx(m0[0, 0]) and y_c @ m @ y_c == pytest.approx(m0[1, 1])
+    assert z_c @ m @ z_c == pytest.approx(m0[2, 2]) and x_c @ m @ z_c == pytest.approx(0.0, abs=1e-12)
+    assert abs(m[0, 2]) > 0.1 * m0[2, 2]  # in body axes surge and heave couple
+    i = props.fluid_inertia_per_rho_m5
+    assert x_c @ i @ x_c == pytest.approx(level.fluid_inertia_per_rho_m5[0, 0])
+
+
+def test_heave_from_rest_of_a_rigged_canopy_follows_the_full_fluid_mass_matrix(ra1):
+    # From rest, gravity only, fluid centre at the c.g.: (m 1 + rho M) a = m g e_z, so a rigged canopy
+    # slides along its chord as it sinks (a = solve(...), with M from the canopy's own axes).
+    mu, rho = -0.21, 1.225
+    base = system_mass_properties(rigged(ra1, mu), 80.0)
+    props = MassProperties(base.mass_kg, base.inertia_kgm2, np.zeros(3), np.zeros(3),
+                           base.fluid_mass_per_rho_m3, base.fluid_inertia_per_rho_m5)
+    inputs = step_inputs(props, rho, np.zeros(3), aerodynamics_on=False)
+    x_dot = state_derivative(make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3), np.zeros(3)),
+                             props, aero_parameters(ra1), inputs)
+    expected = np.linalg.solve(props.mass_kg * np.eye(3) + rho * props.fluid_mass_per_rho_m3,
+                               [0.0, 0.0, props.mass_kg * 9.80665])
+    np.testing.assert_allclose(x_dot[7:10], expected, rtol=1e-12)
+    assert expected[0] > 0.05  # mu < 0: the chord points forward and down, so it slides forward along it as it sinks

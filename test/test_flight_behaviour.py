@@ -150,6 +150,23 @@ def test_the_brake_pitching_moment_is_cm_delta_s_times_q_s_c(research_2kg):
     np.testing.assert_allclose(moment_braked - moment_up, [0.0, q_s * aero.chord_m * -0.05, 0.0], atol=1e-9)
 
 
+def test_a_rigged_canopys_rate_damping_acts_about_its_own_axes(research_2kg):
+    # The roll and yaw coefficients are the canopy's: a pure body roll rate p is, in canopy axes
+    # pitched by mu, (p cos mu, 0, p sin mu), and the damping moment returns to body axes as
+    # T(mu)^T M_c. Closed form with the canopy at the c.g. (so p changes no angle of attack).
+    from parafoil_sim_ros.model.aerodynamics import canopy_loads
+    mu, p_radps, rho = -0.21, 0.4, 1.2
+    aero = aero_parameters(research_2kg)._replace(rigging_angle_rad=mu)
+    v = np.array([4.9, 0.0, 0.6])
+    _, still = canopy_loads(aero, np.zeros(3), v, np.zeros(3), rho, 0.0, 0.0)
+    _, rolling = canopy_loads(aero, np.zeros(3), v, np.array([p_radps, 0.0, 0.0]), rho, 0.0, 0.0)
+    k = 0.25 * rho * aero.area_m2 * math.sqrt(v @ v) * aero.span_m ** 2
+    p_c, r_c = p_radps * math.cos(mu), p_radps * math.sin(mu)
+    roll_c, yaw_c = k * (aero.Cl_p * p_c + aero.Cl_r * r_c), k * (aero.Cn_p * p_c + aero.Cn_r * r_c)
+    expected = [math.cos(mu) * roll_c + math.sin(mu) * yaw_c, 0.0, -math.sin(mu) * roll_c + math.cos(mu) * yaw_c]
+    np.testing.assert_allclose(rolling - still, expected, rtol=1e-12, atol=1e-12)
+
+
 def test_research_parafoil_matches_its_published_glide_speeds(research_2kg):
     # set A's own simulation (docs/model.md section 7): 4.82 m/s horizontal, 1.515 m/s vertical at delta_s 0.
     props = system_mass_properties(research_2kg, 2.0308)

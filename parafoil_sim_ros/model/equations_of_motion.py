@@ -49,7 +49,8 @@ class StepInputs(NamedTuple):
     wind_ned_mps : array (3,), wind at the canopy, NED [m/s]
     rho_kgpm3 : air density [kg/m^3]
     delta_s, delta_a : symmetric and asymmetric toggle deflection [-]
-    apparent_mass_kg, apparent_inertia_kgm2 : arrays (3,), diag of M_a and I_a at rho
+    fluid_mass_kg, fluid_inertia_kgm2 : arrays (3, 3), M_a and I_a at rho in body axes (apparent mass
+        and enclosed air, mass_properties.py)
     mass_matrix_inverse : array (6, 6), inverse of the left-hand matrix at rho
     aerodynamics_on : False switches canopy and payload aerodynamics off (verification)
     prescribed_force_frd, prescribed_moment_frd : arrays (3,), constant extra loads [N], [N m]
@@ -60,8 +61,8 @@ class StepInputs(NamedTuple):
     rho_kgpm3: float
     delta_s: float
     delta_a: float
-    apparent_mass_kg: np.ndarray
-    apparent_inertia_kgm2: np.ndarray
+    fluid_mass_kg: np.ndarray
+    fluid_inertia_kgm2: np.ndarray
     mass_matrix_inverse: np.ndarray
     aerodynamics_on: bool = True
     prescribed_force_frd: np.ndarray = np.zeros(3)
@@ -70,14 +71,13 @@ class StepInputs(NamedTuple):
 
 
 def generalized_mass(mass_props, rho_kgpm3):
-    """(M_a diag (3,), I_a diag (3,), inverse (6, 6)) of the module docstring at density rho."""
+    """(M_a (3, 3), I_a (3, 3), inverse (6, 6)) of the module docstring at density rho, body axes."""
     m_a = rho_kgpm3 * mass_props.fluid_mass_per_rho_m3
     i_a = rho_kgpm3 * mass_props.fluid_inertia_per_rho_m5
     s_r = skew(mass_props.r_canopy_from_cg_m)
-    ma_matrix = np.diag(m_a)
     matrix = np.block([
-        [mass_props.mass_kg * np.eye(3) + ma_matrix, -ma_matrix @ s_r],
-        [s_r @ ma_matrix, mass_props.inertia_kgm2 + np.diag(i_a) - s_r @ ma_matrix @ s_r],
+        [mass_props.mass_kg * np.eye(3) + m_a, -m_a @ s_r],
+        [s_r @ m_a, mass_props.inertia_kgm2 + i_a - s_r @ m_a @ s_r],
     ])
     return m_a, i_a, np.linalg.inv(matrix)
 
@@ -114,9 +114,9 @@ def state_derivative(x, mass_props, aero, inputs):
         force += force_c + force_p
         moment += moment_c + moment_p
 
-    impulse_p = inputs.apparent_mass_kg * (v_air + cross(omega, r_am))
-    impulse_h = inputs.apparent_inertia_kgm2 * omega + cross(r_am, impulse_p)
-    frame_term = inputs.apparent_mass_kg * cross(omega, wind_frd)
+    impulse_p = matvec(inputs.fluid_mass_kg, v_air + cross(omega, r_am))
+    impulse_h = matvec(inputs.fluid_inertia_kgm2, omega) + cross(r_am, impulse_p)
+    frame_term = matvec(inputs.fluid_mass_kg, cross(omega, wind_frd))
     rhs = np.empty(6)
     rhs[:3] = force - cross(omega, m * v + impulse_p) - frame_term
     rhs[3:] = (moment - cross(omega, matvec(mass_props.inertia_kgm2, omega) + impulse_h)
@@ -135,4 +135,4 @@ def fluid_kinetic_energy_j(x, mass_props, inputs):
     c_b2n = dcm_body_to_ned(x[3:7])
     omega = x[10:13]
     u_am = x[7:10] - c_b2n.T @ inputs.wind_ned_mps + cross(omega, mass_props.r_canopy_from_cg_m)
-    return 0.5 * (u_am @ (inputs.apparent_mass_kg * u_am) + omega @ (inputs.apparent_inertia_kgm2 * omega))
+    return 0.5 * (u_am @ inputs.fluid_mass_kg @ u_am + omega @ inputs.fluid_inertia_kgm2 @ omega)

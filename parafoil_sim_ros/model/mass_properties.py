@@ -22,9 +22,10 @@ class MassProperties(NamedTuple):
     inertia_kgm2 : array (3, 3), about the c.g., FRD [kg m^2]
     r_canopy_from_cg_m : array (3,), c.g. -> canopy aerodynamic and apparent-mass centre [m]
     r_payload_from_cg_m : array (3,), c.g. -> payload c.g. [m]
-    fluid_mass_per_rho_m3 : array (3,), apparent mass A, B, C plus the enclosed volume, per rho [m^3]
-    fluid_inertia_per_rho_m5 : array (3,), apparent inertia I_A, I_B, I_C plus the enclosed air's
-        inertia about the canopy centre, per rho [m^5]
+    fluid_mass_per_rho_m3 : array (3, 3), apparent mass A, B, C plus the enclosed volume, per rho,
+        in body axes [m^3]
+    fluid_inertia_per_rho_m5 : array (3, 3), apparent inertia I_A, I_B, I_C plus the enclosed air's
+        inertia about the canopy centre, per rho, in body axes [m^5]
     """
 
     mass_kg: float
@@ -67,6 +68,13 @@ def lissaman_brown_per_rho(geometry):
     return mass, inertia
 
 
+def body_to_canopy(rigging_angle_rad):
+    """T(mu), shape (3, 3): body FRD components to canopy axes (x along the chord, pitched nose-up
+    by the rigging angle mu, so alpha_canopy = alpha + mu); v_canopy = T v_body."""
+    c, s = math.cos(rigging_angle_rad), math.sin(rigging_angle_rad)
+    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+
+
 def enclosed_air_per_rho(geometry, volume_m3):
     """Mass [m^3] and inertia about the canopy centre [m^5] of the enclosed air, per unit density.
 
@@ -96,7 +104,10 @@ def system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2=None):
     payload_inertia = np.zeros((3, 3)) if payload_inertia_kgm2 is None else np.asarray(payload_inertia_kgm2, float)
     inertia = (np.array(canopy.mass.canopy_inertia_kgm2) + point_mass_inertia(m_canopy, r_canopy)
                + payload_inertia + point_mass_inertia(payload_mass_kg, r_payload))
+    # Lissaman & Brown's values and the enclosed air's cuboid are diagonal in canopy axes; in body
+    # axes they are T^T diag T (as set B's own simulation rotates them, with its -12 deg rigging).
     apparent_mass, apparent_inertia = lissaman_brown_per_rho(canopy.geometry)
     air_mass, air_inertia = enclosed_air_per_rho(canopy.geometry, canopy.mass.enclosed_air_volume_m3)
-    return MassProperties(mass_kg, inertia, r_canopy, r_payload, apparent_mass + air_mass,
-                          apparent_inertia + air_inertia)
+    t = body_to_canopy(canopy.geometry.rigging_angle_rad)
+    return MassProperties(mass_kg, inertia, r_canopy, r_payload, t.T @ np.diag(apparent_mass + air_mass) @ t,
+                          t.T @ np.diag(apparent_inertia + air_inertia) @ t)
