@@ -14,8 +14,8 @@ docs/model.md section 4)::
 Lift is normal to the canopy's air-relative velocity in the body x-z plane, drag opposite to it,
 side force along body y. The moment coefficients are the canopy's, in canopy axes (x along the
 chord, pitched nose-up by mu from body x): the rates enter as omega_c = T(mu) omega and the
-moment returns to body axes as T(mu)^T M_c (mass_properties.body_to_canopy); at mu = 0, T = 1. The canopy's angles come from the air velocity at the canopy's own
-aerodynamic centre (c.g. velocity + omega x r), so the pendulum motion of a canopy several
+moment returns to body axes as T(mu)^T M_c (mass_properties.body_to_canopy); at mu = 0, T = 1.
+The canopy's angles come from the air velocity at the canopy's own aerodynamic centre (c.g. velocity + omega x r), so the pendulum motion of a canopy several
 metres above the c.g. changes its angle of attack, as it does on a real canopy; the rotary
 derivatives then stand for the canopy's own damping about its centre.
 
@@ -126,9 +126,12 @@ def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, d
     r = sin_mu * omega_frd[0] + cos_mu * omega_frd[2]
     # Rate terms: q S b C_p (p b / 2V) = 1/2 rho S b^2 V C_p p / 2, finite as V -> 0.
     rate_scale = 0.25 * rho_kgpm3 * aero.area_m2 * airspeed
-    roll = q_s * b * (aero.Cl_beta * beta + aero.Cl_delta_a * delta_a) + rate_scale * b * b * (aero.Cl_p * p + aero.Cl_r * r)
-    pitch = q_s * c * (aero.Cm0 + aero.Cm_alpha * alpha_c + aero.Cm_delta_s * delta_s) + rate_scale * c * c * aero.Cm_q * q
-    yaw = q_s * b * (aero.Cn_beta * beta + aero.Cn_delta_a * delta_a) + rate_scale * b * b * (aero.Cn_p * p + aero.Cn_r * r)
+    roll = (q_s * b * (aero.Cl_beta * beta + aero.Cl_delta_a * delta_a)
+            + rate_scale * b * b * (aero.Cl_p * p + aero.Cl_r * r))
+    pitch = (q_s * c * (aero.Cm0 + aero.Cm_alpha * alpha_c + aero.Cm_delta_s * delta_s)
+             + rate_scale * c * c * aero.Cm_q * q)
+    yaw = (q_s * b * (aero.Cn_beta * beta + aero.Cn_delta_a * delta_a)
+           + rate_scale * b * b * (aero.Cn_p * p + aero.Cn_r * r))
     moment = np.array([cos_mu * roll + sin_mu * yaw, pitch, -sin_mu * roll + cos_mu * yaw])  # T(mu)^T M_c
     return force, moment + cross(r_canopy_from_cg_m, force)
 
