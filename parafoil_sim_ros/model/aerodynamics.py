@@ -15,9 +15,10 @@ Lift is normal to the canopy's air-relative velocity in the body x-z plane, drag
 side force along body y. The moment coefficients are the canopy's, in canopy axes (x along the
 chord, pitched nose-up by mu from body x): the rates enter as omega_c = T(mu) omega and the
 moment returns to body axes as T(mu)^T M_c (mass_properties.body_to_canopy); at mu = 0, T = 1.
-The canopy's angles come from the air velocity at the canopy's own aerodynamic centre (c.g. velocity + omega x r), so the pendulum motion of a canopy several
-metres above the c.g. changes its angle of attack, as it does on a real canopy; the rotary
-derivatives then stand for the canopy's own damping about its centre.
+The canopy's angles come from the air velocity at the canopy's own aerodynamic centre (c.g.
+velocity + omega x r), so the pendulum motion of a canopy several metres above the c.g. changes
+its angle of attack, as it does on a real canopy; the rotary derivatives then stand for the
+canopy's own damping about its centre.
 
 Stall (beyond the seed, which has none): brakes act like a flap and lower the stall angle,
 alpha_stall(delta_s) = alpha_stall - alpha_stall_drop_full_brake * delta_s (flapped wings stall
