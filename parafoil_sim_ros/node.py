@@ -78,10 +78,9 @@ class ParafoilSimNode(Node):
             self.pacer = Pacer(scenario.dt_s, p["real_time_factor"], p["max_catch_up_steps"])
         except (ScenarioFileError, CanopyFileError, ValueError, RuntimeError) as error:
             raise StartupError(str(error)) from None
+        if (reason := refusal("real_time_factor", p["real_time_factor"], p)) is not None:
+            raise StartupError(reason)  # the same rule as a live change
         if p["realtime_priority"] > 0:
-            if p["real_time_factor"] == 0:
-                raise StartupError("realtime_priority needs real_time_factor > 0: an unpaced loop at SCHED_FIFO "
-                                   "would starve the machine")
             self._use_realtime_priority(p["realtime_priority"])
         self._rate_sample = None  # (wall time, steps) at the last diagnostics, for achieved rates
 
@@ -165,7 +164,8 @@ class ParafoilSimNode(Node):
 
     def _unpaced_may_step(self, tick_start_s):
         """As fast as possible, but never faster than the recorder writes: everything is recorded."""
-        return self.pacer.budget_left(tick_start_s, time.monotonic()) and self.recordings.backlog() < UNPACED_MAX_BACKLOG
+        return (self.pacer.budget_left(tick_start_s, time.monotonic())
+                and self.recordings.backlog() < UNPACED_MAX_BACKLOG)
 
     def _output(self, frame):
         """Publish and record one frame, then act on its events."""
