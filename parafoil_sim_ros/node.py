@@ -26,6 +26,7 @@ from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
 from . import __version__
+from .bags.bag_files import PARAMETER_EVENTS_TOPIC
 from .bags.runs import RunRecordings
 from .commands import BadToggleMessage, CommandSettings
 from .diagnostics import simulator_status
@@ -272,7 +273,8 @@ class ParafoilSimNode(Node):
         event = ParameterEvent(node=self.get_fully_qualified_name(),
                                changed_parameters=[p.to_parameter_msg() for p in parameters if p.name in changed])
         event.stamp = stamp(self.session.clock_ns)
-        self.recordings.record("/parameter_events", event, self.session.clock_ns, OFFERED[id(PARAMETER_EVENTS_QOS)])
+        self.recordings.record(PARAMETER_EVENTS_TOPIC, event, self.session.clock_ns,
+                               OFFERED[id(PARAMETER_EVENTS_QOS)])
         self.get_logger().info("parameters changed: " + ", ".join(f"{k} = {v}" for k, v in changed.items()))
 
     # -- diagnostics ----------------------------------------------------------------------------

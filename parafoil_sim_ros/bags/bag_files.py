@@ -21,6 +21,8 @@ METADATA_VERSION = 9
 ROS_DISTRO = "kilted"
 SETUP_METADATA = "parafoil_sim_setup"
 ROSBAG2_METADATA = "rosbag2"  # the record rosbag2's MCAP plugin reads a bag's metadata from
+# Live parameter changes are recorded as rclpy publishes them; re-simulation reads them back.
+PARAMETER_EVENTS_TOPIC = "/parameter_events"
 PROFILE = "ros2"
 # rmw's RMW_DURATION_INFINITE as rosbag2 writes it ({sec, nsec} of INT64_MAX nanoseconds).
 INFINITE_DURATION = {"sec": 9223372036, "nsec": 854775807}

@@ -102,11 +102,11 @@ class BagRecorder:
             name = type_name(type(msg))
             if name not in self._schemas:
                 self._schemas[name] = self._writer.register_schema(name, "ros2msg", schema_text(name).encode())
-            profiles = qos_profiles(*qos)
+            profiles, hash_string = qos_profiles(*qos), type_hash(name)
             channel = self._writer.register_channel(topic, "cdr", self._schemas[name], {
-                "offered_qos_profiles": qos_yaml(profiles), "topic_type_hash": type_hash(name)})
+                "offered_qos_profiles": qos_yaml(profiles), "topic_type_hash": hash_string})
             self._channels[topic] = channel
-            self._summary.topics[topic] = TopicCount(name, profiles, type_hash(name))
+            self._summary.topics[topic] = TopicCount(name, profiles, hash_string)
         data = serialize_message(msg)
         if type(msg) in OVERSIZED_TYPES:
             data = data[:cdr_length(msg)]

@@ -12,9 +12,7 @@ import sys
 from ..commands import BadToggleMessage, CommandSettings
 from ..model.canopy import parse_canopy
 from ..model.scenario import parse_scenario
-from .bag_files import messages_of, setup_of
-
-PARAMETER_EVENTS = "/parameter_events"
+from .bag_files import PARAMETER_EVENTS_TOPIC, messages_of, setup_of
 
 
 def recorded_session(setup):
@@ -54,7 +52,7 @@ def resimulate(bag):
             twists[stamp_ns(twist.header.stamp)] = twist
         elif m.topic.endswith("/toggles"):
             inputs.append((m.log_time_ns, "toggles", deserialize_message(m.data, Joy)))
-        elif m.topic == PARAMETER_EVENTS:
+        elif m.topic == PARAMETER_EVENTS_TOPIC:
             event = deserialize_message(m.data, ParameterEvent)
             if event.node == setup["node"]:
                 inputs.append((m.log_time_ns, "parameters", event))
@@ -98,6 +96,7 @@ def resimulate(bag):
             return len(stamps), None, "identical"
         frame = session.step()
         step += 1
+
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="parafoil-resim", description=__doc__)
