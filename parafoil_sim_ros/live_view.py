@@ -18,7 +18,7 @@ from foxglove import Schema
 from foxglove.channels import FrameTransformsChannel
 from foxglove.messages import FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3
 from foxglove.websocket import Capability
-from rclpy.serialization import deserialize_message, serialize_message
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Joy
 
 from .bags.schema import schema_text, type_name
@@ -51,6 +51,11 @@ class LiveView:
         # draws at its refresh rate, and each message costs the node a WebSocket send.
         self._min_interval_s = 1.0 / max_rate_hz if max_rate_hz > 0 else 0.0
         self._next_due_s = collections.defaultdict(float)   # channel id (or "time") -> monotonic time
+        self._now_s = None             # the wall time of the frame being gathered (one for all its channels)
+        # What a frame sends, handed to the SDK together by flush(): the first message after a pause
+        # wakes the server's sending thread, which costs the caller about 60 us on this project's
+        # machine, and every message after it in the same burst about 1 us (docs/ros.md, "Foxglove").
+        self._outbox = []              # (channel, payload, log time)
         try:
             self._transforms = FrameTransformsChannel(TRANSFORMS_TOPIC)
             self.server = foxglove.start_server(name=name, host=address, port=port, capabilities=capabilities,
@@ -71,25 +76,37 @@ class LiveView:
         self._channels[topic] = (channel, latched)
         self._by_id[channel.id()] = channel
 
+    def begin_frame(self, stamp_ns):
+        """Start gathering one step's messages: the server's time is the simulation's clock, and the
+        latched topics' last messages go to the viewers that subscribed since the last frame. One
+        wall time for the whole frame, so all its channels fall due together and go in one burst."""
+        self._now_s = time.monotonic()
+        if self._due("time"):
+            self.server.broadcast_time(stamp_ns)
+        while self._resend:
+            channel_id = self._resend.popleft()
+            if channel_id in self._latched:
+                data, log_time = self._latched[channel_id]
+                self._outbox.append((self._by_id[channel_id], data, log_time))
+
     def _due(self, key):
         """True (and the next time booked) when key may send again under the rate cap."""
-        now = time.monotonic()
+        now = self._now_s if self._now_s is not None else time.monotonic()
         if now < self._next_due_s[key]:
             return False
         self._next_due_s[key] = now + self._min_interval_s
         return True
 
-    def publish(self, topic, msg, stamp_ns):
-        """Send msg on topic to the viewers subscribed to it (serialized only when someone is);
-        a latched topic's every message is kept and sent, whatever the rate cap."""
+    def publish(self, topic, cdr, stamp_ns):
+        """Queue a message (its CDR bytes) for the viewers subscribed to topic; a latched topic's
+        every message is kept and sent, whatever the rate cap."""
         channel, latched = self._channels[topic]
         if latched:
-            data = serialize_message(msg)
-            self._latched[channel.id()] = (data, stamp_ns)
+            self._latched[channel.id()] = (cdr, stamp_ns)
             if channel.has_sinks():
-                channel.log(data, log_time=stamp_ns)
+                self._outbox.append((channel, cdr, stamp_ns))
         elif channel.has_sinks() and self._due(channel.id()):
-            channel.log(serialize_message(msg), log_time=stamp_ns)
+            self._outbox.append((channel, cdr, stamp_ns))
 
     def transform(self, stamp_ns, position_enu_m, q_flu2enu):
         """map -> base_link as foxglove.FrameTransforms (the PyPI wheels have no tf2_msgs for /tf),
@@ -98,22 +115,18 @@ class LiveView:
             return
         seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
         w, x, y, z = (float(c) for c in q_flu2enu)
-        self._transforms.log(FrameTransforms(transforms=[FrameTransform(
+        self._outbox.append((self._transforms, FrameTransforms(transforms=[FrameTransform(
             timestamp=Timestamp(sec=seconds, nsec=nanoseconds), parent_frame_id=WORLD_FRAME,
             child_frame_id=BODY_FRAME,
             translation=Vector3(x=float(position_enu_m[0]), y=float(position_enu_m[1]), z=float(position_enu_m[2])),
-            rotation=Quaternion(x=x, y=y, z=z, w=w))]), log_time=stamp_ns)
+            rotation=Quaternion(x=x, y=y, z=z, w=w))]), stamp_ns))
 
-    def time(self, stamp_ns):
-        """The server's time: the simulation's clock; and the latched topics' last messages to the
-        viewers that subscribed since the last call."""
-        if self._due("time"):
-            self.server.broadcast_time(stamp_ns)
-        while self._resend:
-            channel_id = self._resend.popleft()
-            if channel_id in self._latched:
-                data, log_time = self._latched[channel_id]
-                self._by_id[channel_id].log(data, log_time=log_time)
+    def flush(self):
+        """Hand what the frame gathered to the server in one burst."""
+        for channel, payload, log_time in self._outbox:
+            channel.log(payload, log_time=log_time)
+        self._outbox.clear()
+        self._now_s = None
 
     def close(self):
         self.server.stop()

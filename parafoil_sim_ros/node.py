@@ -28,6 +28,7 @@ from visualization_msgs.msg import MarkerArray
 
 from . import __version__
 from .bags.bag_files import PARAMETER_EVENTS_TOPIC
+from .bags.cdr import to_cdr
 from .bags.runs import RunRecordings
 from .commands import BadToggleMessage, CommandSettings
 from .diagnostics import simulator_status
@@ -222,10 +223,12 @@ class ParafoilSimNode(Node):
                                                                  frame.observation.canopy != "none")))
             self._markers_due_ns = frame.clock_ns + round(MARKER_PERIOD_S * 1e9)
         if self.live_view is not None:
-            self.live_view.time(frame.clock_ns)
+            self.live_view.begin_frame(frame.clock_ns)
             self.live_view.transform(frame.clock_ns, m.enu.position_enu_m, m.enu.q_flu2enu)
         for publisher, msg in outputs:
             self._emit(publisher, msg)
+        if self.live_view is not None:
+            self.live_view.flush()
         for event in frame.events:
             if event.kind == "touchdown":
                 self.get_logger().info(event.detail)
@@ -244,12 +247,13 @@ class ParafoilSimNode(Node):
 
     # -- recording ------------------------------------------------------------------------------
     def _emit(self, publisher, msg):
-        """Publish one message, record it, and show it in the live view."""
-        publisher.publish(msg)
+        """Publish one message, record it, and queue it for the live view: one CDR encoding for all three."""
+        cdr = to_cdr(msg)
+        publisher.publish(cdr)
         topic, qos = self._offered[publisher]
-        self.recordings.record(topic, msg, self.session.clock_ns, qos)
+        self.recordings.record(topic, type(msg), cdr, self.session.clock_ns, qos)
         if self.live_view is not None:
-            self.live_view.publish(topic, msg, self.session.clock_ns)
+            self.live_view.publish(topic, cdr, self.session.clock_ns)
 
     def _start_recording(self, frame):
         """A bag for the frame's run from this frame on (mid-run if record was just switched on)."""
@@ -266,7 +270,8 @@ class ParafoilSimNode(Node):
     # -- inputs ---------------------------------------------------------------------------------
     def _on_toggles(self, msg):
         # recorded exactly as received, stamped with the sim time of receipt
-        self.recordings.record(self.sub_toggles.topic_name, msg, self.session.clock_ns, OFFERED[id(COMMAND_QOS)])
+        self.recordings.record(self.sub_toggles.topic_name, Joy, to_cdr(msg), self.session.clock_ns,
+                               OFFERED[id(COMMAND_QOS)])
         try:
             if self.session.receive_toggles(msg.axes):
                 self.get_logger().warning("toggle value outside toggle_input_range: clamped",
@@ -330,7 +335,7 @@ class ParafoilSimNode(Node):
         event = ParameterEvent(node=self.get_fully_qualified_name(),
                                changed_parameters=[p.to_parameter_msg() for p in parameters if p.name in changed])
         event.stamp = stamp(self.session.clock_ns)
-        self.recordings.record(PARAMETER_EVENTS_TOPIC, event, self.session.clock_ns,
+        self.recordings.record(PARAMETER_EVENTS_TOPIC, ParameterEvent, to_cdr(event), self.session.clock_ns,
                                OFFERED[id(PARAMETER_EVENTS_QOS)])
         self.get_logger().info("parameters changed: " + ", ".join(f"{k} = {v}" for k, v in changed.items()))
 
@@ -345,6 +350,8 @@ class ParafoilSimNode(Node):
         array = DiagnosticArray(status=[status])
         array.header.stamp = stamp(self.session.clock_ns)
         self._emit(self.pub_diagnostics, array)
+        if self.live_view is not None:
+            self.live_view.flush()
 
     def _rate_figures(self):
         now = time.monotonic()

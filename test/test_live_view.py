@@ -147,12 +147,13 @@ def test_a_viewer_steers_only_when_foxglove_client_publish_is_on(visualiser):
             assert right == 0.0
 
 
-def test_the_live_view_sends_each_channel_at_no_more_than_foxglove_max_rate_hz():
+def test_the_live_view_sends_each_channel_at_no_more_than_foxglove_max_rate_hz_all_from_the_same_steps():
     port = free_port()
 
     async def script(client):
         await client.subscribe(1, "/odom")
         await client.subscribe(2, "/markers")
+        await client.subscribe(3, "/pose")
         await client.read(3.0)
 
     with rh.running_node(params={"foxglove_port": port}):  # the default cap, 30 Hz
@@ -161,5 +162,9 @@ def test_the_live_view_sends_each_channel_at_no_more_than_foxglove_max_rate_hz()
     rate_hz = (len(odom_s) - 1) / (odom_s[-1] - odom_s[0])  # sim time runs at wall time here
     assert 20.0 <= rate_hz <= 31.0  # 100 Hz on DDS, capped for the viewer
     assert min(odom_s[i + 1] - odom_s[i] for i in range(len(odom_s) - 1)) >= 0.03 - 1e-9
+    # one schedule for a whole frame: the viewer's odom and pose come from the same steps
+    pose_s = [t / 1e9 for t, _ in client.messages[3]]
+    both = max(odom_s[0], pose_s[0]), min(odom_s[-1], pose_s[-1])
+    assert {t for t in odom_s if both[0] <= t <= both[1]} == {t for t in pose_s if both[0] <= t <= both[1]}
     markers_s = [t / 1e9 for t, _ in client.messages[2]]
     assert (len(markers_s) - 1) / (markers_s[-1] - markers_s[0]) == pytest.approx(10.0, rel=0.15)  # under the cap

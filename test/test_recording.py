@@ -277,9 +277,10 @@ def test_a_recorder_that_falls_behind_stops_taking_messages_but_finishes_the_bag
     from std_msgs.msg import String
     from parafoil_sim_ros.bags import recorder as recorder_module
     monkeypatch.setattr(recorder_module, "MAX_QUEUED", 10)
+    from parafoil_sim_ros.bags.cdr import to_cdr
     recorder = recorder_module.BagRecorder(tmp_path / "run", {"k": "v"}, {}, "test")
     for i in range(2000):
-        recorder.record("/chatter", String(data=str(i)), 1_000 + i, ("reliable", "volatile", 10))
+        recorder.record("/chatter", String, to_cdr(String(data=str(i))), 1_000 + i, ("reliable", "volatile", 10))
     recorder.close()
     assert recorder.state.startswith("stopped: disk too slow") and recorder.dropped > 0
     assert (tmp_path / "run" / "metadata.yaml").exists()

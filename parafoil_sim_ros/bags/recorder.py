@@ -1,7 +1,7 @@
 """The node's recorder: one bag directory per run, written by a thread so a tick never waits on disk.
 
-The node hands over message objects (already published, never mutated afterwards) with their
-sim-time stamps; the thread serialises them to CDR, writes zstd chunks and flushes (and fsyncs)
+The node hands over each message's CDR bytes (the same bytes it published, ``cdr.to_cdr``) with
+its type and sim-time stamp; the thread writes zstd chunks and flushes (and fsyncs)
 at least once a second, so a kill -9 loses at most the last second and a power loss no more.
 A write error (a full disk, a file-size limit) or a queue that outgrows what a slow disk can take
 stops the recording cleanly; the simulation goes on and diagnostics say why. After a full queue the
@@ -14,19 +14,13 @@ import threading
 import time
 from pathlib import Path
 
-from rcl_interfaces.msg import ParameterEvent
-from rclpy.serialization import serialize_message
-
 from .bag_files import (SETUP_METADATA, BagSummary, TopicCount, add_rosbag2_metadata, bag_metadata, open_writer,
                         qos_profiles, qos_yaml, write_metadata_yaml)
-from .cdr import cdr_length
 from .schema import schema_text, type_hash, type_name
 
 FLUSH_PERIOD_S = 1.0
 MAX_QUEUED = 50_000  # ~5 s of every topic at 100 Hz: beyond that the disk is not keeping up
 _CLOSE = object()
-# Types rclpy serializes with bytes beyond their content (see cdr.py): trimmed, so every reader reads them.
-OVERSIZED_TYPES = (ParameterEvent,)
 
 
 class BagRecorder:
@@ -54,8 +48,8 @@ class BagRecorder:
         self._thread = threading.Thread(target=self._run, name="bag-recorder", daemon=True)
         self._thread.start()
 
-    def record(self, topic, msg, log_time_ns, qos):
-        """Queue one message (qos: (reliability, durability, depth) as offered). Never blocks."""
+    def record(self, topic, msg_class, cdr, log_time_ns, qos):
+        """Queue one message's CDR bytes (qos: (reliability, durability, depth) as offered). Never blocks."""
         if self.state != "recording":
             self.dropped += 1
             return
@@ -63,7 +57,7 @@ class BagRecorder:
             self._stop(f"stopped: disk too slow ({self._queue.qsize()} messages waiting)")
             self.dropped += 1
             return
-        self._queue.put((topic, msg, log_time_ns, qos))
+        self._queue.put((topic, msg_class, cdr, log_time_ns, qos))
 
     @property
     def backlog(self):
@@ -96,10 +90,10 @@ class BagRecorder:
                 self._stop(f"stopped: {error.strerror or error}", disk_ok=False)
         self._finish()
 
-    def _write(self, topic, msg, log_time_ns, qos):
+    def _write(self, topic, msg_class, cdr, log_time_ns, qos):
         channel = self._channels.get(topic)
         if channel is None:
-            name = type_name(type(msg))
+            name = type_name(msg_class)
             if name not in self._schemas:
                 self._schemas[name] = self._writer.register_schema(name, "ros2msg", schema_text(name).encode())
             profiles, hash_string = qos_profiles(*qos), type_hash(name)
@@ -107,10 +101,7 @@ class BagRecorder:
                 "offered_qos_profiles": qos_yaml(profiles), "topic_type_hash": hash_string})
             self._channels[topic] = channel
             self._summary.topics[topic] = TopicCount(name, profiles, hash_string)
-        data = serialize_message(msg)
-        if type(msg) in OVERSIZED_TYPES:
-            data = data[:cdr_length(msg)]
-        self._writer.add_message(channel, log_time_ns, data, log_time_ns)
+        self._writer.add_message(channel, log_time_ns, cdr, log_time_ns)
         self._summary.add(topic, log_time_ns)
         self.written += 1
 

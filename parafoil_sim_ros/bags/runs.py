@@ -58,9 +58,9 @@ class RunRecordings:
             self.state = f"stopped: cannot start: {error.strerror or error}"
             self.logger.error(f"recording disabled: {self.state}")
 
-    def record(self, topic, msg, log_time_ns, qos):
+    def record(self, topic, msg_class, cdr, log_time_ns, qos):
         if self.recorder is not None:
-            self.recorder.record(topic, msg, log_time_ns, qos)
+            self.recorder.record(topic, msg_class, cdr, log_time_ns, qos)
 
     def finish(self):
         """Finish the run's bag in the background: writing the indexes must not delay a tick."""

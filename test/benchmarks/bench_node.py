@@ -7,10 +7,12 @@ latency p99 <= 12 ms, the change visible in the next published state. With one F
 showing the shipped layout (issue 9), period p99 and CPU within 10 % of the runs without.
 """
 import argparse
+import contextlib
 import json
 import os
 import signal
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -145,7 +147,44 @@ def viewer_pairs(pairs, bag_dir, extra):
                                "tick_cost_p99_ms": figures["tick_cost_p99_ms"],
                                "cpu_share_of_one_core": figures["cpu_share_of_one_core"],
                                **({"viewer_received": figures["viewer_received"]} if kind == "with" else {})})
+    for figure in ("period_p99_ms", "cpu_share_of_one_core"):
+        ratios = [w[figure] / o[figure] for w, o in zip(runs["with"], runs["without"])]
+        runs[f"{figure}_with_over_without"] = {"pairs": ratios, "median": statistics.median(ratios)}
     return runs
+
+
+def viewer_side_by_side(pairs, bag_dir, extra, duration_s=20.0):
+    """CPU of two nodes running at once, both serving the live view, one of them watched by a
+    Foxglove viewer showing the shipped layout (which one alternates): the machine's drifting load
+    falls on both alike, so their ratio isolates the viewer's cost."""
+    ratios = []
+    for pair in range(pairs):
+        ports = {"/a": free_port(), "/b": free_port()}
+        watched = "/a" if pair % 2 == 0 else "/b"
+        visualiser = rh.Visualiser("bench_side_by_side")
+        for namespace in ports:
+            visualiser.subscribe(PoseStamped, f"{namespace}/pose")
+        with contextlib.ExitStack() as stack:
+            nodes = {ns: stack.enter_context(rh.running_node(namespace=ns, params={
+                "record": "true", "bag_dir": bag_dir, "foxglove_port": port, **extra})) for ns, port in ports.items()}
+            for namespace in ports:
+                visualiser.wait_for(f"{namespace}/pose", 100)
+            watcher = subprocess.Popen([sys.executable, str(HERE.parent / "helpers" / "foxglove_viewer.py"),
+                                        str(ports[watched]), str(LAYOUT), watched], stdout=subprocess.PIPE,
+                                       text=True)
+            time.sleep(2.0)
+            cpu0 = {ns: cpu_seconds(node.pid) for ns, node in nodes.items()}
+            time.sleep(duration_s)
+            cpu1 = {ns: cpu_seconds(node.pid) for ns, node in nodes.items()}
+            watcher.send_signal(signal.SIGINT)
+            seen = json.loads(watcher.communicate(timeout=10)[0])
+        visualiser.close()
+        unwatched = "/b" if watched == "/a" else "/a"
+        used = {ns: (cpu1[ns] - cpu0[ns]) / duration_s for ns in ports}
+        ratios.append({"watched_cpu": used[watched], "unwatched_cpu": used[unwatched],
+                       "ratio": used[watched] / used[unwatched], "viewer_messages": seen["messages"],
+                       "viewer_topics": seen["topics"]})
+    return {"pairs": ratios, "median_ratio": statistics.median(r["ratio"] for r in ratios)}
 
 
 def main():
@@ -160,6 +199,8 @@ def main():
         figures = {"realtime_priority": args.realtime_priority,
                    "steady_100hz_recording_on": steady_run(args.duration, bag_dir, extra)}
         figures["foxglove_viewer (20 s runs, alternating)"] = viewer_pairs(args.viewer_pairs, bag_dir, extra)
+        figures["foxglove_viewer (two nodes side by side, one watched)"] = viewer_side_by_side(
+            args.viewer_pairs, bag_dir, extra)
     figures["toggle_to_state_latency"] = latency(200, extra)
     figures["highest_real_time_factor (real_time_factor 0)"] = fastest(10.0)
     figures["goals"] = "period p99 <= 11 ms; CPU <= 0.15 core; latency p99 <= 12 ms"

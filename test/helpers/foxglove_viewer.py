@@ -2,7 +2,10 @@
 a layout shows (as the Foxglove app does: a panel subscribes to what it draws), or to every channel,
 and counts what arrives until SIGINT or SIGTERM, then prints {"messages": N, "bytes": B, "topics": [...]}.
 
-usage: foxglove_viewer.py PORT [LAYOUT.json]
+usage: foxglove_viewer.py PORT [LAYOUT.json [NAMESPACE]]
+
+With NAMESPACE (a node started with -r __ns:=NAMESPACE), the layout's topics are looked for under
+it as well, as its relative topics are.
 """
 import asyncio
 import json
@@ -63,6 +66,8 @@ async def watch(port, stop, wanted):
 def main():
     port = int(sys.argv[1])
     wanted = layout_topics(sys.argv[2]) if len(sys.argv) > 2 else None
+    if wanted is not None and len(sys.argv) > 3:
+        wanted |= {sys.argv[3] + topic for topic in wanted}
     loop = asyncio.new_event_loop()
     stop = asyncio.Event()
     for signum in (signal.SIGINT, signal.SIGTERM):
