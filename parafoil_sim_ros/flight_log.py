@@ -12,9 +12,9 @@ COLUMNS = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad
            "vel_east_mps", "vel_north_mps", "vel_up_mps", "p_radps", "q_radps", "r_radps",
            "airspeed_mps", "alpha_rad", "beta_rad", "rho_kgpm3", "toggle_left", "toggle_right", "landed",
            "stall_fraction", "wind_east_mps", "wind_north_mps", "wind_up_mps", "load_factor"]
-# Words, after the numbers: the run's phase (freefall, deploying, flying, landed) and the canopy
-# overhead (none, main).
-TEXT_COLUMNS = ["phase", "canopy"]
+# Words, after the numbers: the run's phase (freefall, deploying, flying, landed), the canopy
+# overhead (none, main, reserve) and the malfunction in force (none, or its kind: malfunctions.py).
+TEXT_COLUMNS = ["phase", "canopy", "malfunction"]
 
 
 def row(observation):
@@ -28,7 +28,7 @@ def row(observation):
 
 def text_row(observation):
     """The TEXT_COLUMNS of an Observation."""
-    return ["landed" if observation.landed else observation.phase, observation.canopy]
+    return ["landed" if observation.landed else observation.phase, observation.canopy, observation.malfunction]
 
 
 def columns(observations):
@@ -56,6 +56,18 @@ def read_csv(path):
         lines = list(reader)
     return {name: np.array([line[i] for line in lines], dtype=str if name in TEXT_COLUMNS else float)
             for i, name in enumerate(header)}
+
+
+def stages(cols):
+    """[(t_s, words)] where the phase, canopy or malfunction changes (a jump's stages: freefall,
+    deploying main, flying main line_over, ...), the first row's included."""
+    keys = [k for k in ("phase", "canopy", "malfunction") if k in cols]
+    out = []
+    for i in range(len(cols["t_s"])):
+        words = " ".join(str(cols[k][i]) for k in keys if str(cols[k][i]) != "none")
+        if not out or out[-1][1] != words:
+            out.append((float(cols["t_s"][i]), words))
+    return out
 
 
 def plot_flight(cols, path, title):
@@ -100,6 +112,12 @@ def plot_flight(cols, path, title):
         axis.grid(alpha=0.3)
         if len(series) > 1:
             axis.legend(fontsize=7)
+        for change_s, _ in stages(cols)[1:]:
+            axis.axvline(change_s, color="0.5", lw=0.6, ls=":")
+        if i == 0:  # the stages, listed
+            axis.text(0.99, 0.95, "\n".join(f"{t_s:6.1f} s  {words}" for t_s, words in stages(cols)),
+                      transform=axis.transAxes, fontsize=6, family="monospace", va="top", ha="right",
+                      bbox={"facecolor": "white", "alpha": 0.8, "lw": 0})
     axis.set_xlabel("t [s]")
 
     glide = figure.add_subplot(2, 3, 4)

@@ -7,6 +7,7 @@ recording all drive one, so a re-simulated run matches the live one by construct
     session = Session(scenario, CommandSettings(...))
     frame = session.start()                  # the first state of run 0
     session.receive_toggles(axes)            # inputs arrive between steps, at session.clock_ns
+    session.act("cutaway")                   # a jump action, likewise (model/jump.py)
     frame = session.step()                   # one fixed model step; publish and record the frame
     frame = session.reset()                  # a new run from the scenario's initial state
 
@@ -17,6 +18,7 @@ one in force at ``clock_ns``.
 from dataclasses import dataclass
 
 from .commands import CommandSettings, ToggleCommands
+from .model.jump import ActionRefused
 from .model.simulator import SimulationDiverged
 
 LANDED = "landed"
@@ -26,26 +28,23 @@ RUN_COMPLETE_AFTER_TOUCHDOWN_NS = 1_000_000_000
 
 @dataclass(frozen=True)
 class Event:
-    """Something that happened at sim time clock_ns: touchdown, divergence, a finished run."""
+    """Something that happened at sim time clock_ns: touchdown, divergence, a finished run, a jump
+    action taken or refused, an AAD firing, a malfunction."""
 
-    kind: str   # "run_started", "touchdown", "diverged", "run_complete"
+    kind: str   # "run_started", "touchdown", "diverged", "run_complete", "jump_action",
+                # "jump_action_refused", "aad_fired", "malfunction"
     clock_ns: int
     detail: str
 
 
 @dataclass(frozen=True)
 class Frame:
-    """One produced state and what it means: every output (topics, bag, CSV) is made from it.
-
-    phase_changed is True on the first frame of a run and when the phase changes: the latched
-    phase topic is published then.
-    """
+    """One produced state and what it means: every output (topics, bag, CSV) is made from it."""
 
     clock_ns: int
     run_index: int
     observation: object  # model.simulator.Observation
     phase: str
-    phase_changed: bool
     events: tuple = ()
 
 
@@ -71,6 +70,7 @@ class Session:
         self.touchdown_clock_ns = None
         self.run_complete = False
         self.frame = None
+        self._events = []  # taken between steps, reported with the next frame
 
     @property
     def origin_enu_m(self):
@@ -88,6 +88,19 @@ class Session:
 
     def set_paused(self, paused):
         self.paused = bool(paused)
+
+    def act(self, action):
+        """A jump action (deploy, cutaway, deploy_reserve: jump.py) taken now, between steps:
+        (taken, what happened or why not). Either way the next frame carries it as an event."""
+        act = getattr(self.simulator, "act", None)
+        try:
+            if act is None:
+                raise ActionRefused(f"{action}: this scenario starts under canopy (it has no jump section)")
+            taken, detail = True, act(action)
+        except ActionRefused as refusal:
+            taken, detail = False, str(refusal)
+        self._events.append(Event("jump_action" if taken else "jump_action_refused", self.clock_ns, detail))
+        return taken, detail
 
     # -- runs and steps ------------------------------------------------------------------------
     def start(self, first_stamp_ns=None):
@@ -112,7 +125,7 @@ class Session:
         left, right = self.command()
         self._apply_scenario_events()
         self.clock_ns += self.dt_ns
-        events = []
+        events, self._events = self._events, []
         if self.diverged is None:
             try:
                 observation = self.simulator.step(left, right)
@@ -122,14 +135,16 @@ class Session:
                 observation = self.simulator.observation
         else:
             observation = self.simulator.observation
+        model_events = getattr(self.simulator, "events", [])  # a jump's own: an AAD firing, a malfunction
+        events += [Event(kind, self.clock_ns, detail) for kind, detail in model_events]
+        model_events.clear()
         return self._frame(observation, events)
 
     def _apply_scenario_events(self):
-        """The scenario's events due by the run time of the next step (a pull: jump.py)."""
+        """The scenario's jump actions due by the run time of the next step."""
         run_time_s = self.simulator.step_index * self.scenario.dt_s
         while self.next_event < len(self.scenario.events) and self.scenario.events[self.next_event][0] <= run_time_s:
-            if self.scenario.events[self.next_event][1] == "deploy":
-                self.simulator.deploy()
+            self.act(self.scenario.events[self.next_event][1])
             self.next_event += 1
 
     def command(self):
@@ -148,6 +163,7 @@ class Session:
         self.touchdown_clock_ns = None
         self.run_complete = False
         self.next_event = 0
+        self._events = []
         return self._frame(observation, [Event("run_started", self.clock_ns, f"run {self.run_index}")])
 
     def _frame(self, observation, events):
@@ -164,7 +180,7 @@ class Session:
                 and self.clock_ns - self.touchdown_clock_ns >= RUN_COMPLETE_AFTER_TOUCHDOWN_NS):
             self.run_complete = True
             events.append(Event("run_complete", self.clock_ns, f"run {self.run_index} complete"))
-        self.frame = Frame(self.clock_ns, self.run_index, observation, phase, changed, tuple(events))
+        self.frame = Frame(self.clock_ns, self.run_index, observation, phase, tuple(events))
         return self.frame
 
     # -- status ---------------------------------------------------------------------------------

@@ -48,7 +48,7 @@ def test_freefall_reaches_the_closed_form_terminal_speed_in_air_of_one_density()
     # (100 s from 9000 m: the exit's horizontal speed decays about as exp(-g t / V_t), to 1e-6 m/s)
     sim = scenario(jump_text(**{"deploy_altitude_m: 1000": "deploy_altitude_m: 10",
                                 "altitude_m: 4000": "altitude_m: 9000"})).build_simulator()
-    sim.canopy_simulator.atmosphere = lambda altitude_m: SEA_LEVEL
+    sim.main.atmosphere = lambda altitude_m: SEA_LEVEL
     sim.reset()
     for _ in range(10000):
         observation = sim.step(0.0, 0.0)
@@ -128,7 +128,7 @@ def test_runner_csv_has_the_phase_canopy_and_load_factor(tmp_path):
     (lambda: jump_text(**{"jump: {exit_airspeed_mps: 40, deploy_altitude_m: 1000}": ""}) + "events: [[3, deploy]]\n",
      "events need a jump"),
     (lambda: jump_text(**{"exit_airspeed_mps: 40": "exit_airspeed_mps: -4"}), "jump.exit_airspeed_mps"),
-    (lambda: jump_text(**{"toggles: [[0, 0, 0]]": "toggles: [[0, 0, 0]]\nevents: [[3, cutaway]]"}), "events"),
+    (lambda: jump_text(**{"toggles: [[0, 0, 0]]": "toggles: [[0, 0, 0]]\nevents: [[3, land]]"}), "events"),
 ])
 def test_bad_jump_keys_are_refused_naming_the_key(text, key):
     with pytest.raises(ScenarioFileError, match=key):

@@ -30,12 +30,12 @@ def low_scenario(tmp_path_factory):
 def test_clock_starts_one_step_in_and_never_goes_back_across_resets(default_scenario):
     session = Session(default_scenario)
     first = session.start()
-    assert first.clock_ns == DT_NS and first.phase_changed and first.phase == FLYING
+    assert first.clock_ns == DT_NS and first.phase == FLYING
     assert [e.kind for e in first.events] == ["run_started"]
     stamps = [session.step().clock_ns for _ in range(5)]
     assert stamps == [DT_NS * k for k in range(2, 7)]
     again = session.reset()
-    assert again.clock_ns == 7 * DT_NS and again.run_index == 1 and again.phase_changed
+    assert again.clock_ns == 7 * DT_NS and again.run_index == 1
     assert again.observation.step_index == 0  # the model starts over; sim time does not
 
 

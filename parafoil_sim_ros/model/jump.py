@@ -1,24 +1,42 @@
-"""The jump before the canopy flies: exit, freefall, deployment and opening (a scenario's ``jump``).
+"""The whole jump: exit, freefall, deployment and opening, malfunctions, cutaway and the reserve, the
+automatic activation device (a scenario's ``jump``).
 
-Phases, as the Observation's ``phase``: freefall -> deploying -> flying (then landed).
+Phases, as the Observation's ``phase``: freefall -> deploying -> flying (then landed); a cutaway
+goes back to freefall, the reserve's deployment to deploying. ``canopy`` says which canopy
+carries the jumper: none, main or reserve.
 
 Exit and freefall. The jumper leaves the aircraft with its airspeed along the exit heading and falls
 belly to earth, arched and stable: the jumper with the packed rig is a point mass m (payload and
 canopy) with drag D = 1/2 rho CdA |v_a| v_a on the air-relative velocity v_a, CdA the belly-to-earth
-drag area, and the body holds a level, belly-down attitude at the exit heading. Its terminal speed is
+drag area, and the body holds a level, belly-down attitude at its heading. Its terminal speed is
 sqrt(2 m g / (rho CdA)): the thinner air aloft makes it faster (about 56 m/s at sea level for 87 kg and
 0.45 m^2, 68 m/s at 4000 m). Toggle commands do nothing: the toggles are stowed.
 
-Deployment. At the pull (``deploy_altitude_m``, or a ``deploy`` event) the pilot chute extracts the
+Deployment. At the pull (``deploy_altitude_m``, or a deploy action) the pilot chute extracts the
 bag and the lines are stretched ``line_stretch_s`` later; until then the jumper falls on as before.
+The reserve's spring-loaded pilot chute and free bag stretch its lines ``reserve_line_stretch_s``
+after its pull.
 
-Opening. At line stretch the canopy model (simulator.ParafoilSimulator) takes over: the system's c.g.
+Opening. At line stretch a canopy model (simulator.ParafoilSimulator) takes over: the system's c.g.
 is placed so that the payload is where the jumper was, moving with the jumper's velocity, level at the
 heading with no rotation, and the canopy's flow separated (it has not flown yet). The canopy inflates
-over ``inflation_s`` (the slider's reefing time): its area grows as (t / t_inflation)^2, as the mouth's
-diameter grows in time (Knacke 1992, Parachute Recovery Systems Design Manual, ch. 5, the inflation's
-drag-area growth), and the air moving with it as that area to the power 3/2. The opening shock is not
-prescribed: it is the deceleration these loads give, reported as the load factor |a - g| / g.
+over ``inflation_s`` (the reserve over ``reserve_inflation_s``; the slider's reefing time): its area
+grows as (t / t_inflation)^2, as the mouth's diameter grows in time (Knacke 1992, Parachute Recovery
+Systems Design Manual, ch. 5, the inflation's drag-area growth), and the air moving with it as that
+area to the power 3/2. The opening shock is not prescribed: it is the deceleration these loads give,
+reported as the load factor |a - g| / g. A main's opening may malfunction (malfunctions.py).
+
+Cutaway. Releasing the main puts the jumper back in freefall from where the payload is, with the
+payload's velocity (the c.g.'s plus omega x r), at the canopy's heading. A released main is gone.
+
+Reserve. The reserve (``reserve_canopy``) opens like the main, always without a malfunction. It is
+refused while the main is out or on its way to line stretch (two canopies out are not modelled);
+with a pilot chute in tow it may be pulled without a cutaway, as the SIM allows.
+
+Automatic activation device. Like a Cypres (Airtec, Cypres 2 user's guide, "Expert" mode), it fires
+the reserve when the jumper is below ``aad_altitude_m`` above the ground (225 m by default) and
+descends faster than AAD_DESCENT_MPS, with no canopy open over the jumper and the main not on its
+way to line stretch.
 """
 import math
 from dataclasses import dataclass
@@ -28,66 +46,147 @@ import numpy as np
 
 from .aerodynamics import air_angles
 from .atmosphere import G0_MPS2
-from .rotation import dcm_body_to_ned, quaternion_from_euler
+from .integrator import CLASSIC_RK4, runge_kutta_step
+from .malfunctions import MODELS, Malfunction
+from .rotation import dcm_body_to_ned, heading_rad, quaternion_from_euler
 from .simulator import DEPLOYING, FREEFALL, Observation, Touchdown, load_factor
-from .state import make_state
+from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import TogglePositions, check_toggle
 from .wind import wind_at
+
+AAD_DESCENT_MPS = 35.0   # Cypres 2 Expert: fires below its altitude when descending faster than 35 m/s
+ACTIONS = ("deploy", "cutaway", "deploy_reserve")
+# A canopy's stage: packed -> deploying -> open (-> released, the main after a cutaway).
+PACKED, ON_ITS_WAY, OPEN, RELEASED = "packed", "deploying", "open", "released"
+
+
+class ActionRefused(ValueError):
+    """A jump action that cannot be taken now; the message says why."""
+
+
+@dataclass(frozen=True)
+class MalfunctionSettings:
+    kind: str
+    side: str = "right"
+
 
 @dataclass(frozen=True)
 class JumpSettings:
     """A scenario's ``jump`` section (module docstring)."""
 
     exit_airspeed_mps: float
-    deploy_altitude_m: Optional[float] = None   # none: the jumper deploys on a deploy event
+    deploy_altitude_m: Optional[float] = None   # none: the jumper deploys on a deploy action
     freefall_drag_area_m2: float = 0.45
     line_stretch_s: float = 1.0
     inflation_s: float = 3.0
+    malfunction: Optional[MalfunctionSettings] = None
+    reserve_line_stretch_s: float = 0.5
+    reserve_inflation_s: float = 2.0
+    aad_altitude_m: Optional[float] = 225.0     # none: no AAD
 
 
 class JumpSimulator:
-    """A jump from the aircraft door: freefall, then the canopy model of ``canopy_simulator`` (a
-    ParafoilSimulator) once its lines are stretched. Steps like a ParafoilSimulator."""
+    """A jump from the aircraft door: freefall, then the canopy model of ``main`` (a
+    ParafoilSimulator) once its lines are stretched, or of ``reserve``. Steps like a
+    ParafoilSimulator; ``act`` takes the jumper's actions between steps."""
 
-    def __init__(self, canopy_simulator, settings):
-        self.canopy_simulator = canopy_simulator
+    def __init__(self, main, settings, reserve=None):
+        self.main = main
+        self.reserve = reserve
+        if reserve is not None:
+            reserve.role = "reserve"
         self.settings = settings
-        self.dt_s = canopy_simulator.dt_s
-        self.mass_props = canopy_simulator.mass_props
+        self.dt_s = main.dt_s
+        self.mass_props = main.mass_props
         self.reset()
 
     @property
     def wind(self):
-        return self.canopy_simulator.wind
+        return self.main.wind
 
     def reset(self):
         """Back to the aircraft door."""
-        sim = self.canopy_simulator
-        sim.reset()  # its wind and turbulence start again
-        altitude_m, heading_rad, north_m, east_m = sim.initial
-        self.heading_rad = heading_rad
-        self.q_level = quaternion_from_euler(0.0, 0.0, heading_rad)
+        self.main.reset()  # its wind and turbulence start again
+        altitude_m, heading, north_m, east_m = self.main.initial
+        self.heading_rad = heading
         self.step_index = 0
-        self.pull_t_s = None
-        self.canopy_out = False  # the lines are stretched: the canopy model flies
+        self.stages = {"main": PACKED, "reserve": PACKED}
+        self.line_stretch_at_s = {}  # canopy -> run time of its line stretch
+        self.flying = None
+        self.towed_drag_area_m2 = 0.0
         self.touchdown = None
+        self.events = []             # (kind, detail) since the session last took them
         self.position_ned_m = np.array([north_m, east_m, -altitude_m])
         wind_ned, _ = wind_at(self.wind.now(), altitude_m, 0.0, 0.0)
         airspeed = self.settings.exit_airspeed_mps
-        self.velocity_ned_mps = airspeed * np.array([math.cos(heading_rad), math.sin(heading_rad), 0.0]) + wind_ned
+        self.velocity_ned_mps = airspeed * np.array([math.cos(heading), math.sin(heading), 0.0]) + wind_ned
         self.observation = self._freefall_observation(self.wind.now(), 0.0, 1.0)
         return self.observation
 
-    def deploy(self):
-        """Pull: the pilot chute goes out now (nothing if it already has)."""
-        if self.pull_t_s is None and not self.canopy_out:
-            self.pull_t_s = self.step_index * self.dt_s
+    @property
+    def t_s(self):
+        return self.step_index * self.dt_s
 
+    # -- the jumper's actions (between steps) ----------------------------------------------------
+    def act(self, action):
+        """Take ``action`` (one of ACTIONS) now: a sentence saying what happened, or ActionRefused."""
+        if self.touchdown is not None:
+            raise ActionRefused(f"{action}: the jumper has landed")
+        if action == "deploy":
+            return self._pull("main")
+        if action == "deploy_reserve":
+            return self._pull("reserve")
+        if action == "cutaway":
+            return self._cut_away()
+        raise ActionRefused(f"unknown action {action!r}; one of {', '.join(ACTIONS)}")
+
+    def _pull(self, canopy):
+        stages = self.stages
+        if canopy == "reserve" and self.reserve is None:
+            raise ActionRefused("deploy_reserve: this jump has no reserve_canopy")
+        if stages[canopy] != PACKED:
+            raise ActionRefused(f"deploy {canopy}: the {canopy} is already {stages[canopy]}")
+        other = "reserve" if canopy == "main" else "main"
+        if stages[other] == OPEN or (stages[other] == ON_ITS_WAY and not self._in_tow(other)):
+            raise ActionRefused(f"deploy {canopy}: the {other} is out; "
+                                + ("cut it away first" if other == "main" else "the main stays in its container")
+                                + " (two canopies out are not modelled)")
+        stages[canopy] = ON_ITS_WAY
+        stretch_s = self.settings.line_stretch_s if canopy == "main" else self.settings.reserve_line_stretch_s
+        malfunction = self.settings.malfunction
+        if canopy == "main" and malfunction is not None and not MODELS[malfunction.kind].line_stretch:
+            self.towed_drag_area_m2 = MODELS[malfunction.kind].towed_drag_area_m2
+            self.events.append(("malfunction", f"{malfunction.kind}: the main does not leave its container"))
+        else:
+            self.line_stretch_at_s[canopy] = self.t_s + stretch_s
+        return f"{canopy} pulled at {self.observation.height_m:.0f} m"
+
+    def _in_tow(self, canopy):
+        return canopy == "main" and canopy not in self.line_stretch_at_s and self.stages[canopy] == ON_ITS_WAY
+
+    def _cut_away(self):
+        if self.stages["main"] not in (ON_ITS_WAY, OPEN):
+            raise ActionRefused(f"cutaway: the main is {self.stages['main']}")
+        if self.flying is self.main:
+            x = self.main.x
+            c_b2n = dcm_body_to_ned(x[QUATERNION])
+            r = self.mass_props.r_payload_from_cg_m
+            self.position_ned_m = x[:3] + c_b2n @ r
+            self.velocity_ned_mps = c_b2n @ (x[VELOCITY] + np.cross(x[OMEGA], r))
+            self.heading_rad = heading_rad(x[QUATERNION])
+            self.flying = None
+        self.stages["main"] = RELEASED
+        self.line_stretch_at_s.pop("main", None)
+        self.towed_drag_area_m2 = 0.0
+        return f"main released at {self.observation.height_m:.0f} m"
+
+    # -- steps ---------------------------------------------------------------------------------
     def step(self, left_command, right_command):
-        """One dt_s; the toggle commands act only once the canopy is out."""
-        if self.canopy_out:
-            self.observation = self.canopy_simulator.step(left_command, right_command)
-            self.step_index = self.canopy_simulator.step_index
+        """One dt_s; the toggle commands act only once a canopy is out."""
+        if self.flying is not None:
+            self.observation = self.flying.step(left_command, right_command)
+            self.step_index = self.flying.step_index
+            self.touchdown = self.flying.touchdown
             return self.observation
         check_toggle("left", left_command)
         check_toggle("right", right_command)
@@ -95,65 +194,98 @@ class JumpSimulator:
             self.step_index += 1
             self.observation = self._freefall_observation(self.wind.now(), 0.0, 1.0)
             return self.observation
-        sim, dt = self.canopy_simulator, self.dt_s
+        sim, dt = self.main, self.dt_s
         height = -self.position_ned_m[2]
-        if self.settings.deploy_altitude_m is not None and height <= self.settings.deploy_altitude_m:
-            self.deploy()
+        if (self.settings.deploy_altitude_m is not None and height <= self.settings.deploy_altitude_m
+                and self.stages["main"] == PACKED and self.stages["reserve"] == PACKED):
+            before = len(self.events)
+            self.events.insert(before, ("jump_action", self.act("deploy")))  # before what the pull brings
+        self._automatic_activation(height)
         air = sim.atmosphere(height + sim.ground_elevation_m)
-        airspeed = self.observation.airspeed_mps
-        wind = self.wind.step(height, airspeed, self.heading_rad, sim.canopy.geometry.span_m, dt)
+        wind = self.wind.step(height, self.observation.airspeed_mps, self.heading_rad, sim.canopy.geometry.span_m, dt)
         v_before = self.velocity_ned_mps
-        self.position_ned_m, self.velocity_ned_mps = self._freefall_rk4(wind, air.rho_kgpm3, dt)
+        self._freefall_rk4(wind, air.rho_kgpm3, dt)
         self.step_index += 1
         load = load_factor(v_before, self.velocity_ned_mps, dt)
         if self.position_ned_m[2] >= 0.0:
             self.position_ned_m[2] = 0.0
-            self.touchdown = Touchdown(self.step_index * dt, float(self.velocity_ned_mps[2]),
+            self.touchdown = Touchdown(self.t_s, float(self.velocity_ned_mps[2]),
                                        float(math.hypot(*self.velocity_ned_mps[:2])))
-        if self.pull_t_s is not None and self.step_index * dt >= self.pull_t_s + self.settings.line_stretch_s - 1e-9:
-            self.canopy_out = True
-            self.observation = sim.begin_opening(self._state_at_line_stretch(), self.step_index,
-                                                 self.settings.inflation_s)
-            return self.observation
+        for canopy, stretch_s in list(self.line_stretch_at_s.items()):
+            if self.touchdown is None and self.t_s >= stretch_s - 1e-9:
+                return self._line_stretch(canopy)
         self.observation = self._freefall_observation(wind, dt, load)
         return self.observation
 
-    # -- freefall -----------------------------------------------------------------------------
-    def _acceleration(self, position, velocity, wind, tau_s, rho_kgpm3):
-        wind_ned, _ = wind_at(wind, -position[2], -velocity[2], tau_s)
-        v_air = velocity - wind_ned
-        drag = (0.5 * rho_kgpm3 * self.settings.freefall_drag_area_m2 / self.mass_props.mass_kg
-                * np.linalg.norm(v_air)) * v_air
-        return np.array([0.0, 0.0, G0_MPS2]) - drag
+    def _automatic_activation(self, height_m):
+        aad_altitude_m = self.settings.aad_altitude_m
+        if (aad_altitude_m is not None and self.reserve is not None and self.stages["reserve"] == PACKED
+                and height_m < aad_altitude_m
+                and self.velocity_ned_mps[2] > AAD_DESCENT_MPS and "main" not in self.line_stretch_at_s):
+            self.events.append(("aad_fired", f"AAD fired at {height_m:.0f} m, descending at "
+                                             f"{self.velocity_ned_mps[2]:.0f} m/s"))
+            self._pull("reserve")
 
+    def _line_stretch(self, canopy):
+        """The canopy's lines are stretched: its model takes over the jumper's state."""
+        del self.line_stretch_at_s[canopy]
+        self.stages[canopy] = OPEN
+        self.towed_drag_area_m2 = 0.0
+        if canopy == "reserve" and self.stages["main"] == ON_ITS_WAY:
+            self.stages["main"] = RELEASED  # the main's pilot chute in tow: no longer modelled
+        simulator = self.main if canopy == "main" else self.reserve
+        settings = self.settings
+        malfunction = None
+        if canopy == "main" and settings.malfunction is not None:
+            malfunction = Malfunction(settings.malfunction.kind, settings.malfunction.side)
+            self.events.append(("malfunction", f"{malfunction.kind} ({malfunction.side}) at line stretch"))
+        self.flying = simulator
+        self.observation = simulator.begin_opening(
+            self._state_at_line_stretch(), self.step_index,
+            settings.inflation_s if canopy == "main" else settings.reserve_inflation_s, malfunction)
+        return self.observation
+
+    # -- freefall -----------------------------------------------------------------------------
     def _freefall_rk4(self, wind, rho_kgpm3, dt):
-        """(position, velocity) after dt: classic RK4 of the point mass, density held over the step."""
-        p, v = self.position_ned_m, self.velocity_ned_mps
-        k1 = v, self._acceleration(p, v, wind, 0.0, rho_kgpm3)
-        k2 = v + 0.5 * dt * k1[1], self._acceleration(p + 0.5 * dt * k1[0], v + 0.5 * dt * k1[1], wind, 0.5 * dt,
-                                                      rho_kgpm3)
-        k3 = v + 0.5 * dt * k2[1], self._acceleration(p + 0.5 * dt * k2[0], v + 0.5 * dt * k2[1], wind, 0.5 * dt,
-                                                      rho_kgpm3)
-        k4 = v + dt * k3[1], self._acceleration(p + dt * k3[0], v + dt * k3[1], wind, dt, rho_kgpm3)
-        return (p + dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-                v + dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]))
+        """Position and velocity dt later: classic RK4 of the point mass, density held over the step."""
+        drag_area_m2 = self.settings.freefall_drag_area_m2 + self.towed_drag_area_m2
+        drag_per_speed = 0.5 * rho_kgpm3 * drag_area_m2 / self.mass_props.mass_kg
+
+        def derivative(tau_s, y):
+            position, velocity = y[:3], y[3:]
+            wind_ned, _ = wind_at(wind, -position[2], -velocity[2], tau_s)
+            v_air = velocity - wind_ned
+            return np.concatenate((velocity, np.array([0.0, 0.0, G0_MPS2]) - drag_per_speed * np.linalg.norm(v_air)
+                                   * v_air))
+
+        y = runge_kutta_step(derivative, np.concatenate((self.position_ned_m, self.velocity_ned_mps)), dt,
+                             CLASSIC_RK4)
+        self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
+
+    def _q_level(self):
+        return quaternion_from_euler(0.0, 0.0, self.heading_rad)
 
     def _state_at_line_stretch(self):
-        """The canopy model's state: its payload where the jumper is, everything moving with it."""
-        c_b2n = dcm_body_to_ned(self.q_level)
+        """A canopy model's state: its payload where the jumper is, everything moving with it."""
+        q_level = self._q_level()
+        c_b2n = dcm_body_to_ned(q_level)
         cg = self.position_ned_m - c_b2n @ self.mass_props.r_payload_from_cg_m
-        return make_state(cg, self.q_level, c_b2n.T @ self.velocity_ned_mps, np.zeros(3))
+        return make_state(cg, q_level, c_b2n.T @ self.velocity_ned_mps, np.zeros(3))
 
     def _freefall_observation(self, wind, tau_s, load):
-        sim = self.canopy_simulator
+        sim = self.main
         height = -self.position_ned_m[2]
         air = sim.atmosphere(height + sim.ground_elevation_m)
         wind_ned, _ = wind_at(wind, height, -self.velocity_ned_mps[2], tau_s)
-        c_b2n = dcm_body_to_ned(self.q_level)
+        q_level = self._q_level()
+        c_b2n = dcm_body_to_ned(q_level)
         v_air = c_b2n.T @ (self.velocity_ned_mps - wind_ned)
         airspeed, alpha, beta = air_angles(v_air)
-        x = make_state(self.position_ned_m, self.q_level, c_b2n.T @ self.velocity_ned_mps, np.zeros(3))
-        return Observation(self.step_index, self.step_index * self.dt_s, x, TogglePositions(0.0, 0.0), airspeed,
+        x = make_state(self.position_ned_m, q_level, c_b2n.T @ self.velocity_ned_mps, np.zeros(3))
+        deploying = ON_ITS_WAY in self.stages.values()
+        malfunction = self.settings.malfunction
+        towing = malfunction.kind if self._in_tow("main") and malfunction is not None else "none"
+        return Observation(self.step_index, self.t_s, x, TogglePositions(0.0, 0.0), airspeed,
                            alpha, beta, 0.0, v_air, wind_ned, air.rho_kgpm3, air.pressure_pa, air.temperature_k,
-                           self.touchdown is not None, self.touchdown, phase=FREEFALL if self.pull_t_s is None
-                           else DEPLOYING, canopy="none", load_factor=load)
+                           self.touchdown is not None, self.touchdown, phase=DEPLOYING if deploying else FREEFALL,
+                           canopy="none", load_factor=load, malfunction=towing)

@@ -18,8 +18,11 @@ Keys (YAML; every vector in REP-103 ENU, every angle as named):
     duration_s: 120
     toggles: [[0, 0, 0], [10, 0.5, 0.5]]   # [t_s, left, right], piecewise linear, held after
     jump: {exit_airspeed_mps: 40, deploy_altitude_m: 1000}   # optional: start at the door (jump.py);
-        # also freefall_drag_area_m2 (0.45), line_stretch_s (1.0), inflation_s (3.0)
-    events: [[12.5, deploy]]             # optional [t_s, what]: a pull at run time t_s (with jump)
+        # also freefall_drag_area_m2 (0.45), line_stretch_s (1.0), inflation_s (3.0),
+        # malfunction: {kind: line_twists, side: right} (malfunctions.py), reserve_canopy (a canopy
+        # file, relative to the scenario), reserve_line_stretch_s (0.5), reserve_inflation_s (2.0),
+        # aad_altitude_m (225; null: no AAD)
+    events: [[12.5, deploy]]             # optional [t_s, deploy | cutaway | deploy_reserve] (with jump)
 """
 import math
 from dataclasses import dataclass
@@ -30,7 +33,8 @@ import numpy as np
 from pydantic import Field, field_validator, model_validator
 
 from .canopy import CanopyFileError, load_canopy, symmetric_positive_semidefinite
-from .jump import JumpSettings, JumpSimulator
+from .jump import ACTIONS, JumpSettings, JumpSimulator, MalfunctionSettings
+from .malfunctions import KINDS, SIDES
 from .files import FileSection, Integer, Number, Vector3, bounded, read_text, validate, yaml_mapping
 from .simulator import DEFAULT_STEP_S, ParafoilSimulator
 from .wind import DrydenTurbulence, WindField, WindShear
@@ -75,22 +79,30 @@ class Scenario:
     initial_velocity_enu_mps: Optional[tuple] = None   # a release's velocity, else the trimmed glide
     jump: Optional[JumpSettings] = None                 # start at the aircraft door (jump.py)
     events: tuple = ()                                  # ((t_s, what), ...) in time order
+    reserve_canopy: object = None                       # the jump's reserve (a Canopy), if it has one
 
     def build_simulator(self):
-        """A fresh ParafoilSimulator in the scenario's initial state (turbulence re-seeded)."""
+        """A fresh ParafoilSimulator in the scenario's initial state (turbulence re-seeded), or a
+        JumpSimulator of its main and reserve canopies in one wind."""
         e, n, u = self.wind_enu_mps
         release = self.initial_velocity_enu_mps
         shear = WindShear(**self.wind_shear) if self.wind_shear else None
         turbulence = (DrydenTurbulence(self.turbulence["intensity"], self.turbulence.get("seed", 0))
                       if self.turbulence else None)
-        canopy_simulator = ParafoilSimulator(
-            self.canopy, self.payload_mass_kg, payload_inertia_kgm2=self.payload_inertia_kgm2,
-            altitude_m=self.altitude_m,
-            heading_rad=math.radians(self.heading_deg), north_m=self.north_m, east_m=self.east_m,
-            atmosphere=self.atmosphere, wind=WindField([n, e, -u], shear, turbulence), dt_s=self.dt_s,
-            ground_elevation_m=self.ground_elevation_m,
-            initial_velocity_ned_mps=None if release is None else [release[1], release[0], -release[2]])
-        return canopy_simulator if self.jump is None else JumpSimulator(canopy_simulator, self.jump)
+        wind = WindField([n, e, -u], shear, turbulence)
+
+        def canopy_simulator(canopy):
+            return ParafoilSimulator(
+                canopy, self.payload_mass_kg, payload_inertia_kgm2=self.payload_inertia_kgm2,
+                altitude_m=self.altitude_m,
+                heading_rad=math.radians(self.heading_deg), north_m=self.north_m, east_m=self.east_m,
+                atmosphere=self.atmosphere, wind=wind, dt_s=self.dt_s, ground_elevation_m=self.ground_elevation_m,
+                initial_velocity_ned_mps=None if release is None else [release[1], release[0], -release[2]])
+
+        if self.jump is None:
+            return canopy_simulator(self.canopy)
+        reserve = None if self.reserve_canopy is None else canopy_simulator(self.reserve_canopy)
+        return JumpSimulator(canopy_simulator(self.canopy), self.jump, reserve)
 
 
 class Initial(FileSection):
@@ -101,12 +113,22 @@ class Initial(FileSection):
     velocity_enu_mps: Optional[Annotated[list[bounded(ge=-300.0, le=300.0)], Field(min_length=3, max_length=3)]] = None
 
 
+class Malfunction(FileSection):
+    kind: Literal[KINDS]
+    side: Literal[SIDES] = "right"
+
+
 class Jump(FileSection):
     exit_airspeed_mps: bounded(ge=0.0, le=150.0)
     deploy_altitude_m: Optional[bounded(gt=0.0, le=20000.0)] = None
     freefall_drag_area_m2: bounded(gt=0.0, le=5.0) = 0.45
     line_stretch_s: bounded(ge=0.0, le=10.0) = 1.0
     inflation_s: bounded(ge=0.0, le=30.0) = 3.0
+    malfunction: Optional[Malfunction] = None
+    reserve_canopy: Optional[str] = None          # relative to the scenario file
+    reserve_line_stretch_s: bounded(ge=0.0, le=10.0) = 0.5
+    reserve_inflation_s: bounded(ge=0.0, le=30.0) = 2.0
+    aad_altitude_m: Optional[bounded(gt=0.0, le=2000.0)] = 225.0
 
 
 class Turbulence(FileSection):
@@ -153,7 +175,7 @@ class ScenarioFile(FileSection):
     duration_s: bounded(ge=0.0, le=86400.0)
     toggles: Annotated[list[tuple[bounded(ge=0.0), TOGGLE, TOGGLE]], Field(min_length=1)]  # [t_s, left, right]
     jump: Optional[Jump] = None
-    events: list[tuple[bounded(ge=0.0), Literal["deploy"]]] = []
+    events: list[tuple[bounded(ge=0.0), Literal[ACTIONS]]] = []
 
     @model_validator(mode="after")
     def _events_need_a_jump_and_come_in_order(self):
@@ -171,20 +193,29 @@ class ScenarioFile(FileSection):
         return rows
 
 
-def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None):
+def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None, reserve_canopy=None):
     """Build a Scenario from YAML text; relative canopy paths resolve against base_dir.
 
-    canopy, if given, is used instead of reading the file the scenario names (re-simulating a
-    recording uses the canopy stored in the bag).
+    canopy and reserve_canopy, if given, are used instead of reading the files the scenario names
+    (re-simulating a recording uses the canopies stored in the bag).
     """
     keys = validate(ScenarioFile, yaml_mapping(text, path, ScenarioFileError), path, ScenarioFileError)
-    try:
-        canopy = canopy or load_canopy(Path(base_dir) / keys.canopy)
-    except CanopyFileError as error:
-        raise ScenarioFileError(f"{path}: canopy: {error}") from None
-    if keys.payload_mass_kg > canopy.payload.max_suspended_mass_kg:
-        raise ScenarioFileError(f"{path}: payload_mass_kg {keys.payload_mass_kg} exceeds the canopy's "
-                                f"max_suspended_mass_kg {canopy.payload.max_suspended_mass_kg}")
+
+    def canopy_of(key, file_name, given):
+        try:
+            canopy = given or load_canopy(Path(base_dir) / file_name)
+        except CanopyFileError as error:
+            raise ScenarioFileError(f"{path}: {key}: {error}") from None
+        if keys.payload_mass_kg > canopy.payload.max_suspended_mass_kg:
+            raise ScenarioFileError(f"{path}: payload_mass_kg {keys.payload_mass_kg} exceeds the {key}'s "
+                                    f"max_suspended_mass_kg {canopy.payload.max_suspended_mass_kg}")
+        return canopy
+
+    canopy = canopy_of("canopy", keys.canopy, canopy)
+    if keys.jump is not None and keys.jump.reserve_canopy is not None:
+        reserve_canopy = canopy_of("jump.reserve_canopy", keys.jump.reserve_canopy, reserve_canopy)
+    else:
+        reserve_canopy = None
     table = np.array(keys.toggles, dtype=float)
     return Scenario(
         path=str(path), source_text=text, canopy=canopy, payload_mass_kg=keys.payload_mass_kg,
@@ -198,9 +229,17 @@ def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None):
         target=keys.target.model_dump() if keys.target else None,
         initial_velocity_enu_mps=(None if keys.initial.velocity_enu_mps is None
                                   else tuple(keys.initial.velocity_enu_mps)),
-        jump=None if keys.jump is None else JumpSettings(**keys.jump.model_dump()),
+        jump=None if keys.jump is None else jump_settings(keys.jump),
         events=tuple(tuple(event) for event in keys.events),
+        reserve_canopy=reserve_canopy,
     )
+
+
+def jump_settings(keys):
+    """The JumpSettings of a validated jump section."""
+    values = keys.model_dump(exclude={"reserve_canopy", "malfunction"})
+    malfunction = None if keys.malfunction is None else MalfunctionSettings(**keys.malfunction.model_dump())
+    return JumpSettings(**values, malfunction=malfunction)
 
 
 def load_scenario(path):

@@ -77,8 +77,9 @@ class Observation:
     landed: bool
     touchdown: Touchdown = None
     phase: str = FLYING            # FREEFALL, DEPLOYING (jump.py) or FLYING; landed is `landed`
-    canopy: str = "main"           # the canopy overhead: none (freefall), main
+    canopy: str = "main"           # the canopy overhead: none (freefall), main or reserve
     load_factor: float = 1.0       # |a - g| / g of the c.g. over the last step
+    malfunction: str = "none"      # the malfunction in force (malfunctions.py), or none
 
     @property
     def height_m(self):
@@ -131,27 +132,33 @@ class ParafoilSimulator:
         self.initial_velocity_ned_mps = initial_velocity_ned_mps
         # A round canopy's flow is separated by design: no stall model, the flow state stays ATTACHED.
         self.stall_model = canopy.stall
+        self.role = "main"  # or "reserve" (jump.py): what the observations call this canopy
         self.reset()
 
     # -- an opening canopy (jump.py) --------------------------------------------------------------
-    def begin_opening(self, x, step_index, inflation_s):
+    def begin_opening(self, x, step_index, inflation_s, malfunction=None):
         """Take over a jump at line stretch: state x (its c.g.), the canopy still to inflate over
-        inflation_s, its flow separated (it has not flown yet)."""
+        inflation_s, its flow separated (it has not flown yet), toggles up; with a malfunction
+        (malfunctions.Malfunction) until it clears."""
         self.x = normalized(np.array(x, dtype=float))
         self.step_index = step_index
         self.touchdown = None
+        self.toggles = TogglePositions(0.0, 0.0)
         self.stall = StallState(True, 1.0) if self.stall_model is not None else ATTACHED
         self.inflation_s, self.opening_elapsed_s = float(inflation_s), 0.0
+        self.malfunction = malfunction
         air = self.atmosphere(-self.x[2] + self.ground_elevation_m)
         self.observation = self._observe(air, self.wind.now(), 0.0)
         return self.observation
 
     @property
     def inflated_fraction(self):
-        """Area of the canopy over its inflated area: (t / t_inflation)^2 while it opens (jump.py)."""
+        """Area of the canopy over its inflated area: (t / t_inflation)^2 while it opens (jump.py),
+        up to what a malfunction lets it reach."""
+        limit = 1.0 if self.malfunction is None else self.malfunction.model.area_fraction
         if self.inflation_s <= 0.0:
-            return 1.0
-        return min(1.0, (self.opening_elapsed_s / self.inflation_s) ** 2)
+            return limit
+        return min(limit, (self.opening_elapsed_s / self.inflation_s) ** 2)
 
     def _opening(self, rho_kgpm3):
         """(aerodynamic parameters, generalized mass) of the canopy as far as it has inflated: area
@@ -170,6 +177,7 @@ class ParafoilSimulator:
         self.stall = ATTACHED
         self.touchdown = None
         self.inflation_s, self.opening_elapsed_s = 0.0, 0.0
+        self.malfunction = None
         air = self.atmosphere(altitude_m + self.ground_elevation_m)
         self._mass_rho = air.rho_kgpm3
         self._mass = generalized_mass(self.mass_props, air.rho_kgpm3)
@@ -208,14 +216,19 @@ class ParafoilSimulator:
         if abs(air.rho_kgpm3 / self._mass_rho - 1.0) > RHO_REFACTOR_TOLERANCE:
             self._mass_rho = air.rho_kgpm3
             self._mass = generalized_mass(self.mass_props, air.rho_kgpm3)
-        delta_s, delta_a = deflections(self.toggles, controls.brake_mapping)
-        if self.stall_model is not None:
+        edges = self.toggles if self.malfunction is None else self.malfunction.trailing_edges(self.toggles)
+        delta_s, delta_a = deflections(edges, controls.brake_mapping)
+        if self.malfunction is not None and self.malfunction.model.flow_separated:
+            self.stall = StallState(True, 1.0)
+        elif self.stall_model is not None:
             self.stall = advance_stall(self.stall_model, self.stall, self._canopy_alpha_rad + self.aero.rigging_angle_rad,
                                        delta_s, self._canopy_airspeed_mps, self.aero.chord_m, dt)
         aero, mass = (self.aero, self._mass) if self.inflated_fraction >= 1.0 else self._opening(air.rho_kgpm3)
         inputs = StepInputs(wind, air.rho_kgpm3, delta_s, delta_a, self.stall.fraction, *mass)
         x_next = propagate(self.x, dt, self.table, self.mass_props, aero, inputs)
         self.opening_elapsed_s += dt
+        if self.malfunction is not None:
+            self.malfunction = self.malfunction.after(self.toggles, dt)
         if not math.isfinite(x_next.sum()):  # a sum is finite only when every entry is
             names = ["north", "east", "down", "qw", "qx", "qy", "qz", "u", "v", "w", "p", "q", "r"]
             raise SimulationDiverged(self.step_index + 1, (self.step_index + 1) * dt,
@@ -246,7 +259,7 @@ class ParafoilSimulator:
         x_contact[OMEGA] = 0.0
         self.x = x_contact
 
-    def _observe(self, air, wind, tau_s, load_factor=1.0):
+    def _observe(self, air, wind, tau_s, load=1.0):
         """The Observation of the present state, with the wind at the canopy tau_s into the step."""
         wind_ned, v_air, (airspeed, alpha, beta), (self._canopy_airspeed_mps, self._canopy_alpha_rad) = air_data(
             self.x, self.mass_props, wind, tau_s)
@@ -254,13 +267,14 @@ class ParafoilSimulator:
                            airspeed, alpha, beta, self.stall.fraction, v_air, wind_ned,
                            air.rho_kgpm3, air.pressure_pa, air.temperature_k,
                            self.touchdown is not None, self.touchdown,
-                           phase=DEPLOYING if self.inflated_fraction < 1.0 else FLYING, load_factor=load_factor)
+                           phase=DEPLOYING if self.opening_elapsed_s < self.inflation_s else FLYING, canopy=self.role,
+                           load_factor=load, malfunction="none" if self.malfunction is None else self.malfunction.kind)
 
     def _landed_observation(self):
         previous = self.observation
         return Observation(self.step_index, self.step_index * self.dt_s, previous.x, previous.toggles,
                            0.0, 0.0, 0.0, 0.0, np.zeros(3), previous.wind_ned_mps, previous.rho_kgpm3,
-                           previous.pressure_pa, previous.temperature_k, True, self.touchdown)
+                           previous.pressure_pa, previous.temperature_k, True, self.touchdown, canopy=self.role)
 
 
 def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s, gravity_mps2=G0_MPS2):
