@@ -8,7 +8,11 @@ Keys (a held key repeats, so it pulls progressively):
     a  pull the left toggle      z  let the left toggle up
     l  pull the right toggle     ,  let the right toggle up
     g  pull both (flare)         space  release both (hands up)
+    p  pull the main (deploy)    c  cut away the main
+    s  pull the reserve (the silver handle)
     r  reset the jump            q  quit
+The jump keys call the node's deploy, cutaway and deploy_reserve services (a jump scenario); the
+console shows the node's answer.
 """
 import argparse
 import curses
@@ -33,6 +37,7 @@ PUBLISH_PERIOD_S = 0.05  # 20 Hz, like joy_node's autorepeat: toggles are levels
 DRAW_PERIOD_S = 0.2
 KEYS = {ord("a"): (PULL_STEP, 0.0), ord("z"): (-PULL_STEP, 0.0), ord("l"): (0.0, PULL_STEP),
         ord(","): (0.0, -PULL_STEP), ord("g"): (PULL_STEP, PULL_STEP)}
+JUMP_KEYS = {ord("p"): "deploy", ord("c"): "cutaway", ord("s"): "deploy_reserve"}
 
 
 class Console:
@@ -48,16 +53,30 @@ class Console:
         node.create_subscription(Joy, "toggles/applied", lambda m: setattr(self, "applied", m), 10)
         node.create_subscription(String, "phase", lambda m: setattr(self, "phase", m.data), latched)
         self.reset = node.create_client(Trigger, "reset")
+        self.jump_services = {action: node.create_client(Trigger, action) for action in JUMP_KEYS.values()}
+        self.answer = ""  # the node's reply to the last jump key
+        self.repaint = False  # a new answer: the whole screen is drawn again, so it reads at once
 
     def key(self, code):
         if code == ord(" "):
             self.left = self.right = 0.0
         elif code == ord("r") and self.reset.service_is_ready():
             self.reset.call_async(Trigger.Request())
+        elif code in JUMP_KEYS:
+            action = JUMP_KEYS[code]
+            client = self.jump_services[action]
+            if client.service_is_ready():
+                client.call_async(Trigger.Request()).add_done_callback(lambda future: self._answered(future.result()))
+            else:
+                self.answer, self.repaint = f"{action}: the simulator's service is not available", True
         elif code in KEYS:
             d_left, d_right = KEYS[code]
             self.left = min(1.0, max(0.0, self.left + d_left))
             self.right = min(1.0, max(0.0, self.right + d_right))
+
+    def _answered(self, response):
+        self.answer = response.message if response.success else f"refused: {response.message}"
+        self.repaint = True
 
     def publish(self):
         self.toggles.publish(Joy(axes=[self.left, self.right]))
@@ -79,8 +98,8 @@ class Console:
                     f"heading    {compass_heading_deg(yaw):8.0f} deg"]
         applied = self.applied.axes if self.applied is not None else (0.0, 0.0)
         out += ["", f"toggles    left {bar(applied[0])} {applied[0]:4.2f}   right {bar(applied[1])} {applied[1]:4.2f}",
-                f"hands      left {self.left:4.2f}   right {self.right:4.2f}", "",
-                "a/z left   l/, right   g both   space release   r reset   q quit"]
+                f"hands      left {self.left:4.2f}   right {self.right:4.2f}", "", self.answer,
+                "a/z left   l/, right   g both   space release   p pull  c cut away  s reserve   r reset   q quit"]
         return out
 
 
@@ -105,7 +124,10 @@ def run(screen, console, stop):
         if now >= next_publish:
             console.publish()
             next_publish = now + PUBLISH_PERIOD_S
-        if now >= next_draw:
+        if now >= next_draw or console.repaint:
+            if console.repaint:
+                screen.clear()
+                console.repaint = False
             screen.erase()
             for row, text in enumerate(console.lines()):
                 screen.addnstr(row, 0, text, max(1, screen.getmaxyx()[1] - 1))

@@ -100,17 +100,28 @@ def _pose(position, q_wxyz=(1.0, 0.0, 0.0, 0.0)):
                                        z=float(q_wxyz[3])))
 
 
-class SceneMarkers:
-    """Builds the MarkerArray of a run's present state; keeps the trail between calls."""
+class CanopyShape:
+    """One canopy's drawn parts in the body's FLU axes about the system's c.g."""
 
     def __init__(self, canopy, mass_props):
         self.r_canopy_flu = frd_to_flu(mass_props.r_canopy_from_cg_m)
         self.r_payload_flu = frd_to_flu(mass_props.r_payload_from_cg_m)
         triangles, attachments = canopy_shape_flu(canopy)
-        self.canopy_triangles = [_point(p) for p in triangles]
-        # lines from the payload to each attachment point, in the body's FLU about the c.g.
+        self.triangles = [_point(p) for p in triangles]
+        # lines from the payload to each attachment point
         self.line_points = [_point(p) for attachment in attachments
                             for p in (self.r_payload_flu, self.r_canopy_flu + attachment)]
+
+
+class SceneMarkers:
+    """Builds the MarkerArray of a run's present state; keeps the trail between calls.
+
+    canopies maps the Observation's canopy names (main, and reserve for a jump that has one) to
+    (canopy file, system mass properties) pairs."""
+
+    def __init__(self, canopies):
+        self.shapes = {name: CanopyShape(*pair) for name, pair in canopies.items()}
+        canopy = canopies["main"][0]
         self.payload_size_m = (PAYLOAD_SIZE_M if canopy.canopy_type == "ram_air"
                                else (math.sqrt(canopy.payload.drag_area_m2),) * 3)
         self.trail = collections.deque(maxlen=int(round(TRAIL_S / TRAIL_PERIOD_S)))
@@ -121,11 +132,13 @@ class SceneMarkers:
         self.trail.clear()
         self._last_trail_ns = None
 
-    def markers(self, enu, clock_ns, ground_centre_enu_m, target=None, canopy_out=True):
-        """MarkerArray for EnuState enu (frames.enu_state) at sim time clock_ns; target, if given, is
-        (east_m, north_m, radius_m) in the map frame. Without canopy_out (freefall) the canopy and its
-        lines are deleted (the same parts, so a viewer's list keeps its order) and the payload is at
-        the c.g."""
+    def markers(self, enu, clock_ns, ground_centre_enu_m, target=None, canopy="main"):
+        """MarkerArray for EnuState enu (frames.enu_state) at sim time clock_ns under ``canopy`` (a
+        name of the constructor's canopies, or none); target, if given, is (east_m, north_m,
+        radius_m) in the map frame. With no canopy (freefall) the canopy and its lines are deleted
+        (the same parts, so a viewer's list keeps its order) and the payload is at the c.g."""
+        canopy_out = canopy in self.shapes
+        shape = self.shapes.get(canopy, self.shapes["main"])
         position, q = enu.position_enu_m, enu.q_flu2enu
         if self._last_trail_ns is None or clock_ns - self._last_trail_ns >= TRAIL_PERIOD_S * 1e9:
             self.trail.append(_point(position))
@@ -142,13 +155,13 @@ class SceneMarkers:
             return m
 
         wind = enu.wind_enu_mps
-        canopy_position = position + rotate(q, self.r_canopy_flu)
-        payload_position = position + rotate(q, self.r_payload_flu) if canopy_out else position
+        canopy_position = position + rotate(q, shape.r_canopy_flu)
+        payload_position = position + rotate(q, shape.r_payload_flu) if canopy_out else position
         parts = [
             marker("canopy", Marker.TRIANGLE_LIST, _pose(canopy_position, q), (1.0, 1.0, 1.0), CANOPY_RGBA,
-                   points=self.canopy_triangles),
+                   points=shape.triangles),
             marker("lines", Marker.LINE_LIST, _pose(position, q), (0.03, 0.0, 0.0), LINE_RGBA,
-                   points=self.line_points),
+                   points=shape.line_points),
             marker("payload", Marker.CUBE, _pose(payload_position, q), self.payload_size_m, PAYLOAD_RGBA),
             marker("trail", Marker.LINE_STRIP, _pose((0.0, 0.0, 0.0)), (0.15, 0.0, 0.0), TRAIL_RGBA,
                    points=trail),

@@ -33,6 +33,7 @@ from .bags.runs import RunRecordings
 from .commands import BadToggleMessage, CommandSettings
 from .diagnostics import simulator_status
 from .model.canopy import CanopyFileError
+from .model.jump import ACTIONS as JUMP_ACTIONS
 from .model.scenario import ScenarioFileError, load_scenario
 from .pacing import Pacer
 from .parameters import COMMAND_PARAMETERS, PARAMETERS, SIM_TIME_REFUSAL, refusal
@@ -98,8 +99,16 @@ class ParafoilSimNode(Node):
         self.pub_temperature = self._publisher(Temperature, "air_data/temperature", STATE_QOS)
         self.pub_toggles = self._publisher(Joy, "toggles/applied", STATE_QOS)
         self.pub_phase = self._publisher(String, "phase", LATCHED_QOS)
+        # which canopy carries the jumper (none, main, reserve) and the malfunction in force: latched, on change
+        self.pub_canopy = self._publisher(String, "canopy", LATCHED_QOS)
+        self.pub_malfunction = self._publisher(String, "malfunction", LATCHED_QOS)
+        self._latched_words = {}  # publisher -> the last word it published
+        self.pub_jump_actions = self._publisher(String, "jump_actions", STATE_QOS)
         self.pub_markers = self._publisher(MarkerArray, "markers", STATE_QOS)
-        self.scene = SceneMarkers(scenario.canopy, self.session.simulator.mass_props)
+        simulator = self.session.simulator
+        self.scene = SceneMarkers({"main": (scenario.canopy, simulator.mass_props),
+                                   **({"reserve": (scenario.reserve_canopy, simulator.reserve.mass_props)}
+                                      if scenario.reserve_canopy is not None else {})})
         self._markers_due_ns = None
         self.pub_clock = self._publisher(Clock, "/clock", STATE_QOS) if p["publish_clock"] else None
         self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", STATE_QOS)
@@ -111,6 +120,9 @@ class ParafoilSimNode(Node):
         self.live_view = self._open_live_view()
         self.create_service(Trigger, "reset", self._on_reset)
         self.create_service(SetBool, "pause", self._on_pause)
+        for action in JUMP_ACTIONS:
+            self.create_service(Trigger, action, lambda _request, response, action=action:
+                                self._on_jump_action(action, response))
         self.tick_timer = self.create_timer(self._tick_period_s(), self._on_tick)
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
         self.add_on_set_parameters_callback(self._check_parameters)
@@ -166,7 +178,8 @@ class ParafoilSimNode(Node):
             self.get_logger().warning(f"{error}; running without the live view")
             return None
         for publisher, (topic, _) in self._offered.items():
-            view.offer(topic, publisher.msg_type, latched=publisher is self.pub_phase)
+            view.offer(topic, publisher.msg_type,
+                       latched=publisher in (self.pub_phase, self.pub_canopy, self.pub_malfunction))
         self.get_logger().info(f"Foxglove live view: ws://{p['foxglove_address']}:{view.port}"
                                + (" (viewers may publish toggles)" if p["foxglove_client_publish"] else ""))
         return view
@@ -212,15 +225,17 @@ class ParafoilSimNode(Node):
             outputs.insert(0, (self.pub_clock, m.clock))
         if self.pub_tf is not None:
             outputs.append((self.pub_tf, TFMessage(transforms=[m.transform])))
-        if frame.phase_changed:
-            outputs.append((self.pub_phase, String(data=frame.phase)))
         run_started = any(event.kind == "run_started" for event in frame.events)
+        for publisher, word in ((self.pub_phase, frame.phase), (self.pub_canopy, frame.observation.canopy),
+                                (self.pub_malfunction, frame.observation.malfunction)):
+            if run_started or self._latched_words.get(publisher) != word:
+                outputs.append((publisher, String(data=word)))
+                self._latched_words[publisher] = word
         if run_started or frame.clock_ns >= self._markers_due_ns:
             if run_started:
                 self.scene.reset()
             outputs.append((self.pub_markers, self.scene.markers(m.enu, frame.clock_ns, (0.0, 0.0),
-                                                                 self._target_in_map(),
-                                                                 frame.observation.canopy != "none")))
+                                                                 self._target_in_map(), frame.observation.canopy)))
             self._markers_due_ns = frame.clock_ns + round(MARKER_PERIOD_S * 1e9)
         if self.live_view is not None:
             self.live_view.begin_frame(frame.clock_ns)
@@ -230,8 +245,10 @@ class ParafoilSimNode(Node):
         if self.live_view is not None:
             self.live_view.flush()
         for event in frame.events:
-            if event.kind == "touchdown":
+            if event.kind in ("touchdown", "jump_action", "aad_fired", "malfunction"):
                 self.get_logger().info(event.detail)
+            elif event.kind == "jump_action_refused":
+                self.get_logger().warning(event.detail)
             elif event.kind == "diverged":
                 self.get_logger().error(f"{event.detail}; holding the last state until reset")
             elif event.kind == "run_complete":
@@ -291,6 +308,12 @@ class ParafoilSimNode(Node):
         response.success = True
         response.message = f"run {frame.run_index} started from the scenario's initial state"
         self.get_logger().info(response.message)
+        return response
+
+    def _on_jump_action(self, action, response):
+        """deploy, cutaway, deploy_reserve: recorded as received (jump_actions), taken between steps."""
+        self._emit(self.pub_jump_actions, String(data=action))
+        response.success, response.message = self.session.act(action)
         return response
 
     def _on_pause(self, request, response):

@@ -64,3 +64,23 @@ def test_console_keys_change_the_toggles_the_node_reports(visualiser):
                             timeout_s=5)
         terminal.type("q")
         assert terminal.process.wait(10) == 0
+
+
+def test_console_jump_keys_pull_cut_away_and_pull_the_reserve_and_show_the_nodes_answer(visualiser):
+    from std_msgs.msg import String
+    visualiser.subscribe(String, "/phase", rh.LATCHED)
+    with rh.running_node(params={"scenario": REPO / "test" / "data" / "emergency_jump.yaml"}):
+        terminal = Terminal(rh.command("parafoil-console"))
+        terminal.wait_for_text("freefall")
+        terminal.type("c")  # nothing to cut away yet: the node's refusal is shown
+        terminal.wait_for_text("refused: cutaway: the main is packed")
+        terminal.type("p")
+        terminal.wait_for_text("main pulled at")
+        visualiser.wait_for("/phase", predicate=lambda m: m.data == "flying", timeout_s=20)
+        terminal.type("c")
+        terminal.wait_for_text("main released at")
+        terminal.type("s")
+        terminal.wait_for_text("reserve pulled at")
+        visualiser.wait_for("/phase", count=2, predicate=lambda m: m.data == "flying", timeout_s=20)
+        terminal.type("q")
+        assert terminal.process.wait(10) == 0

@@ -8,9 +8,8 @@ import numpy as np
 from ..cli import parse_own_args
 from ..flight_log import plot_flight
 from ..model.atmosphere import atmosphere_by_name
-from ..model.canopy import parse_canopy
-from ..model.scenario import parse_scenario
 from .bag_files import messages_of, setup_of
+from .resim import recorded_scenario
 
 
 def bag_columns(bag):
@@ -36,8 +35,9 @@ def bag_columns(bag):
     stamps = np.array([stamp_ns(m.header.stamp) for m in odoms])
     air = {t: deserialize_message(d, Vector3Stamped).vector for t, d in on("air_data/velocity")}
     applied = {t: deserialize_message(d, Joy).axes for t, d in on("toggles/applied")}
-    phases = [(t, deserialize_message(d, String).data) for t, d in on("phase")]
-    landed_ns = min([t for t, phase in phases if phase == "landed"], default=None)
+    words = {name: [(t, deserialize_message(d, String).data) for t, d in on(name)]
+             for name in ("phase", "canopy", "malfunction")}  # latched, published on changes
+    landed_ns = min([t for t, phase in words["phase"] if phase == "landed"], default=None)
     cols = {"t_s": (stamps - stamps[0]) / 1e9}
     cols["east_m"], cols["north_m"], cols["up_m"] = np.array(
         [[m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z] for m in odoms]).T
@@ -50,8 +50,7 @@ def bag_columns(bag):
     cols["wind_east_mps"], cols["wind_north_mps"], cols["wind_up_mps"] = np.array(
         [[v.x, v.y, v.z] if (v := wind.get(t)) else [math.nan] * 3 for t in stamps]).T
     setup = setup_of(bag)
-    scenario = parse_scenario(setup["scenario_yaml"], "bag:scenario.yaml",
-                              canopy=parse_canopy(setup["canopy_yaml"], "bag:canopy.yaml"))
+    scenario = recorded_scenario(setup)
     atmosphere = atmosphere_by_name(scenario.atmosphere)
     cols["rho_kgpm3"] = np.array([atmosphere(h + scenario.ground_elevation_m).rho_kgpm3 for h in cols["up_m"]])
     cols["airspeed_mps"] = np.array([math.sqrt(v.x ** 2 + v.y ** 2 + v.z ** 2) if (v := air.get(t)) else math.nan
@@ -59,10 +58,12 @@ def bag_columns(bag):
     cols["toggle_left"] = np.array([applied[t][0] if t in applied else math.nan for t in stamps])
     cols["toggle_right"] = np.array([applied[t][1] if t in applied else math.nan for t in stamps])
     cols["landed"] = (stamps >= landed_ns).astype(float) if landed_ns is not None else np.zeros(len(stamps))
-    # the phase in force at each state: the last one published at or before it (latched, on changes)
-    changes = np.array([t for t, _ in phases], dtype=np.int64)
-    names = [phase for _, phase in phases] or ["flying"]
-    cols["phase"] = np.array([names[max(int(np.searchsorted(changes, t, side="right")) - 1, 0)] for t in stamps])
+    # the word in force at each state: the last one published at or before it (bags of 0.4 have
+    # no canopy or malfunction topics: a canopy ride without malfunctions)
+    for name, default in (("phase", "flying"), ("canopy", "main"), ("malfunction", "none")):
+        changes = np.array([t for t, _ in words[name]], dtype=np.int64)
+        names = [word for _, word in words[name]] or [default]
+        cols[name] = np.array([names[max(int(np.searchsorted(changes, t, side="right")) - 1, 0)] for t in stamps])
     return cols
 
 

@@ -2,7 +2,7 @@
 
 The model is rebuilt from the set-up stored in the bag (scenario and canopy files as loaded, the
 node's parameters) and driven by the same run core as the live node (session.Session): every
-recorded input (toggles as received, parameter changes) is applied at the sim time it was
+recorded input (toggles as received, jump actions, parameter changes) is applied at the sim time it was
 received, between the same two steps. Every recorded pose and twist must then match bit for bit.
 """
 import argparse
@@ -17,11 +17,18 @@ from ..model.scenario import parse_scenario
 from .bag_files import PARAMETER_EVENTS_TOPIC, messages_of, setup_of
 
 
+def recorded_scenario(setup):
+    """The Scenario a bag's set-up stores, with its canopies as they were loaded."""
+    canopy = parse_canopy(setup["canopy_yaml"], "bag:canopy.yaml")
+    reserve = (parse_canopy(setup["reserve_canopy_yaml"], "bag:reserve_canopy.yaml")
+               if "reserve_canopy_yaml" in setup else None)
+    return parse_scenario(setup["scenario_yaml"], setup["scenario_path"], canopy=canopy, reserve_canopy=reserve)
+
+
 def recorded_session(setup):
     """A Session of the run a bag's set-up describes, and the node's parameters at its start."""
     from ..session import Session
-    canopy = parse_canopy(setup["canopy_yaml"], "bag:canopy.yaml")
-    scenario = parse_scenario(setup["scenario_yaml"], setup["scenario_path"], canopy=canopy)
+    scenario = recorded_scenario(setup)
     params = json.loads(setup["parameters_json"])
     return Session(scenario, CommandSettings.from_parameters(params)), params
 
@@ -44,6 +51,7 @@ def resimulate(bag):
     from rclpy.parameter import parameter_value_to_python
     from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import Joy
+    from std_msgs.msg import String
 
     from ..ros_messages import StateMessages, stamp_ns
 
@@ -65,6 +73,8 @@ def resimulate(bag):
             twists[stamp_ns(twist.header.stamp)] = twist
         elif m.topic.endswith("/toggles"):
             inputs.append((m.log_time_ns, "toggles", deserialize_message(m.data, Joy)))
+        elif m.topic.endswith("/jump_actions"):
+            inputs.append((m.log_time_ns, "jump_action", deserialize_message(m.data, String)))
         elif m.topic == PARAMETER_EVENTS_TOPIC:
             event = deserialize_message(m.data, ParameterEvent)
             if event.node == setup["node"]:
@@ -93,6 +103,8 @@ def resimulate(bag):
                 session.receive_toggles(msg.axes)
             except BadToggleMessage:
                 pass  # counted and dropped, as the node did
+        elif kind == "jump_action":
+            session.act(msg.data)
         else:
             for changed in msg.changed_parameters:
                 params[changed.name] = parameter_value_to_python(changed.value)

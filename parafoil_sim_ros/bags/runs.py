@@ -48,10 +48,11 @@ class RunRecordings:
                  "package_version": __version__, "model_step_s": repr(scenario.dt_s),
                  "random_seed": str((scenario.turbulence or {}).get("seed", "none")),
                  "first_stamp_ns": str(first_stamp_ns), "run_start_stamp_ns": str(run_start_ns), "node": node_name}
+        attachments = {"scenario.yaml": scenario.source_text, "canopy.yaml": scenario.canopy.source_text}
+        if scenario.reserve_canopy is not None:
+            setup["reserve_canopy_yaml"] = attachments["reserve_canopy.yaml"] = scenario.reserve_canopy.source_text
         try:
-            self.recorder = BagRecorder(self.bag_dir / name, setup, {"scenario.yaml": scenario.source_text,
-                                                                      "canopy.yaml": scenario.canopy.source_text},
-                                        f"parafoil_sim_ros {__version__}")
+            self.recorder = BagRecorder(self.bag_dir / name, setup, attachments, f"parafoil_sim_ros {__version__}")
             self.logger.info(f"recording run {run_index} to {self.recorder.bag_path}")
         except OSError as error:
             self.recorder = None

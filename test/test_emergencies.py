@@ -1,0 +1,211 @@
+"""Malfunctions, the cutaway, the reserve and the AAD (model/malfunctions.py, model/jump.py): each
+malfunction's signature against a normal opening, the emergency procedures flown headless and
+through the node's services over DDS, and their recording re-simulated exactly."""
+import math
+
+import numpy as np
+import pytest
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+import ros_harness as rh
+from conftest import CONFIG, REPO
+from parafoil_sim_ros.bags.resim import resimulate
+from parafoil_sim_ros.flight_log import columns
+from parafoil_sim_ros.model.jump import AAD_DESCENT_MPS
+from parafoil_sim_ros.model.rotation import dcm_body_to_ned
+from parafoil_sim_ros.model.malfunctions import (END_CELL_REINFLATION_S, LINE_TWISTS_KICK_OUT_S,
+                                                 PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, STOWED_BRAKE)
+from parafoil_sim_ros.model.scenario import parse_scenario
+from parafoil_sim_ros.session import Session
+
+HANDS_UP_SINK_MPS = 1.93   # the RA-1's trimmed glide at 80 kg near sea level (docs/model.md section 7)
+
+
+def jump_scenario(jump="deploy_altitude_m: 1000", events="", toggles="[[0, 0, 0]]", altitude_m=1500):
+    return parse_scenario(f"""canopy: ../canopies/ra1.yaml
+payload_mass_kg: 80
+initial: {{altitude_m: {altitude_m}, heading_deg: 0}}
+jump: {{exit_airspeed_mps: 40, reserve_canopy: ../canopies/ra1_reserve.yaml, {jump}}}
+duration_s: 600
+toggles: {toggles}
+{events}
+""", "emergency.yaml", CONFIG / "scenarios")
+
+
+def fly(scenario, until_s=None):
+    """(CSV columns, [(kind, t_s, detail)] of the events) of a headless flight to touchdown or until_s."""
+    session = Session(scenario, schedule=scenario.toggles)
+    observations, events = [session.start().observation], []
+    while not observations[-1].landed and (until_s is None or observations[-1].t_s < until_s):
+        frame = session.step()
+        observations.append(frame.observation)
+        events += [(e.kind, frame.observation.t_s, e.detail) for e in frame.events]
+    return columns(observations), events
+
+
+def after_line_stretch(cols, start_s, end_s):
+    """The rows start_s to end_s after the main's line stretch."""
+    t = cols["t_s"]
+    stretch = t[np.argmax(cols["canopy"] != "none")]
+    return (t >= stretch + start_s) & (t < stretch + end_s)
+
+
+def heading_change_rad(cols, rows):
+    return float(np.unwrap(cols["yaw_rad"][rows])[-1] - np.unwrap(cols["yaw_rad"][rows])[0])
+
+
+@pytest.fixture(scope="module")
+def normal():
+    return fly(jump_scenario(), until_s=60.0)[0]
+
+
+def malfunction(kind, side="right"):
+    return jump_scenario(f"deploy_altitude_m: 1000, malfunction: {{kind: {kind}, side: {side}}}")
+
+
+def test_line_twists_spin_the_canopy_and_sink_above_4_mps_until_kicked_out_and_the_toggles_do_nothing(normal):
+    twisted, events = fly(malfunction("line_twists"), until_s=60.0)
+    during = after_line_stretch(twisted, 4.0, LINE_TWISTS_KICK_OUT_S)
+    assert -twisted["vel_up_mps"][during].mean() > 4.0          # the signature the SIM describes
+    assert heading_change_rad(twisted, during) < -1.0            # spinning to the right (FLU yaw falls)
+    assert set(twisted["malfunction"][during]) == {"line_twists"}
+    assert ("malfunction", pytest.approx(twisted["t_s"][np.argmax(twisted["canopy"] != "none")], abs=0.02),
+            "line_twists (right) at line stretch") in events
+    pulled, _ = fly(jump_scenario("deploy_altitude_m: 1000, malfunction: {kind: line_twists, side: right}",
+                                  toggles="[[0, 0, 0], [10, 0, 0], [11, 1, 0]]"), until_s=60.0)
+    np.testing.assert_array_equal(pulled["up_m"][during], twisted["up_m"][during])  # toggles inert in the twists
+    later = after_line_stretch(twisted, LINE_TWISTS_KICK_OUT_S + 20.0, LINE_TWISTS_KICK_OUT_S + 30.0)
+    assert set(twisted["malfunction"][later]) == {"none"}
+    assert -twisted["vel_up_mps"][later].mean() == pytest.approx(-normal["vel_up_mps"][later].mean(), abs=0.3)
+
+
+def test_a_line_over_spins_the_canopy_for_good_at_more_than_twice_the_hands_up_sink():
+    cols, _ = fly(malfunction("line_over", side="left"), until_s=70.0)
+    rows = after_line_stretch(cols, 20.0, 50.0)
+    assert -cols["vel_up_mps"][rows].mean() > 2.0 * HANDS_UP_SINK_MPS
+    assert heading_change_rad(cols, rows) > 2 * math.pi          # over a turn in 30 s, to the left
+    assert set(cols["malfunction"][rows]) == {"line_over"}
+
+
+def test_an_end_cell_closure_turns_the_canopy_toward_it_until_the_cell_reinflates(normal):
+    cols, _ = fly(malfunction("end_cell_closure", side="left"), until_s=60.0)
+    closed = after_line_stretch(cols, 0.0, END_CELL_REINFLATION_S)
+    assert heading_change_rad(cols, closed) > 0.3 and abs(heading_change_rad(normal, closed)) < 1e-6
+    reopened = after_line_stretch(cols, END_CELL_REINFLATION_S + 15.0, END_CELL_REINFLATION_S + 25.0)
+    assert abs(heading_change_rad(cols, reopened)) < 0.05        # straight flight again
+    assert set(cols["malfunction"][reopened]) == {"none"}
+
+
+def test_a_brake_fire_turns_toward_the_stowed_brake_until_that_toggle_is_pulled_to_it():
+    held, _ = fly(malfunction("brake_fire"), until_s=60.0)
+    rows = after_line_stretch(held, 10.0, 30.0)
+    assert heading_change_rad(held, rows) < -1.0 and set(held["malfunction"][rows]) == {"brake_fire"}
+    pull_s = held["t_s"][np.argmax(held["canopy"] != "none")] + 8.0
+    fixed, _ = fly(jump_scenario("deploy_altitude_m: 1000, malfunction: {kind: brake_fire, side: right}",
+                                 toggles=f"[[0, 0, 0], [{pull_s:.2f}, 0, 0], [{pull_s + 0.5:.2f}, 0, {STOWED_BRAKE}],"
+                                         f" [{pull_s + 1:.2f}, 0, 0]]"), until_s=60.0)
+    straight = after_line_stretch(fixed, 25.0, 35.0)
+    assert set(fixed["malfunction"][straight]) == {"none"} and abs(heading_change_rad(fixed, straight)) < 0.05
+
+
+def test_a_slider_hang_up_falls_as_a_drag_body_at_several_times_the_hands_up_sink():
+    cols, _ = fly(malfunction("slider_hang_up"), until_s=60.0)
+    rows = after_line_stretch(cols, 5.0, 40.0)
+    assert -cols["vel_up_mps"][rows].mean() > 3.0 * HANDS_UP_SINK_MPS
+    assert cols["stall_fraction"][rows].min() == 1.0 and set(cols["malfunction"][rows]) == {"slider_hang_up"}
+
+
+def test_a_pilot_chute_in_tow_slows_the_fall_to_the_closed_form_terminal_speed_and_the_aad_fires():
+    # W = 1/2 rho V^2 (CdA_body + CdA_pilot_chute): the towed pilot chute only adds drag area.
+    cols, events = fly(malfunction("pilot_chute_in_tow"))
+    towing = cols["malfunction"] == "pilot_chute_in_tow"
+    assert set(cols["canopy"][towing]) == {"none"} and set(cols["phase"][towing]) == {"deploying"}
+    last = np.flatnonzero(towing)[-1]
+    rho, mass = cols["rho_kgpm3"][last], 87.0  # jumper and the packed RA-1
+    terminal = math.sqrt(2 * mass * 9.80665 / (rho * (0.45 + PILOT_CHUTE_IN_TOW_DRAG_AREA_M2)))
+    assert -cols["vel_up_mps"][last] == pytest.approx(terminal, rel=0.01)
+    assert -cols["vel_up_mps"][last] > AAD_DESCENT_MPS
+    assert [kind for kind, *_ in events][:3] == ["jump_action", "malfunction", "aad_fired"]
+    assert cols["canopy"][-1] == "reserve" and -cols["vel_up_mps"][-2] < 7.0
+
+
+def test_cutaway_from_a_line_over_then_the_reserve_lands_below_7_mps():
+    cols, events = fly(jump_scenario("deploy_altitude_m: 1000, malfunction: {kind: line_over, side: left}",
+                                     events="events: [[30, cutaway], [32, deploy_reserve]]"))
+    kinds = [kind for kind, *_ in events]
+    assert kinds == ["jump_action", "malfunction", "jump_action", "jump_action", "touchdown"]
+    released = np.argmax(cols["t_s"] > 30.0)
+    assert cols["canopy"][released] == "none" and cols["phase"][released] == "freefall"
+    phases = [p for i, p in enumerate(cols["phase"]) if i == 0 or p != cols["phase"][i - 1]]
+    assert phases == ["freefall", "deploying", "flying", "freefall", "deploying", "flying", "landed"]
+    assert cols["canopy"][-1] == "reserve" and set(cols["malfunction"][cols["canopy"] == "reserve"]) == {"none"}
+    assert -cols["vel_up_mps"][-2] < 7.0
+
+
+def test_the_cutaway_hands_the_payloads_own_velocity_back_to_freefall():
+    # The jumper leaves with the payload's velocity v_cg + omega x r, not the c.g.'s.
+    scenario = jump_scenario("deploy_altitude_m: 1000, malfunction: {kind: line_over, side: left}")
+    session = Session(scenario, schedule=scenario.toggles)
+    session.start()
+    while session.frame.observation.t_s < 30.0:
+        session.step()
+    simulator = session.simulator
+    x, r = simulator.main.x, simulator.mass_props.r_payload_from_cg_m
+    from parafoil_sim_ros.model.rotation import dcm_body_to_ned
+    c_b2n = dcm_body_to_ned(x[3:7])
+    expected = c_b2n @ (x[7:10] + np.cross(x[10:13], r))
+    assert np.linalg.norm(np.cross(x[10:13], r)) > 0.05  # the spin makes a difference (r is 0.45 m)
+    assert session.act("cutaway")[0]
+    np.testing.assert_allclose(simulator.velocity_ned_mps, expected, rtol=1e-12)
+    np.testing.assert_allclose(simulator.position_ned_m, x[:3] + c_b2n @ r, rtol=1e-12)
+
+
+def test_the_aad_fires_below_its_altitude_when_nobody_pulls_and_the_reserve_flies_well_above_the_ground():
+    cols, events = fly(jump_scenario("aad_altitude_m: 225", altitude_m=1500))
+    (fired,) = [(t, detail) for kind, t, detail in events if kind == "aad_fired"]
+    i = int(np.searchsorted(cols["t_s"], fired[0]))
+    assert 200.0 < cols["up_m"][i] < 225.0
+    flying = np.flatnonzero((cols["canopy"] == "reserve") & (-cols["vel_up_mps"] < 10.0))[0]
+    assert cols["up_m"][flying] > 100.0
+    assert -cols["vel_up_mps"][-2] < 7.0
+
+
+def test_no_aad_means_the_jumper_falls_to_the_ground():
+    cols, events = fly(jump_scenario("aad_altitude_m: null", altitude_m=600))
+    assert "aad_fired" not in [kind for kind, *_ in events] and set(cols["canopy"]) == {"none"}
+    assert -cols["vel_up_mps"][-2] > 40.0
+
+
+@pytest.mark.parametrize("events, refusal", [
+    ("events: [[1, cutaway]]", "cutaway: the main is packed"),
+    ("events: [[1, deploy], [3, deploy_reserve]]", "deploy reserve: the main is out"),
+    ("events: [[1, deploy], [1.5, deploy]]", "deploy main: the main is already deploying"),
+])
+def test_actions_that_cannot_be_taken_are_refused_with_the_reason(events, refusal):
+    _, taken = fly(jump_scenario("aad_altitude_m: null", events=events), until_s=5.0)
+    refused = [detail for kind, _, detail in taken if kind == "jump_action_refused"]
+    assert len(refused) == 1 and refused[0].startswith(refusal)
+
+
+@pytest.mark.usefixtures("ros")
+def test_over_dds_the_services_fly_the_emergency_procedure_and_the_bag_resimulates_exactly(visualiser, tmp_path):
+    visualiser.subscribe(String, "/phase", rh.LATCHED)
+    phases = lambda: [m.data for _, m in visualiser.get("/phase")]
+    with rh.running_node(params={"scenario": REPO / "test" / "data" / "emergency_jump.yaml", "real_time_factor": 2.0,
+                                 "record": "true", "bag_dir": tmp_path}):
+        visualiser.wait_for("/phase", predicate=lambda m: m.data == "freefall", timeout_s=60)
+        refused = visualiser.call(Trigger, "/cutaway", Trigger.Request())
+        assert not refused.success and "packed" in refused.message
+        assert visualiser.call(Trigger, "/deploy", Trigger.Request()).success
+        visualiser.wait_for("/phase", predicate=lambda m: m.data == "flying", timeout_s=30)
+        refused = visualiser.call(Trigger, "/deploy_reserve", Trigger.Request())
+        assert not refused.success and "cut it away first" in refused.message
+        assert visualiser.call(Trigger, "/cutaway", Trigger.Request()).success
+        visualiser.wait_for("/phase", count=2, predicate=lambda m: m.data == "freefall", timeout_s=30)
+        assert visualiser.call(Trigger, "/deploy_reserve", Trigger.Request()).success
+        visualiser.wait_for("/phase", count=2, predicate=lambda m: m.data == "flying", timeout_s=30)
+    assert phases()[:6] == ["freefall", "deploying", "flying", "freefall", "deploying", "flying"]
+    (bag,) = [p for p in tmp_path.iterdir() if p.is_dir()]
+    steps, diverged_at, detail = resimulate(bag)
+    assert diverged_at is None, detail
