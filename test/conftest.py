@@ -3,10 +3,19 @@ from pathlib import Path
 
 import pytest
 
-from parafoil_sim_ros.model.canopy import load_canopy
+from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config"
+
+
+def assert_edit_refused_naming_the_key(canopy_file, change, replacement):
+    """The shipped canopy file with change replaced is refused, and the message names the key."""
+    text = (CONFIG / "canopies" / canopy_file).read_text()
+    assert change in text
+    with pytest.raises(CanopyFileError) as error:
+        parse_canopy(text.replace(change, replacement), canopy_file)
+    assert replacement.split(":")[0] in str(error.value)
 
 
 @pytest.fixture(scope="session")

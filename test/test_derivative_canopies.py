@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from conftest import CONFIG
+from conftest import CONFIG, assert_edit_refused_naming_the_key
 from parafoil_sim_ros.flight_log import read_csv
 from parafoil_sim_ros.model.aerodynamics import aero_parameters
-from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy
+from parafoil_sim_ros.model.canopy import load_canopy
 from parafoil_sim_ros.model.equations_of_motion import state_derivative, step_inputs
 from parafoil_sim_ros.model.mass_properties import system_mass_properties
 from parafoil_sim_ros.model.simulator import ParafoilSimulator, trim_glide
@@ -123,8 +123,4 @@ def test_runner_flies_the_open_inlet_turn_scenario_to_the_ground(tmp_path):
     ("trailing_edge_deflection_full_rad: 0.79", "trailing_edge_deflection_full_rad: 2.0"),
 ])
 def test_derivative_canopy_file_errors_name_the_key(change, message):
-    text = (CONFIG / "canopies" / "ghoreyshi_closed_inlet.yaml").read_text()
-    assert change in text
-    key = message.split(":")[0]
-    with pytest.raises(CanopyFileError, match=key):
-        parse_canopy(text.replace(change, message), "closed.yaml")
+    assert_edit_refused_naming_the_key("ghoreyshi_closed_inlet.yaml", change, message)

@@ -152,7 +152,6 @@ def test_the_cutaway_hands_the_payloads_own_velocity_back_to_freefall():
         session.step()
     simulator = session.simulator
     x, r = simulator.main.x, simulator.mass_props.r_payload_from_cg_m
-    from parafoil_sim_ros.model.rotation import dcm_body_to_ned
     c_b2n = dcm_body_to_ned(x[3:7])
     expected = c_b2n @ (x[7:10] + np.cross(x[10:13], r))
     assert np.linalg.norm(np.cross(x[10:13], r)) > 0.05  # the spin makes a difference (r is 0.45 m)

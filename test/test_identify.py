@@ -1,6 +1,5 @@
 """parafoil-identify: least-squares estimates of a canopy file's own coefficients (seed 001, section 2),
 from the paper's forced oscillations and from recorded flights (a runner CSV, a bag of the live node)."""
-import math
 import subprocess
 import sys
 from pathlib import Path

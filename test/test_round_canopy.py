@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import CONFIG
+from conftest import CONFIG, assert_edit_refused_naming_the_key
 from parafoil_sim_ros.flight_log import read_csv
 from parafoil_sim_ros.model.aerodynamics import aero_parameters
 from parafoil_sim_ros.model.atmosphere import isa_1976
@@ -135,11 +135,7 @@ def test_runner_flies_the_g12_riser_glide_scenario_east_and_lands(tmp_path):
     ("CT0: 0.7725", "CL0: 0.7725"),
 ])
 def test_round_canopy_file_errors_name_the_key(change, key):
-    text = (CONFIG / "canopies" / "g12.yaml").read_text()
-    assert change in text
-    with pytest.raises(CanopyFileError) as error:
-        parse_canopy(text.replace(change, key), "g12.yaml")
-    assert key.split(":")[0] in str(error.value)
+    assert_edit_refused_naming_the_key("g12.yaml", change, key)
 
 
 def test_unknown_canopy_type_is_refused_by_name():
