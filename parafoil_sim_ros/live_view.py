@@ -11,6 +11,7 @@ toggles topic is taken. The server's callbacks run on its own thread; toggles re
 a queue that the node drains on its own thread, so the run core is only ever touched by one thread.
 """
 import collections
+import math
 import time
 
 import foxglove
@@ -48,10 +49,14 @@ class LiveView:
         self._client_toggles = set()   # (client id, client channel id) of the accepted Joy channels
         self.received_toggles = collections.deque(maxlen=64)
         # Each channel (and the server time) at no more than max_rate_hz of wall time: a display
-        # draws at its refresh rate, and each message costs the node a WebSocket send.
+        # draws at its refresh rate, and each message costs the node a WebSocket send. Whole frames
+        # fall due, at least 1 / max_rate_hz apart, so the channels published every step go out
+        # from the same steps (a viewer's plots line up); a channel published no faster than the
+        # cap (the markers at 10 Hz, the diagnostics) goes out every time.
         self._min_interval_s = 1.0 / max_rate_hz if max_rate_hz > 0 else 0.0
-        self._next_due_s = collections.defaultdict(float)   # channel id (or "time") -> monotonic time
-        self._now_s = None             # the wall time of the frame being gathered (one for all its channels)
+        self._next_frame_s = 0.0       # monotonic time from which the next frame goes out
+        self._frame_sends = False      # the frame being gathered goes out
+        self._last_published_s = {}    # channel id -> monotonic time of its last message
         # What a frame sends, handed to the SDK together by flush(): the first message after a pause
         # wakes the server's sending thread, which costs the caller about 60 us on this project's
         # machine, and every message after it in the same burst about 1 us (docs/ros.md, "Foxglove").
@@ -77,11 +82,13 @@ class LiveView:
         self._by_id[channel.id()] = channel
 
     def begin_frame(self, stamp_ns):
-        """Start gathering one step's messages: the server's time is the simulation's clock, and the
-        latched topics' last messages go to the viewers that subscribed since the last frame. One
-        wall time for the whole frame, so all its channels fall due together and go in one burst."""
-        self._now_s = time.monotonic()
-        if self._due("time"):
+        """Start gathering one step's messages (and whether the frame goes out under the rate cap):
+        the server's time is the simulation's clock, and the latched topics' last messages go to
+        the viewers that subscribed since the last frame."""
+        now = time.monotonic()
+        self._frame_sends = now >= self._next_frame_s
+        if self._frame_sends:
+            self._next_frame_s = now + self._min_interval_s
             self.server.broadcast_time(stamp_ns)
         while self._resend:
             channel_id = self._resend.popleft()
@@ -90,12 +97,12 @@ class LiveView:
                 self._outbox.append((self._by_id[channel_id], data, log_time))
 
     def _due(self, key):
-        """True (and the next time booked) when key may send again under the rate cap."""
-        now = self._now_s if self._now_s is not None else time.monotonic()
-        if now < self._next_due_s[key]:
-            return False
-        self._next_due_s[key] = now + self._min_interval_s
-        return True
+        """True when a message on key goes out under the rate cap: with a frame that does, or at
+        any time on a channel published no faster than the cap."""
+        now = time.monotonic()
+        previous = self._last_published_s.get(key, -math.inf)
+        self._last_published_s[key] = now
+        return self._frame_sends or now - previous >= self._min_interval_s
 
     def publish(self, topic, cdr, stamp_ns):
         """Queue a message (its CDR bytes) for the viewers subscribed to topic; a latched topic's
@@ -105,13 +112,13 @@ class LiveView:
             self._latched[channel.id()] = (cdr, stamp_ns)
             if channel.has_sinks():
                 self._outbox.append((channel, cdr, stamp_ns))
-        elif channel.has_sinks() and self._due(channel.id()):
+        elif self._due(channel.id()) and channel.has_sinks():  # every message counts for the cap
             self._outbox.append((channel, cdr, stamp_ns))
 
     def transform(self, stamp_ns, position_enu_m, q_flu2enu):
         """map -> base_link as foxglove.FrameTransforms (the PyPI wheels have no tf2_msgs for /tf),
         so Foxglove's 3D panel can follow the canopy."""
-        if not (self._transforms.has_sinks() and self._due(TRANSFORMS_TOPIC)):
+        if not (self._due(TRANSFORMS_TOPIC) and self._transforms.has_sinks()):
             return
         seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
         w, x, y, z = (float(c) for c in q_flu2enu)
@@ -126,7 +133,7 @@ class LiveView:
         for channel, payload, log_time in self._outbox:
             channel.log(payload, log_time=log_time)
         self._outbox.clear()
-        self._now_s = None
+        self._frame_sends = False
 
     def close(self):
         self.server.stop()
