@@ -31,6 +31,7 @@ from .bags.bag_files import PARAMETER_EVENTS_TOPIC
 from .bags.cdr import to_cdr
 from .bags.runs import RunRecordings
 from .commands import BadToggleMessage, CommandSettings
+from .conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
 from .diagnostics import simulator_status
 from .model.canopy import CanopyFileError
 from .model.jump import ACTIONS as JUMP_ACTIONS
@@ -76,10 +77,14 @@ class StartupError(RuntimeError):
 class ParafoilSimNode(Node):
     def __init__(self, **node_kwargs):
         super().__init__("parafoil_sim", **node_kwargs)
-        p = self.params = self._declare_parameters()
+        p = self.params = self._declare_parameters([q for q in PARAMETERS if q.default is not None])
+        if self.get_parameter("use_sim_time").value:
+            raise StartupError(SIM_TIME_REFUSAL)
         try:
             scenario = load_scenario(resolve_config_path(p["scenario"]))
-            self.session = Session(scenario, CommandSettings.from_parameters(p))
+            # the conditions' parameters default to the scenario's own
+            p.update(self._declare_parameters([q for q in PARAMETERS if q.default is None], scenario_conditions(scenario)))
+            self.session = Session(scenario, CommandSettings.from_parameters(p), conditions=Conditions.from_parameters(p))
             self.pacer = Pacer(scenario.dt_s, p["real_time_factor"], p["max_catch_up_steps"])
         except (ScenarioFileError, CanopyFileError, ValueError, RuntimeError) as error:
             raise StartupError(str(error)) from None
@@ -141,17 +146,17 @@ class ParafoilSimNode(Node):
             f"rate {p['rate_hz']:g} Hz, real-time factor {p['real_time_factor']:g}")
 
     # -- set-up ---------------------------------------------------------------------------------
-    def _declare_parameters(self):
-        """Every parameter with its descriptor; a bad -p value becomes a StartupError naming it."""
+    def _declare_parameters(self, parameters, defaults=None):
+        """These parameters with their descriptors (defaults overriding theirs); a bad -p value
+        becomes a StartupError naming it."""
         values = {}
-        for parameter in PARAMETERS:
+        for parameter in parameters:
+            default = (defaults or {}).get(parameter.name, parameter.default)
             try:
-                self.declare_parameter(parameter.name, parameter.default, parameter.descriptor())
+                self.declare_parameter(parameter.name, default, parameter.descriptor())
             except ParameterException as error:
                 raise StartupError(f"parameter {parameter.name}: {error}") from None
             values[parameter.name] = plain(self.get_parameter(parameter.name).value)
-        if self.get_parameter("use_sim_time").value:
-            raise StartupError(SIM_TIME_REFUSAL)
         return values
 
     def _publisher(self, msg_type, name, qos):
@@ -329,6 +334,9 @@ class ParafoilSimNode(Node):
         current = dict(self.params)
         for parameter in parameters:
             reason = refusal(parameter.name, parameter.value, current)
+            if reason is None and parameter.name in CONDITION_PARAMETERS:
+                reason = self.session.conditions_refusal(Conditions.from_parameters({**current, parameter.name:
+                                                                                     parameter.value}))
             if reason is not None:
                 return SetParametersResult(successful=False, reason=reason)
             current[parameter.name] = parameter.value
@@ -340,6 +348,8 @@ class ParafoilSimNode(Node):
         self.params.update(changed)
         if changed.keys() & set(COMMAND_PARAMETERS):
             self.session.configure(CommandSettings.from_parameters(self.params))
+        if changed.keys() & set(CONDITION_PARAMETERS):
+            self.session.set_conditions(Conditions.from_parameters(self.params))
         if "real_time_factor" in changed:
             self.pacer.real_time_factor = changed["real_time_factor"]
             self.pacer.restart(time.monotonic())

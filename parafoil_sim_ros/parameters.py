@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
 from .commands import CommandSettings
+from .conditions import CONDITION_PARAMETERS, Conditions
 
 COMMAND_PARAMETERS = ("toggle_axes", "toggle_input_range", "command_timeout_s")
 
@@ -25,7 +26,7 @@ def _int_range(low, high):
 @dataclass(frozen=True)
 class Parameter:
     name: str
-    default: object
+    default: object               # None: the scenario's own (conditions.scenario_conditions)
     description: str
     ranges: dict = field(default_factory=dict)
     fixed_because: str = ""  # empty: the parameter applies live
@@ -63,6 +64,12 @@ PARAMETERS = [
               _float_range(0, 1000), fixed_because="the server is opened when the node starts"),
     Parameter("foxglove_client_publish", False, "let a Foxglove viewer publish toggles (sensor_msgs/Joy)",
               fixed_because="the server's capabilities are announced when it opens"),
+    Parameter("wind_enu_mps", None, "the mean wind [east, north, up] m/s at the reference height (default the "
+              "scenario's); a change is reached over 2 s"),
+    Parameter("turbulence", None, "none, light, moderate or severe (default the scenario's); new turbulence starts "
+              "where the jumper is"),
+    Parameter("malfunction", None, "the main's next opening in a jump: none, KIND or KIND:SIDE (line_twists, "
+              "line_over, end_cell_closure, brake_fire, pilot_chute_in_tow, slider_hang_up; default the scenario's)"),
     Parameter("realtime_priority", 0, "SCHED_FIFO priority for the node's threads (needs CAP_SYS_NICE); 0 = normal",
               _int_range(0, 99), fixed_because="the scheduling class is set once, when the node starts"),
 ]
@@ -82,9 +89,9 @@ def refusal(name, value, current):
         return f"{name} cannot change while running: {parameter.fixed_because}"
     if isinstance(value, float) and not math.isfinite(value):
         return f"{name} must be finite, got {value}"
-    if name in COMMAND_PARAMETERS:
+    if name in COMMAND_PARAMETERS or name in CONDITION_PARAMETERS:
         try:
-            CommandSettings.from_parameters({**current, name: value})
+            (CommandSettings if name in COMMAND_PARAMETERS else Conditions).from_parameters({**current, name: value})
         except ValueError as error:
             return str(error)
     if name == "real_time_factor" and value == 0 and current["realtime_priority"] > 0:

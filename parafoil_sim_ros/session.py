@@ -15,11 +15,15 @@ Sim time is integer nanoseconds. ``clock_ns`` is the stamp of the state last pro
 and it keeps growing across resets, so /clock is monotonic); the command of the next step is the
 one in force at ``clock_ns``.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+
+import numpy as np
 
 from .commands import CommandSettings, ToggleCommands
+from .conditions import NO_TURBULENCE
 from .model.jump import ActionRefused
 from .model.simulator import SimulationDiverged
+from .model.wind import MEAN_CHANGE_S, DrydenTurbulence
 
 LANDED = "landed"
 # A run's recording ends one sim second after touchdown: the landed state is then on record.
@@ -52,12 +56,19 @@ class Session:
     """One simulator instance: runs of one scenario, stepped on request.
 
     schedule, if given (a scenario's ToggleSchedule), commands the toggles by run time instead
-    of received messages: the headless runner flies a scenario this way.
+    of received messages: the headless runner flies a scenario this way. conditions, if given
+    (conditions.Conditions), replace the scenario's wind, turbulence and malfunction from the start.
     """
 
-    def __init__(self, scenario, settings=None, schedule=None):
+    def __init__(self, scenario, settings=None, schedule=None, conditions=None):
         self.scenario = scenario
         self.simulator = scenario.build_simulator()
+        if conditions is not None:
+            reason = self.conditions_refusal(conditions)
+            if reason is not None:
+                raise ValueError(reason)
+            self._apply_conditions(conditions, at_once=True)
+            self.simulator.reset()  # the initial state in the conditions' air
         self.commands = ToggleCommands(settings or CommandSettings())
         self.schedule = schedule
         self.dt_ns = int(round(scenario.dt_s * 1e9))
@@ -88,6 +99,31 @@ class Session:
 
     def set_paused(self, paused):
         self.paused = bool(paused)
+
+    def conditions_refusal(self, conditions):
+        """Why these conditions cannot apply to this scenario, or None."""
+        if conditions.malfunction is not None and not hasattr(self.simulator, "act"):
+            return "malfunction needs a jump scenario (one with a jump section): this one starts under canopy"
+        return None
+
+    def set_conditions(self, conditions):
+        """The instructor's conditions, from now on (between steps): conditions.py."""
+        self._apply_conditions(conditions, at_once=False)
+
+    def _apply_conditions(self, conditions, at_once):
+        wind = self.simulator.wind
+        east, north, up = conditions.wind_enu_mps
+        mean_ned = np.array([north, east, -up])
+        if not np.array_equal(mean_ned, wind.mean_ned_mps):
+            wind.change_mean(mean_ned, over_s=0.0 if at_once else MEAN_CHANGE_S)
+        flowing = wind.turbulence.intensity if wind.turbulence is not None else NO_TURBULENCE
+        if conditions.turbulence != flowing:
+            seed = (self.scenario.turbulence or {}).get("seed", 0)
+            wind.change_turbulence(None if conditions.turbulence == NO_TURBULENCE
+                                   else DrydenTurbulence(conditions.turbulence, seed),
+                                   self.simulator.observation.height_m)
+        if hasattr(self.simulator, "act"):  # a jump: the main's next opening
+            self.simulator.settings = replace(self.simulator.settings, malfunction=conditions.malfunction)
 
     def act(self, action):
         """A jump action (deploy, cutaway, deploy_reserve: jump.py) taken now, between steps:

@@ -92,6 +92,9 @@ def test_ctrl_c_during_start_up_ends_quietly(args, delay_s):
     ("toggle_input_range:=[1.0, 1.0]", "toggle_input_range"),
     ("scenario:=scenarios/missing.yaml", "missing.yaml"),
     ("use_sim_time:=true", "use_sim_time"),  # the simulator owns sim time
+    ("wind_enu_mps:=[3.0, 0.0]", "wind_enu_mps"),
+    ("turbulence:=gale", "turbulence"),
+    ("malfunction:=line_over", "malfunction"),   # the default scenario starts under canopy
 ])
 def test_a_bad_parameter_value_is_named_without_a_traceback(argument, named):
     result = subprocess.run([rh.command("parafoil-sim"), "--ros-args", "-p", "record:=false",

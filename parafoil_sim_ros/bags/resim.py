@@ -2,8 +2,8 @@
 
 The model is rebuilt from the set-up stored in the bag (scenario and canopy files as loaded, the
 node's parameters) and driven by the same run core as the live node (session.Session): every
-recorded input (toggles as received, jump actions, parameter changes) is applied at the sim time it was
-received, between the same two steps. Every recorded pose and twist must then match bit for bit.
+recorded input (toggles as received, jump actions, parameter changes: the instructor's conditions
+among them) is applied at the sim time it was received, between the same two steps. Every recorded pose and twist must then match bit for bit.
 """
 import argparse
 import json
@@ -12,6 +12,7 @@ import sys
 from .. import __version__
 from ..cli import parse_own_args
 from ..commands import BadToggleMessage, CommandSettings
+from ..conditions import CONDITION_PARAMETERS, Conditions
 from ..model.canopy import parse_canopy
 from ..model.scenario import parse_scenario
 from .bag_files import PARAMETER_EVENTS_TOPIC, messages_of, setup_of
@@ -30,7 +31,8 @@ def recorded_session(setup):
     from ..session import Session
     scenario = recorded_scenario(setup)
     params = json.loads(setup["parameters_json"])
-    return Session(scenario, CommandSettings.from_parameters(params)), params
+    return (Session(scenario, CommandSettings.from_parameters(params), conditions=Conditions.from_parameters(params)),
+            params)
 
 
 def cannot_resimulate(setup):
@@ -106,9 +108,12 @@ def resimulate(bag):
         elif kind == "jump_action":
             session.act(msg.data)
         else:
+            names = {changed.name for changed in msg.changed_parameters}
             for changed in msg.changed_parameters:
                 params[changed.name] = parameter_value_to_python(changed.value)
             session.configure(CommandSettings.from_parameters(params))
+            if names & set(CONDITION_PARAMETERS):
+                session.set_conditions(Conditions.from_parameters(params))
 
     step, next_input = 0, 0
     while True:

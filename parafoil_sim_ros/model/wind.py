@@ -58,6 +58,9 @@ LAGRANGIAN_SCALE_FACTOR = 0.5    # T_L = 0.5 L / sigma (Hanna 1981)
 SQRT2, SQRT3 = math.sqrt(2.0), math.sqrt(3.0)
 
 
+MEAN_CHANGE_S = 2.0  # a live change of the mean wind is reached over this time
+
+
 @dataclass(frozen=True)
 class WindShear:
     roughness_length_m: float
@@ -265,43 +268,90 @@ class DrydenTurbulence:
         return gust_ned, np.array([sigma_p * self.lag_p, rotation_q, rotation_r])
 
 
+def finite_wind(wind_ned_mps):
+    """wind_ned_mps as an array of 3 finite numbers, or ValueError."""
+    wind = np.asarray(wind_ned_mps, dtype=float)
+    if wind.shape != (3,) or not np.all(np.isfinite(wind)):
+        raise ValueError(f"wind must be 3 finite numbers [m/s], got {wind_ned_mps!r}")
+    return wind
+
+
 class WindField:
-    """Mean wind, optional surface-layer shear and optional turbulence, NED."""
+    """Mean wind, optional surface-layer shear and optional turbulence, NED.
+
+    A new mean wind set while flying (``change_mean``: an instructor's live condition) is reached
+    linearly over MEAN_CHANGE_S: the difference still to come rides with the gusts, so the canopy
+    feels its rate as it feels a gust's (the apparent-mass gust load) and never a jump in the air.
+    """
 
     def __init__(self, wind_ned_mps, shear=None, turbulence=None):
-        wind = np.asarray(wind_ned_mps, dtype=float)
-        if wind.shape != (3,) or not np.all(np.isfinite(wind)):
-            raise ValueError(f"wind must be 3 finite numbers [m/s], got {wind_ned_mps!r}")
-        self.mean_ned_mps = wind
+        self.mean_ned_mps = finite_wind(wind_ned_mps)
         self.shear = shear
         self.turbulence = turbulence
+        self._set_gust_axes()
+        self.gust_ned_mps = np.zeros(3)      # the turbulence's linear gusts
+        self.change_ned_mps = np.zeros(3)    # the part of a new mean wind not yet reached
+        self.change_rate_ned_mps2 = np.zeros(3)
+
+    def _set_gust_axes(self):
         # u gusts along the mean wind; with no horizontal mean wind any axis will do: north.
+        wind = self.mean_ned_mps
         self.gust_axes_rad = math.atan2(wind[1], wind[0]) if math.hypot(wind[0], wind[1]) > 0.0 else 0.0
-        self.gust_ned_mps = np.zeros(3)
 
     def reset(self, height_m):
         """Back to the start of a run at height_m above ground: the same gust history again."""
         self.gust_ned_mps = np.zeros(3)
+        self.change_ned_mps, self.change_rate_ned_mps2 = np.zeros(3), np.zeros(3)
         if self.turbulence is not None:
             self.turbulence.reset()
             self.gust_ned_mps = self.turbulence.linear_gust_ned(height_m, self.gust_axes_rad)
 
+    def change_mean(self, wind_ned_mps, over_s=MEAN_CHANGE_S):
+        """A new mean wind, reached linearly over over_s from the wind blowing now (0: at once)."""
+        new = finite_wind(wind_ned_mps)
+        if over_s > 0.0:
+            self.change_ned_mps = self.change_ned_mps + self.mean_ned_mps - new
+            self.change_rate_ned_mps2 = -self.change_ned_mps / over_s
+        self.mean_ned_mps = new
+        self._set_gust_axes()
+
+    def change_turbulence(self, turbulence, height_m):
+        """New turbulence (or None), stationary from now at height_m: its gusts replace the old."""
+        self.turbulence = turbulence
+        self.gust_ned_mps = np.zeros(3)
+        if turbulence is not None:
+            turbulence.reset()
+            self.gust_ned_mps = turbulence.linear_gust_ned(height_m, self.gust_axes_rad)
+
     def _field(self, gust_rate_ned_mps2, rotation_frd_radps):
         shear = self.shear or WindShear(0.0, 0.0)
-        return WindStep(self.mean_ned_mps, shear.roughness_length_m, shear.reference_height_m, self.gust_ned_mps,
-                        gust_rate_ned_mps2, rotation_frd_radps)
+        return WindStep(self.mean_ned_mps, shear.roughness_length_m, shear.reference_height_m,
+                        self.gust_ned_mps + self.change_ned_mps, gust_rate_ned_mps2, rotation_frd_radps)
 
     def now(self):
         """The WindStep of the present instant, held (no change in time)."""
         return self._field(np.zeros(3), np.zeros(3))
 
     def step(self, height_m, airspeed_mps, heading_rad, span_m, dt_s):
-        """The WindStep for the next dt_s (advances the turbulence by one step)."""
+        """The WindStep for the next dt_s (advances the turbulence and a mean-wind change by one step)."""
+        change_rate, change_after = self._change_over(dt_s)
         if self.turbulence is None:
-            return self.now()
-        start = self.gust_ned_mps
-        end, rotation = self.turbulence.update(height_m, airspeed_mps, self.gust_axes_rad, heading_rad,
-                                               span_m, dt_s)
-        field = self._field((end - start) / dt_s, rotation)
-        self.gust_ned_mps = end
+            field = self._field(change_rate, np.zeros(3))
+        else:
+            start = self.gust_ned_mps
+            end, rotation = self.turbulence.update(height_m, airspeed_mps, self.gust_axes_rad, heading_rad,
+                                                   span_m, dt_s)
+            field = self._field((end - start) / dt_s + change_rate, rotation)
+            self.gust_ned_mps = end
+        self.change_ned_mps = change_after
         return field
+
+    def _change_over(self, dt_s):
+        """(rate over the next dt_s, value after it) of the mean-wind change still to come."""
+        remaining = self.change_ned_mps
+        if not remaining.any():
+            return remaining, remaining
+        after = remaining + self.change_rate_ned_mps2 * dt_s
+        if np.dot(after, remaining) <= 0.0:  # reached within this step
+            after = np.zeros(3)
+        return (after - remaining) / dt_s, after
