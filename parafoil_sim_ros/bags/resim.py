@@ -12,7 +12,7 @@ import sys
 from .. import __version__
 from ..cli import parse_own_args
 from ..commands import BadToggleMessage, CommandSettings
-from ..conditions import CONDITION_PARAMETERS, Conditions
+from ..conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
 from ..model.canopy import parse_canopy
 from ..model.scenario import parse_scenario
 from .bag_files import PARAMETER_EVENTS_TOPIC, messages_of, setup_of
@@ -30,7 +30,8 @@ def recorded_session(setup):
     """A Session of the run a bag's set-up describes, and the node's parameters at its start."""
     from ..session import Session
     scenario = recorded_scenario(setup)
-    params = json.loads(setup["parameters_json"])
+    # the conditions' parameters default to the scenario's own (bags of nodes that had none)
+    params = {**scenario_conditions(scenario), **json.loads(setup["parameters_json"])}
     return (Session(scenario, CommandSettings.from_parameters(params), conditions=Conditions.from_parameters(params)),
             params)
 
