@@ -107,6 +107,7 @@ class ParafoilSimNode(Node):
         # which canopy carries the jumper (none, main, reserve) and the malfunction in force: latched, on change
         self.pub_canopy = self._publisher(String, "canopy", LATCHED_QOS)
         self.pub_malfunction = self._publisher(String, "malfunction", LATCHED_QOS)
+        self.pub_landing = self._publisher(String, "landing", LATCHED_QOS)  # JSON: landing.LandingReport
         self._latched_words = {}  # publisher -> the last word it published
         self.pub_jump_actions = self._publisher(String, "jump_actions", STATE_QOS)
         self.pub_markers = self._publisher(MarkerArray, "markers", STATE_QOS)
@@ -184,7 +185,7 @@ class ParafoilSimNode(Node):
             return None
         for publisher, (topic, _) in self._offered.items():
             view.offer(topic, publisher.msg_type,
-                       latched=publisher in (self.pub_phase, self.pub_canopy, self.pub_malfunction))
+                       latched=publisher in (self.pub_phase, self.pub_canopy, self.pub_malfunction, self.pub_landing))
         self.get_logger().info(f"Foxglove live view: ws://{p['foxglove_address']}:{view.port}"
                                + (" (viewers may publish toggles)" if p["foxglove_client_publish"] else ""))
         return view
@@ -236,6 +237,8 @@ class ParafoilSimNode(Node):
             if run_started or self._latched_words.get(publisher) != word:
                 outputs.append((publisher, String(data=word)))
                 self._latched_words[publisher] = word
+        if any(event.kind == "touchdown" for event in frame.events):
+            outputs.append((self.pub_landing, String(data=self.session.landing.to_json())))
         if run_started or frame.clock_ns >= self._markers_due_ns:
             if run_started:
                 self.scene.reset()

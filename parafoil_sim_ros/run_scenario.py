@@ -1,5 +1,7 @@
-"""``parafoil-sim-run SCENARIO.yaml --out RUN.csv [--plot RUN.png]``: fly a scenario headless."""
+"""``parafoil-sim-run SCENARIO.yaml --out RUN.csv [--plot RUN.png] [--report REPORT.json]``: fly a
+scenario headless; the report is the landing's (landing.py), as the node publishes on ``landing``."""
 import argparse
+import json
 import sys
 import time
 
@@ -8,19 +10,18 @@ from .cli import parse_own_args
 from .flight_log import columns, plot_flight, write_csv
 from .model.canopy import CanopyFileError
 from .model.scenario import ScenarioFileError, load_scenario
-from .session import run_scenario
+from .landing import judge_landing
+from .session import landing_summary, run_scenario
 from .model.simulator import SimulationDiverged
 
 
-def summary(scenario, observations, wall_s):
+def summary(scenario, observations, landing, wall_s):
     last = observations[-1]
     sim_s = last.t_s
     lines = [f"scenario {scenario.path}: {len(observations) - 1} steps, {sim_s:.2f} s simulated "
              f"in {wall_s:.2f} s wall ({sim_s / max(wall_s, 1e-9):.0f}x real time)"]
-    if last.touchdown is not None:
-        td = last.touchdown
-        lines.append(f"touchdown at t = {td.t_s:.2f} s: vertical {td.vertical_speed_mps:.2f} m/s, "
-                     f"horizontal {td.horizontal_speed_mps:.2f} m/s")
+    if landing is not None:
+        lines.append(landing_summary(landing))
     else:
         lines.append(f"still flying at {last.height_m:.1f} m after duration_s")
     return "\n".join(lines)
@@ -31,6 +32,7 @@ def main(argv=None):
     parser.add_argument("scenario", help="scenario YAML file")
     parser.add_argument("--out", required=True, help="CSV file to write (REP-103 frames)")
     parser.add_argument("--plot", help="PNG file for the trajectory plot")
+    parser.add_argument("--report", help="JSON file for the landing report (the node's landing topic)")
     args = parse_own_args(parser, argv)
     try:
         scenario = load_scenario(args.scenario)
@@ -40,11 +42,20 @@ def main(argv=None):
     except (ScenarioFileError, CanopyFileError, SimulationDiverged, ValueError) as error:
         print(f"parafoil-sim-run: {error}", file=sys.stderr)
         return 2
-    write_csv(args.out, observations)
-    if args.plot:
-        plot_flight(columns(observations), args.plot, f"{scenario.path} ({scenario.canopy.name}, "
-                    f"{scenario.payload_mass_kg:g} kg)")
-    print(summary(scenario, observations, wall_s))
+    landing = judge_landing(observations, scenario.target)
+    try:
+        write_csv(args.out, observations)
+        if args.plot:
+            plot_flight(columns(observations), args.plot, f"{scenario.path} ({scenario.canopy.name}, "
+                        f"{scenario.payload_mass_kg:g} kg)")
+        if args.report:
+            with open(args.report, "w") as report:
+                report.write((landing.to_json() if landing is not None else json.dumps(
+                    {"landed": False, "height_m": observations[-1].height_m})) + "\n")
+    except OSError as error:
+        print(f"parafoil-sim-run: cannot write {error.filename}: {error.strerror}", file=sys.stderr)
+        return 2
+    print(summary(scenario, observations, landing, wall_s))
     return 0
 
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from .commands import CommandSettings, ToggleCommands
 from .conditions import NO_TURBULENCE
+from .landing import LandingJudge
 from .model.jump import ActionRefused
 from .model.simulator import SimulationDiverged
 from .model.wind import MEAN_CHANGE_S, DrydenTurbulence
@@ -36,7 +37,8 @@ class Event:
     action taken or refused, an AAD firing, a malfunction."""
 
     kind: str   # "run_started", "touchdown", "diverged", "run_complete", "jump_action",
-                # "jump_action_refused", "aad_fired", "malfunction"
+                # "jump_action_refused", "aad_fired", "malfunction"; a touchdown's detail is its
+                # summary and Session.landing holds its report (landing.py)
     clock_ns: int
     detail: str
 
@@ -81,6 +83,8 @@ class Session:
         self.touchdown_clock_ns = None
         self.run_complete = False
         self.frame = None
+        self.landing_judge = LandingJudge(scenario.target)
+        self.landing = None  # the run's LandingReport, once it has landed
         self._events = []  # taken between steps, reported with the next frame
 
     @property
@@ -200,6 +204,8 @@ class Session:
         self.run_complete = False
         self.next_event = 0
         self._events = []
+        self.landing_judge.reset()
+        self.landing = None
         return self._frame(observation, [Event("run_started", self.clock_ns, f"run {self.run_index}")])
 
     def _frame(self, observation, events):
@@ -207,11 +213,11 @@ class Session:
         changed = phase != self.phase
         self.phase = phase
         if changed and phase == LANDED:
-            td = observation.touchdown
             self.touchdown_clock_ns = self.clock_ns
-            events.append(Event("touchdown", self.clock_ns,
-                                f"touchdown at t = {td.t_s:.2f} s: vertical {td.vertical_speed_mps:.2f} m/s, "
-                                f"horizontal {td.horizontal_speed_mps:.2f} m/s"))
+            self.landing = self.landing_judge.report(observation, self.run_index)
+            events.append(Event("touchdown", self.clock_ns, landing_summary(self.landing)))
+        else:
+            self.landing_judge.observe(observation)
         if (not self.run_complete and self.touchdown_clock_ns is not None
                 and self.clock_ns - self.touchdown_clock_ns >= RUN_COMPLETE_AFTER_TOUCHDOWN_NS):
             self.run_complete = True
@@ -241,12 +247,22 @@ class Session:
             "toggle_right": observation.toggles.right,
             "altitude_m": observation.height_m,
         }
-        if observation.touchdown is not None:
-            values["touchdown_vertical_mps"] = observation.touchdown.vertical_speed_mps
-            values["touchdown_horizontal_mps"] = observation.touchdown.horizontal_speed_mps
+        if self.landing is not None:
+            values["touchdown_vertical_mps"] = self.landing.vertical_speed_mps
+            values["touchdown_horizontal_mps"] = self.landing.horizontal_speed_mps
+            values["landing_score"] = f"{self.landing.score:.0f} ({self.landing.grade})"
         if self.diverged:
             values["diverged"] = str(self.diverged)
         return values
+
+
+def landing_summary(landing):
+    """One line for a log or a terminal."""
+    text = (f"touchdown at t = {landing.touchdown_t_s:.2f} s: vertical {landing.vertical_speed_mps:.2f} m/s "
+            f"({landing.touchdown_band}), horizontal {landing.horizontal_speed_mps:.2f} m/s")
+    if landing.distance_to_target_m is not None:
+        text += f", {landing.distance_to_target_m:.1f} m from the target"
+    return text + f"; score {landing.score:.0f}, grade {landing.grade}"
 
 
 def run_scenario(scenario):

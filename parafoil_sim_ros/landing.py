@@ -1,0 +1,142 @@
+"""The landing report of a run: where and how hard the jumper landed, the flare, and a score.
+
+No ROS here. session.py keeps a LandingJudge that sees every frame; at touchdown the node publishes
+its report on the latched ``landing`` topic (JSON) and ``parafoil-sim-run --report`` writes the
+same. The rubric (docs/model.md §11) scores what instructors grade a landing on:
+
+- the touchdown's vertical speed, in the bands of parachute-landing-fall trials (Whitting, Steele,
+  Jaffrey & Munro 2007, "Parachute landing fall characteristics at three realistic vertical descent
+  velocities", Aviat. Space Environ. Med. 78: trials at 2.1, 3.3 and 4.6 m/s, the peak ground
+  reaction rising from about 6 to 14 body weights): full marks at 2.1 m/s or less, none at 4.6 m/s
+  and beyond;
+- the distance from the target: full marks inside the target's radius (the scenario's
+  ``target.radius_m``), none ACCURACY_RANGE_M beyond it. Competition accuracy (FAI Sporting Code
+  Section 5) scores centimetres from a 2 cm disc; this range is a scale for trainees, a choice of
+  this project, not a published figure.
+
+A run with no target is scored on its touchdown alone, out of the same 100.
+"""
+import json
+import math
+from dataclasses import asdict, dataclass
+from typing import Optional
+
+from .model.state import POSITION
+
+FLARE_TOGGLE = 0.5            # both toggles at least this far down: the jumper is flaring
+SOFT_VERTICAL_MPS = 2.1       # Whitting et al. 2007, the lowest trial speed: full touchdown marks
+FIRM_VERTICAL_MPS = 3.3       # their middle trial speed
+HARD_VERTICAL_MPS = 4.6       # their highest: no touchdown marks at or beyond it
+TOUCHDOWN_POINTS = 60.0
+ACCURACY_POINTS = 40.0
+ACCURACY_RANGE_M = 50.0       # beyond the target's radius, where accuracy marks reach 0 (a choice)
+GRADES = ((90.0, "A"), (75.0, "B"), (60.0, "C"), (40.0, "D"), (0.0, "E"))
+
+
+@dataclass(frozen=True)
+class LandingReport:
+    """One run's landing; positions world ENU metres like the scenario's target, speeds of the
+    c.g. at contact (vertical positive downwards)."""
+
+    run: int
+    touchdown_t_s: float                       # run time of the contact
+    touchdown_east_m: float
+    touchdown_north_m: float
+    vertical_speed_mps: float
+    horizontal_speed_mps: float
+    canopy: str                                # the canopy overhead at touchdown: main, reserve or none
+    malfunction: str
+    flared: bool                               # both toggles at least FLARE_TOGGLE down at contact
+    flare_start_height_m: Optional[float]      # the height where that flare began
+    flare_lead_s: Optional[float]              # from the flare's start to contact
+    flare_depth: float                         # the lesser toggle at contact, 0 hands up .. 1 full brake
+    distance_to_target_m: Optional[float]
+    target_radius_m: Optional[float]
+    touchdown_band: str                        # soft, firm, hard or beyond the trials
+    touchdown_points: float
+    accuracy_points: Optional[float]
+    score: float                               # 0 .. 100
+    grade: str                                 # A .. E
+    frame_id: str = "world ENU"
+
+    def to_json(self):
+        return json.dumps({"landed": True, **asdict(self)})
+
+
+class LandingJudge:
+    """Watches a run's observations (observe each one, in order) and reports its landing."""
+
+    def __init__(self, target=None):
+        self.target = target  # the scenario's {east_m, north_m, radius_m}, or None
+        self.reset()
+
+    def reset(self):
+        self._flare_start = None  # (t_s, height_m) of the flare in progress
+
+    def observe(self, observation):
+        if observation.landed:
+            return
+        toggles = observation.toggles
+        if min(toggles.left, toggles.right) >= FLARE_TOGGLE:
+            if self._flare_start is None:
+                self._flare_start = (observation.t_s, observation.height_m)
+        else:
+            self._flare_start = None
+
+    def report(self, observation, run):
+        """The report of the landed observation."""
+        touchdown = observation.touchdown
+        north_m, east_m = (float(v) for v in observation.x[POSITION][:2])
+        depth = min(observation.toggles.left, observation.toggles.right)
+        flare = self._flare_start
+        vertical = touchdown.vertical_speed_mps
+        touchdown_points = TOUCHDOWN_POINTS * _fraction_left(vertical, SOFT_VERTICAL_MPS, HARD_VERTICAL_MPS)
+        distance = accuracy_points = radius = None
+        if self.target is not None:
+            radius = float(self.target["radius_m"])
+            distance = math.hypot(east_m - self.target["east_m"], north_m - self.target["north_m"])
+            accuracy_points = ACCURACY_POINTS * _fraction_left(distance, radius, radius + ACCURACY_RANGE_M)
+            score = touchdown_points + accuracy_points
+        else:
+            score = touchdown_points * (TOUCHDOWN_POINTS + ACCURACY_POINTS) / TOUCHDOWN_POINTS
+        return LandingReport(
+            run=run, touchdown_t_s=touchdown.t_s, touchdown_east_m=east_m, touchdown_north_m=north_m,
+            vertical_speed_mps=vertical, horizontal_speed_mps=touchdown.horizontal_speed_mps,
+            canopy=observation.canopy, malfunction=observation.malfunction, flared=flare is not None,
+            flare_start_height_m=None if flare is None else flare[1],
+            flare_lead_s=None if flare is None else touchdown.t_s - flare[0], flare_depth=float(depth),
+            distance_to_target_m=distance, target_radius_m=radius, touchdown_band=touchdown_band(vertical),
+            touchdown_points=touchdown_points, accuracy_points=accuracy_points, score=score,
+            grade=grade(score, vertical))
+
+
+def touchdown_band(vertical_speed_mps):
+    if vertical_speed_mps <= SOFT_VERTICAL_MPS:
+        return "soft"
+    if vertical_speed_mps <= FIRM_VERTICAL_MPS:
+        return "firm"
+    if vertical_speed_mps <= HARD_VERTICAL_MPS:
+        return "hard"
+    return "beyond the trials"
+
+
+def grade(score, vertical_speed_mps):
+    """A .. E by score; a touchdown harder than the trials' hardest is an E whatever the accuracy."""
+    if vertical_speed_mps > HARD_VERTICAL_MPS:
+        return "E"
+    return next(letter for floor, letter in GRADES if score >= floor)
+
+
+def _fraction_left(value, full_at, none_at):
+    """1 at or below full_at, 0 at or beyond none_at, linear between."""
+    return min(1.0, max(0.0, (none_at - value) / (none_at - full_at)))
+
+
+def judge_landing(observations, target, run=0):
+    """The report of a whole run's observations (the headless runner's), or None if it did not land."""
+    judge = LandingJudge(target)
+    for observation in observations:
+        if observation.landed:
+            return judge.report(observation, run)
+        judge.observe(observation)
+    return None
