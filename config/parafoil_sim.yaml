@@ -10,6 +10,7 @@
     toggle_input_range: [0.0, 1.0]     # axis value at [hands up, full brake]; [1.0, -1.0] for gamepad triggers
     record: true                       # every run to MCAP under bag_dir
     bag_dir: bags
+    bag_dir_max_mb: 20000.0            # a day of jumps cannot fill the disk: oldest finished runs go first; 0 = no limit
     publish_clock: true                # false on a second instance sharing one ROS graph
     max_catch_up_steps: 10
     realtime_priority: 0               # SCHED_FIFO priority (needs CAP_SYS_NICE); 0 = normal scheduling

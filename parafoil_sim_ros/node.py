@@ -134,9 +134,10 @@ class ParafoilSimNode(Node):
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
 
-        self.recordings = RunRecordings(p["bag_dir"], self.get_namespace(), self.get_logger())
+        self.recordings = RunRecordings(p["bag_dir"], self.get_namespace(), self.get_logger(), p["bag_dir_max_mb"])
         if p["record"]:
             self.recordings.recover_unfinished()
+            self.recordings.retain()
         frame = self.session.start()
         if p["record"]:
             self._start_recording(frame)
@@ -363,6 +364,8 @@ class ParafoilSimNode(Node):
             self.pacer.stats.clear_periods()  # period percentiles describe the new timer only
         if "bag_dir" in changed:
             self.recordings.set_bag_dir(changed["bag_dir"])
+        if "bag_dir_max_mb" in changed:
+            self.recordings.set_max_mb(changed["bag_dir_max_mb"])
         if "record" in changed:
             if not changed["record"]:
                 self.recordings.finish()

@@ -50,6 +50,8 @@ PARAMETERS = [
               "Joy axis values at [hands up, full brake]; [1.0, -1.0] for a gamepad trigger"),
     Parameter("record", True, "record every run to MCAP (false finishes the current bag; true starts one)"),
     Parameter("bag_dir", "bags", "directory for recorded runs (a change applies from the next bag)"),
+    Parameter("bag_dir_max_mb", 0.0, "most MB (1e6 bytes) of bags in bag_dir: the oldest finished runs are removed "
+              "first, never the one being recorded; 0 = no limit", _float_range(0, 1e9)),
     Parameter("publish_clock", True, "publish /clock (turn off on all but one instance sharing a graph)",
               fixed_because="/clock must not stop or appear mid-run under nodes that use sim time"),
     Parameter("max_catch_up_steps", 10, "steps (at real time; times real_time_factor above 1) one tick may run to catch up before counting an overrun",

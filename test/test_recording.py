@@ -17,7 +17,10 @@ from mcap.records import Metadata
 from mcap.writer import Writer
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
+from rcl_interfaces.srv import SetParameters
+from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
+from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 import ros_harness as rh
@@ -287,3 +290,29 @@ def test_a_recorder_that_falls_behind_stops_taking_messages_but_finishes_the_bag
     messages, _ = rosbags_read(tmp_path / "run")
     assert len(messages["/chatter"]) == recorder.written == 2000 - recorder.dropped
     assert [m.data for _, m in messages["/chatter"]] == [str(i) for i in range(recorder.written)]
+
+
+def test_bag_dir_max_mb_removes_the_oldest_finished_runs_first_and_never_the_one_being_recorded(tmp_path, visualiser):
+    bags = tmp_path / "bags"
+    bags.mkdir()
+    for age_s, name in ((300, "oldest"), (200, "older"), (100, "newest")):  # a day's earlier finished runs
+        shutil.copytree(SAMPLE, bags / name)
+        os.utime(bags / name / "metadata.yaml", (time.time() - age_s,) * 2)
+    sample_mb = sum(f.stat().st_size for f in SAMPLE.rglob("*") if f.is_file()) / 1e6
+    visualiser.subscribe(PoseStamped, "/pose")
+    with rh.running_node(params={"record": "true", "bag_dir": bags, "bag_dir_max_mb": 2.2 * sample_mb}):
+        visualiser.wait_for("/pose", 10)
+        (running,) = [p for p in bags.iterdir() if p.name not in ("oldest", "older", "newest")]
+        assert {p.name for p in bags.iterdir()} == {"older", "newest", running.name}  # the oldest went at start-up
+        answer = visualiser.call(SetParameters, "/parafoil_sim/set_parameters", SetParameters.Request(
+            parameters=[Parameter("bag_dir_max_mb", value=0.001).to_parameter_msg()]))
+        assert answer.results[0].successful
+        deadline = time.monotonic() + 10
+        while len(list(bags.iterdir())) > 1 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert [p.name for p in bags.iterdir()] == [running.name]  # over the limit, but it is being recorded
+        visualiser.call(Trigger, "/reset", Trigger.Request())  # run 1: run 0's bag finishes, then goes
+        deadline = time.monotonic() + 10
+        while running.exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not running.exists() and len(list(bags.iterdir())) == 1
