@@ -32,6 +32,8 @@ setup(
             "parafoil-sim = parafoil_sim_ros.cli:sim",
             "parafoil-sim-run = parafoil_sim_ros.cli:sim_run",
             "parafoil-console = parafoil_sim_ros.cli:console",
+            "parafoil-instructor = parafoil_sim_ros.cli:instructor",
+            "parafoil-report = parafoil_sim_ros.cli:report",
             "parafoil-bag-recover = parafoil_sim_ros.cli:bag_recover",
             "parafoil-replay = parafoil_sim_ros.cli:replay",
             "parafoil-resim = parafoil_sim_ros.cli:resim",

@@ -81,6 +81,8 @@ def _launcher(module):
 sim = _launcher("parafoil_sim_ros.node")
 sim_run = _launcher("parafoil_sim_ros.run_scenario")
 console = _launcher("parafoil_sim_ros.console")
+instructor = _launcher("parafoil_sim_ros.instructor")
+report = _launcher("parafoil_sim_ros.bags.report")
 bag_recover = _launcher("parafoil_sim_ros.bags.recover")
 replay = _launcher("parafoil_sim_ros.bags.replay")
 resim = _launcher("parafoil_sim_ros.bags.resim")

@@ -1,0 +1,288 @@
+"""``parafoil-instructor [--ros-args ...]``: the instructor's station in the terminal.
+
+It finds every simulator on the ROS graph (each trainee's node is ``parafoil_sim`` in a namespace
+of its own), lists each one's altitude, phase, toggles, conditions and landing score, and changes
+them for the selected trainee, or for every trainee at once:
+
+    up/down or 1-9  select a trainee        a  all trainees / the selected one
+    w  set the mean wind (east north up, m/s; asks)
+    t  next turbulence (none, light, moderate, severe)
+    m  next malfunction for the main's next opening (a jump scenario)
+    p  pause or resume                       r  reset (a new jump)
+    q  quit
+
+Everything goes through the nodes' own interfaces, so a change is what ``ros2 param set`` or
+``ros2 service call`` would make: parameters wind_enu_mps, turbulence and malfunction (recorded in
+each trainee's bag), services pause and reset. What it shows comes from /diagnostics (1 Hz),
+/parameter_events and each trainee's latched landing topic.
+"""
+import argparse
+import curses
+import json
+import sys
+import time
+from dataclasses import dataclass, field
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import ParameterEvent
+from rcl_interfaces.srv import GetParameters, SetParameters
+from rclpy.parameter import Parameter, parameter_value_to_python
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+from std_srvs.srv import SetBool, Trigger
+
+from .cli import StopRequest, init_rclpy, split_ros_args
+from .conditions import NO_MALFUNCTION, NO_TURBULENCE
+from .model.malfunctions import KINDS
+from .model.wind import W20_KT
+
+NODE_NAME = "parafoil_sim"
+CONDITIONS = ("wind_enu_mps", "turbulence", "malfunction")
+TURBULENCE_CHOICES = (NO_TURBULENCE, *W20_KT)
+MALFUNCTION_CHOICES = (NO_MALFUNCTION, *KINDS)
+DISCOVERY_PERIOD_S = 1.0
+DRAW_PERIOD_S = 0.25
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+@dataclass
+class Trainee:
+    """What the station knows of one simulator."""
+
+    namespace: str
+    status: dict = field(default_factory=dict)       # its latest diagnostics key-values
+    conditions: dict = field(default_factory=dict)   # wind_enu_mps, turbulence, malfunction
+    landing: dict = None                             # its latest landing report (landing.py)
+    clients: dict = field(default_factory=dict)
+
+    @property
+    def node_name(self):
+        return f"{self.namespace.rstrip('/')}/{NODE_NAME}"
+
+    def service(self, name):
+        """A service of the trainee's node: relative names resolve in its namespace."""
+        return f"{self.namespace.rstrip('/')}/{name}"
+
+
+class Instructor:
+    def __init__(self, node):
+        self.node = node
+        self.trainees = {}   # namespace -> Trainee
+        self.selected = 0
+        self.all = False
+        self.answer = ""     # the nodes' reply to the last change
+        node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 10)
+        node.create_subscription(ParameterEvent, "/parameter_events", self._on_parameter_event, 100)
+
+    # -- the graph ------------------------------------------------------------------------------
+    def discover(self):
+        """Add every parafoil_sim node on the graph; drop the ones that have gone."""
+        present = {ns for name, ns in self.node.get_node_names_and_namespaces() if name == NODE_NAME}
+        for namespace in sorted(present - self.trainees.keys()):
+            trainee = self.trainees[namespace] = Trainee(namespace)
+            self.node.create_subscription(String, trainee.service("landing"),
+                                          lambda msg, t=trainee: setattr(t, "landing", json.loads(msg.data)), LATCHED)
+            self._call(trainee, GetParameters, f"{trainee.node_name}/get_parameters",
+                       GetParameters.Request(names=list(CONDITIONS)), self._got_conditions)
+        for namespace in self.trainees.keys() - present:
+            del self.trainees[namespace]
+        self.selected = min(self.selected, max(0, len(self.trainees) - 1))
+
+    def ordered(self):
+        return [self.trainees[ns] for ns in sorted(self.trainees)]
+
+    def targets(self):
+        """The trainees a change applies to: the selected one, or all."""
+        ordered = self.ordered()
+        return ordered if self.all else ordered[self.selected:self.selected + 1]
+
+    def _on_diagnostics(self, msg):
+        for status in msg.status:
+            node_name, _, kind = status.name.partition(": ")
+            namespace = node_name.rsplit("/", 1)[0] or "/"
+            if kind == "simulator" and namespace in self.trainees:
+                self.trainees[namespace].status = {kv.key: kv.value for kv in status.values}
+
+    def _on_parameter_event(self, event):
+        trainee = next((t for t in self.trainees.values() if t.node_name == event.node), None)
+        if trainee is not None:
+            for parameter in event.changed_parameters:
+                if parameter.name in CONDITIONS:
+                    trainee.conditions[parameter.name] = parameter_value_to_python(parameter.value)
+
+    def _got_conditions(self, trainee, response):
+        trainee.conditions.update({name: parameter_value_to_python(value)
+                                   for name, value in zip(CONDITIONS, response.values)})
+
+    # -- changes --------------------------------------------------------------------------------
+    def key(self, code):
+        ordered = self.ordered()
+        if code in (curses.KEY_DOWN, ord("j")) and ordered:
+            self.selected = min(len(ordered) - 1, self.selected + 1)
+        elif code in (curses.KEY_UP, ord("k")):
+            self.selected = max(0, self.selected - 1)
+        elif ord("1") <= code <= ord("9") and code - ord("1") < len(ordered):
+            self.selected, self.all = code - ord("1"), False
+        elif code == ord("a"):
+            self.all = not self.all
+        elif code == ord("t"):
+            self._each(lambda t: self.set_condition(t, "turbulence", after(TURBULENCE_CHOICES,
+                                                                            t.conditions.get("turbulence"))))
+        elif code == ord("m"):
+            self._each(lambda t: self.set_condition(t, "malfunction", after(
+                MALFUNCTION_CHOICES, str(t.conditions.get("malfunction", NO_MALFUNCTION)).partition(":")[0])))
+        elif code == ord("p"):
+            self._each(lambda t: self._call(t, SetBool, t.service("pause"),
+                                            SetBool.Request(data=t.status.get("paused") != "True"), self._answered))
+        elif code == ord("r"):
+            self._each(lambda t: self._call(t, Trigger, t.service("reset"), Trigger.Request(), self._answered))
+
+    def set_wind(self, text):
+        """The w key's answer, 'east north up' in m/s."""
+        try:
+            wind = [float(v) for v in text.replace(",", " ").split()]
+            if len(wind) != 3:
+                raise ValueError
+        except ValueError:
+            self.answer = f"wind: give three numbers, east north up in m/s (got {text!r})"
+            return
+        self._each(lambda t: self.set_condition(t, "wind_enu_mps", wind))
+
+    def set_condition(self, trainee, name, value):
+        request = SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])
+        self._call(trainee, SetParameters, f"{trainee.node_name}/set_parameters", request,
+                   lambda t, response: self._parameter_answer(t, name, value, response))
+
+    def _each(self, change):
+        targets = self.targets()
+        if not targets:
+            self.answer = "no simulator found on the graph yet"
+        for trainee in targets:
+            change(trainee)
+
+    def _call(self, trainee, srv_type, name, request, answered):
+        client = trainee.clients.get(name)
+        if client is None:
+            client = trainee.clients[name] = self.node.create_client(srv_type, name)
+        if not client.service_is_ready():
+            self.answer = f"{trainee.namespace}: {name} is not available"
+            return
+        client.call_async(request).add_done_callback(lambda future: answered(trainee, future.result()))
+
+    def _parameter_answer(self, trainee, name, value, response):
+        result = response.results[0]
+        if result.successful:
+            trainee.conditions[name] = value
+            self.answer = f"{trainee.namespace}: {name} = {value}"
+        else:
+            self.answer = f"{trainee.namespace}: {name} refused: {result.reason}"
+
+    def _answered(self, trainee, response):
+        self.answer = f"{trainee.namespace}: {response.message}"
+
+    # -- the screen -----------------------------------------------------------------------------
+    def lines(self):
+        out = [f"parafoil instructor   {len(self.trainees)} simulator(s)   changes go to "
+               + ("ALL trainees" if self.all else "the selected trainee (>)"), "",
+               f"  {'trainee':<14}{'phase':<11}{'alt m':>8}  {'toggles L/R':<12}{'wind e,n,u m/s':<17}"
+               f"{'turbulence':<11}{'malfunction':<20}landing"]
+        for index, trainee in enumerate(self.ordered()):
+            s, c = trainee.status, trainee.conditions
+            mark = "*" if self.all else (">" if index == self.selected else " ")
+            wind = ",".join(f"{v:g}" for v in c["wind_enu_mps"]) if "wind_enu_mps" in c else "?"
+            paused = " (paused)" if s.get("paused") == "True" else ""
+            altitude = f"{float(s['altitude_m']):8.1f}" if "altitude_m" in s else f"{'?':>8}"
+            toggles = (f"{float(s['toggle_left']):.2f}/{float(s['toggle_right']):.2f}" if "toggle_left" in s else "?")
+            out.append(f"{mark} {trainee.namespace:<14}{s.get('phase', '?') + paused:<11}{altitude}  {toggles:<12}"
+                       f"{wind:<17}{str(c.get('turbulence', '?')):<11}{str(c.get('malfunction', '?')):<20}"
+                       + landing_text(trainee.landing))
+        out += ["", self.answer, "",
+                "up/down 1-9 select  a all  w wind  t turbulence  m malfunction  p pause  r reset  q quit"]
+        return out
+
+
+def landing_text(landing):
+    if not landing:
+        return "-"
+    text = f"run {landing['run']}: {landing['score']:.0f} ({landing['grade']}) {landing['vertical_speed_mps']:.1f} m/s"
+    if landing.get("distance_to_target_m") is not None:
+        text += f", {landing['distance_to_target_m']:.0f} m off"
+    return text
+
+
+def after(choices, current):
+    """The choice after current (the first if current is not among them)."""
+    return choices[(choices.index(current) + 1) % len(choices)] if current in choices else choices[0]
+
+
+def ask(screen, prompt):
+    """One line typed at the bottom of the screen (blocking, echoed)."""
+    rows, _ = screen.getmaxyx()
+    screen.nodelay(False)
+    curses.echo()
+    screen.move(rows - 1, 0)
+    screen.clrtoeol()
+    screen.addstr(rows - 1, 0, prompt)
+    try:
+        return screen.getstr(rows - 1, len(prompt), 60).decode(errors="replace")
+    finally:
+        curses.noecho()
+        screen.nodelay(True)
+
+
+def run(screen, instructor, stop):
+    curses.curs_set(0)
+    screen.nodelay(True)
+    screen.keypad(True)
+    next_discovery = next_draw = 0.0
+    drawn_answer = None
+    while not stop.requested and rclpy.ok():
+        code = screen.getch()
+        while code != -1:
+            if code == ord("q"):
+                return
+            if code == ord("w"):
+                instructor.set_wind(ask(screen, "mean wind east north up [m/s]: "))
+            else:
+                instructor.key(code)
+            code = screen.getch()
+        rclpy.spin_once(instructor.node, timeout_sec=0.02)
+        now = time.monotonic()
+        if now >= next_discovery:
+            instructor.discover()
+            next_discovery = now + DISCOVERY_PERIOD_S
+        if now >= next_draw or instructor.answer != drawn_answer:
+            if instructor.answer != drawn_answer:  # a new answer: the whole screen again, so it reads at once
+                screen.clear()
+                drawn_answer = instructor.answer
+            screen.erase()
+            width = max(1, screen.getmaxyx()[1] - 1)
+            for row, text in enumerate(instructor.lines()[: screen.getmaxyx()[0] - 1]):
+                screen.addnstr(row, 0, text, width)
+            screen.refresh()
+            next_draw = now + DRAW_PERIOD_S
+
+
+def main(argv=None):
+    own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
+    parser = argparse.ArgumentParser(prog="parafoil-instructor", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.parse_args(own)
+    with StopRequest() as stop:
+        try:
+            init_rclpy(ros_args)
+        except Exception as error:  # noqa: BLE001 - rcl's argument parser raises RCLError
+            print(f"parafoil-instructor: cannot start: bad ROS arguments: {error}", file=sys.stderr)
+            return 2
+        node = rclpy.create_node("parafoil_instructor")
+        try:
+            curses.wrapper(run, Instructor(node), stop)
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
