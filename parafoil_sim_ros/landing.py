@@ -9,6 +9,10 @@ same. The rubric (docs/model.md §11) scores what instructors grade a landing on
   velocities", Aviat. Space Environ. Med. 78: trials at 2.1, 3.3 and 4.6 m/s, the peak ground
   reaction rising from about 6 to 14 body weights): full marks at 2.1 m/s or less, none at 4.6 m/s
   and beyond;
+- the touchdown's horizontal speed, between the surface winds above which landing injuries rose
+  in 201,977 military parachute jumps (Knapik et al. 2003, Aviat. Space Environ. Med. 74: 3.47 m/s
+  by night, 6.56 m/s by day; a round canopy lands drifting with the wind): full marks at 3.47 m/s
+  or less, none at 6.56 m/s and beyond;
 - the distance from the target: full marks inside the target's radius (the scenario's
   ``target.radius_m``), none ACCURACY_RANGE_M beyond it. Competition accuracy (FAI Sporting Code
   Section 5) scores centimetres from a 2 cm disc; this range is a scale for trainees, a choice of
@@ -27,7 +31,10 @@ FLARE_TOGGLE = 0.5            # both toggles at least this far down: the jumper 
 SOFT_VERTICAL_MPS = 2.1       # Whitting et al. 2007, the lowest trial speed: full touchdown marks
 FIRM_VERTICAL_MPS = 3.3       # their middle trial speed
 HARD_VERTICAL_MPS = 4.6       # their highest: no touchdown marks at or beyond it
-TOUCHDOWN_POINTS = 60.0
+SLOW_HORIZONTAL_MPS = 3.47    # Knapik et al. 2003, the night threshold: full horizontal marks
+FAST_HORIZONTAL_MPS = 6.56    # their day threshold: none at or beyond it
+VERTICAL_POINTS = 40.0
+HORIZONTAL_POINTS = 20.0
 ACCURACY_POINTS = 40.0
 ACCURACY_RANGE_M = 50.0       # beyond the target's radius, where accuracy marks reach 0 (a choice)
 GRADES = ((90.0, "A"), (75.0, "B"), (60.0, "C"), (40.0, "D"), (0.0, "E"))
@@ -52,8 +59,9 @@ class LandingReport:
     flare_depth: float                         # the lesser toggle at contact, 0 hands up .. 1 full brake
     distance_to_target_m: Optional[float]
     target_radius_m: Optional[float]
-    touchdown_band: str                        # soft, firm, hard or beyond the trials
-    touchdown_points: float
+    touchdown_band: str                        # soft, firm, hard or beyond the trials (vertical speed)
+    vertical_points: float
+    horizontal_points: float
     accuracy_points: Optional[float]
     score: float                               # 0 .. 100
     grade: str                                 # A .. E
@@ -90,7 +98,10 @@ class LandingJudge:
         depth = min(observation.toggles.left, observation.toggles.right)
         flare = self._flare_start
         vertical = touchdown.vertical_speed_mps
-        touchdown_points = TOUCHDOWN_POINTS * _fraction_left(vertical, SOFT_VERTICAL_MPS, HARD_VERTICAL_MPS)
+        vertical_points = VERTICAL_POINTS * _fraction_left(vertical, SOFT_VERTICAL_MPS, HARD_VERTICAL_MPS)
+        horizontal_points = HORIZONTAL_POINTS * _fraction_left(touchdown.horizontal_speed_mps, SLOW_HORIZONTAL_MPS,
+                                                               FAST_HORIZONTAL_MPS)
+        touchdown_points = vertical_points + horizontal_points
         distance = accuracy_points = radius = None
         if self.target is not None:
             radius = float(self.target["radius_m"])
@@ -98,7 +109,7 @@ class LandingJudge:
             accuracy_points = ACCURACY_POINTS * _fraction_left(distance, radius, radius + ACCURACY_RANGE_M)
             score = touchdown_points + accuracy_points
         else:
-            score = touchdown_points * (TOUCHDOWN_POINTS + ACCURACY_POINTS) / TOUCHDOWN_POINTS
+            score = touchdown_points * 100.0 / (VERTICAL_POINTS + HORIZONTAL_POINTS)
         return LandingReport(
             run=run, touchdown_t_s=touchdown.t_s, touchdown_east_m=east_m, touchdown_north_m=north_m,
             vertical_speed_mps=vertical, horizontal_speed_mps=touchdown.horizontal_speed_mps,
@@ -106,7 +117,7 @@ class LandingJudge:
             flare_start_height_m=None if flare is None else flare[1],
             flare_lead_s=None if flare is None else touchdown.t_s - flare[0], flare_depth=float(depth),
             distance_to_target_m=distance, target_radius_m=radius, touchdown_band=touchdown_band(vertical),
-            touchdown_points=touchdown_points, accuracy_points=accuracy_points, score=score,
+            vertical_points=vertical_points, horizontal_points=horizontal_points, accuracy_points=accuracy_points, score=score,
             grade=grade(score, vertical))
 
 

@@ -13,8 +13,8 @@ from std_msgs.msg import String
 
 from conftest import CONFIG, REPO
 from parafoil_sim_ros.flight_log import read_csv
-from parafoil_sim_ros.landing import (FLARE_TOGGLE, HARD_VERTICAL_MPS, SOFT_VERTICAL_MPS, LandingJudge,
-                                      touchdown_band)
+from parafoil_sim_ros.landing import (FAST_HORIZONTAL_MPS, FLARE_TOGGLE, HARD_VERTICAL_MPS, SLOW_HORIZONTAL_MPS,
+                                      SOFT_VERTICAL_MPS, LandingJudge, touchdown_band)
 from parafoil_sim_ros.model.simulator import Touchdown
 
 FLARE = CONFIG / "scenarios" / "flare.yaml"
@@ -56,30 +56,36 @@ def test_the_report_places_the_touchdown_where_the_csv_ends_and_times_the_flare_
     assert report["flare_depth"] == 1.0
 
 
-def test_a_flared_landing_is_softer_and_scores_no_lower_than_the_same_approach_hands_up(tmp_path):
+def test_a_flared_landing_is_softer_and_scores_higher_than_the_same_approach_hands_up(tmp_path):
     flared, _ = fly(FLARE, tmp_path, "flared")
     hands_up, _ = fly(scenario_file(tmp_path, "hands_up", toggles=[[0, 0, 0]]), tmp_path, "hands_up")
     assert not hands_up["flared"] and hands_up["flare_lead_s"] is None
     assert flared["vertical_speed_mps"] < 0.5 * hands_up["vertical_speed_mps"]
     assert flared["horizontal_speed_mps"] < 0.5 * hands_up["horizontal_speed_mps"]
-    assert flared["touchdown_band"] == "soft" and flared["score"] >= hands_up["score"]
+    assert flared["touchdown_band"] == "soft" and flared["score"] > hands_up["score"]
     # no target: scored on the touchdown alone, out of 100
     assert flared["distance_to_target_m"] is None and flared["score"] == pytest.approx(100.0)
 
 
-@pytest.mark.parametrize("vertical_mps, band, points", [(1.0, "soft", 60.0), (SOFT_VERTICAL_MPS, "soft", 60.0),
-                                                         (3.35, "hard", 30.0), (HARD_VERTICAL_MPS, "hard", 0.0),
+@pytest.mark.parametrize("vertical_mps, band, points", [(1.0, "soft", 40.0), (SOFT_VERTICAL_MPS, "soft", 40.0),
+                                                         (3.35, "hard", 20.0), (HARD_VERTICAL_MPS, "hard", 0.0),
                                                          (6.0, "beyond the trials", 0.0)])
-def test_touchdown_marks_run_between_the_parachute_landing_fall_trial_speeds(vertical_mps, band, points):
-    """Whitting et al. 2007's trial speeds: full marks at 2.1 m/s, none at 4.6 m/s, linear between."""
+@pytest.mark.parametrize("horizontal_mps, horizontal_points", [(1.0, 20.0), (SLOW_HORIZONTAL_MPS, 20.0),
+                                                               (5.015, 10.0), (FAST_HORIZONTAL_MPS, 0.0)])
+def test_touchdown_marks_run_between_the_landing_trial_speeds_and_the_injury_wind_thresholds(
+        vertical_mps, band, points, horizontal_mps, horizontal_points):
+    """Vertical: Whitting et al. 2007's trial speeds, full marks at 2.1 m/s, none at 4.6 m/s.
+    Horizontal: Knapik et al. 2003's wind thresholds, full at 3.47 m/s, none at 6.56 m/s; linear between."""
     class Landed:  # the landed observation's fields the judge reads
-        touchdown = Touchdown(10.0, vertical_mps, 1.0)
+        touchdown = Touchdown(10.0, vertical_mps, horizontal_mps)
         x = [3.0, 4.0, 0.0]
         toggles = type("Toggles", (), {"left": 0.0, "right": 0.0})
         canopy, malfunction = "main", "none"
     report = LandingJudge({"east_m": 0.0, "north_m": 0.0, "radius_m": 5.0}).report(Landed, run=2)
     assert touchdown_band(vertical_mps) == report.touchdown_band == band
-    assert report.touchdown_points == pytest.approx(points)
+    assert report.vertical_points == pytest.approx(points)
+    assert report.horizontal_points == pytest.approx(horizontal_points)
+    assert report.score == pytest.approx(points + horizontal_points + 40.0)
     assert report.distance_to_target_m == pytest.approx(5.0) and report.accuracy_points == pytest.approx(40.0)
     assert report.grade == ("E" if vertical_mps > HARD_VERTICAL_MPS else report.grade)
 

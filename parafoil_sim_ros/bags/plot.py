@@ -12,9 +12,10 @@ from .bag_files import messages_of, setup_of
 from .resim import recorded_scenario
 
 
-def bag_columns(bag):
+def bag_columns(bag, recorded=None):
     """flight_log columns of a recorded run (REP-103 frames, as published); the density is the
-    scenario's atmosphere at each height (the bag keeps the scenario), as the model had it."""
+    scenario's atmosphere at each height (the bag keeps the scenario), as the model had it.
+    recorded: the bag's messages_of, if already read."""
     from geometry_msgs.msg import Vector3Stamped
     from nav_msgs.msg import Odometry
     from rclpy.serialization import deserialize_message
@@ -24,7 +25,7 @@ def bag_columns(bag):
     from ..frames import euler_from_quaternion
     from ..ros_messages import ground_velocity_enu, stamp_ns
 
-    recorded = messages_of(bag)
+    recorded = messages_of(bag) if recorded is None else recorded
 
     def on(name):
         """(log_time, data) of the topic NAME under whatever namespace the node ran in."""

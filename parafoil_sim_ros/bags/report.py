@@ -1,0 +1,202 @@
+"""``parafoil-report BAG -o REPORT.html``: a trainee's debrief page of one recorded jump.
+
+One self-contained HTML file (pictures embedded as PNG, no scripts, nothing fetched), to hand to
+the trainee or open on any machine: the landing report the node published (landing.py), the
+ground track with the target, altitude, speeds and toggles against time, and a timeline of the
+jump's stages, toggle movements, jump actions and parameter changes (the instructor's conditions).
+"""
+import argparse
+import base64
+import html
+import io
+import json
+import sys
+
+import numpy as np
+
+from ..cli import parse_own_args
+from ..flight_log import stages
+from .bag_files import PARAMETER_EVENTS_TOPIC, messages_of, setup_of
+from .plot import bag_columns
+from .resim import recorded_scenario
+
+LANDING_FIELDS = [("score", "score (0-100)", "{:.0f}"), ("grade", "grade", "{}"),
+                  ("distance_to_target_m", "distance to the target [m]", "{:.1f}"),
+                  ("vertical_speed_mps", "vertical speed at touchdown [m/s]", "{:.2f}"),
+                  ("touchdown_band", "touchdown", "{}"),
+                  ("horizontal_speed_mps", "horizontal speed at touchdown [m/s]", "{:.2f}"),
+                  ("vertical_points", "vertical speed marks (of 40)", "{:.0f}"),
+                  ("horizontal_points", "horizontal speed marks (of 20)", "{:.0f}"),
+                  ("accuracy_points", "accuracy marks (of 40)", "{:.0f}"),
+                  ("flared", "flared", "{}"), ("flare_start_height_m", "flare began at [m]", "{:.1f}"),
+                  ("flare_lead_s", "flare began before touchdown [s]", "{:.1f}"),
+                  ("flare_depth", "toggles at touchdown (lesser)", "{:.2f}"),
+                  ("touchdown_east_m", "touchdown east [m, world ENU]", "{:.1f}"),
+                  ("touchdown_north_m", "touchdown north [m, world ENU]", "{:.1f}"),
+                  ("canopy", "canopy", "{}"), ("malfunction", "malfunction", "{}")]
+
+
+def timeline(recorded, cols, t0_ns):
+    """[(t_s, what)] in time order: stages, toggle changes, jump actions, parameter changes."""
+    from rclpy.serialization import deserialize_message
+    from rclpy.parameter import parameter_value_to_python
+    from rcl_interfaces.msg import ParameterEvent
+    from std_msgs.msg import String
+
+    events = [(t_s, f"stage: {words}") for t_s, words in stages(cols)] + toggle_moves(cols)
+    for m in recorded:
+        t_s = (m.log_time_ns - t0_ns) / 1e9
+        if m.topic.endswith("/jump_actions"):
+            events.append((t_s, f"jump action: {deserialize_message(m.data, String).data}"))
+        elif m.topic == PARAMETER_EVENTS_TOPIC:
+            for p in deserialize_message(m.data, ParameterEvent).changed_parameters:
+                events.append((t_s, f"parameter: {p.name} = {parameter_value_to_python(p.value)}"))
+    return sorted(events, key=lambda event: event[0])
+
+
+def toggle_moves(cols):
+    """[(t_s, what)]: each movement of the applied toggles, at its start, with the levels it
+    settled at (the actuators ramp, so one pull spans many steps)."""
+    levels = np.column_stack([cols["toggle_left"], cols["toggle_right"]])
+    moving = np.zeros(len(levels), dtype=bool)
+    moving[1:] = np.any(np.abs(np.diff(levels, axis=0)) > 1e-9, axis=1)
+    moves, start = [], None
+    for i in range(1, len(levels)):
+        if moving[i] and start is None:
+            start = i
+        elif start is not None and (not moving[i] or i == len(levels) - 1):
+            left, right = levels[i - 1] if not moving[i] else levels[i]
+            moves.append((float(cols["t_s"][start]), f"toggles to left {left:.2f}, right {right:.2f}"))
+            start = None
+    return moves
+
+
+def figures(cols, target):
+    """{name: PNG bytes}: ground track with the target, altitude, speeds, toggles."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pictures = {}
+    t = cols["t_s"]
+    landed = np.flatnonzero(cols["landed"] > 0)
+    end = landed[0] if landed.size else -1
+
+    def save(figure, name):
+        buffer = io.BytesIO()
+        figure.tight_layout()
+        figure.savefig(buffer, format="png", dpi=80)
+        plt.close(figure)
+        pictures[name] = buffer.getvalue()
+
+    figure, track = plt.subplots(figsize=(6, 6))
+    track.plot(cols["east_m"], cols["north_m"], lw=1.2, label="ground track")
+    track.plot(cols["east_m"][0], cols["north_m"][0], "go", label="start")
+    track.plot(cols["east_m"][end], cols["north_m"][end], "rx" if landed.size else "ko", ms=10,
+               label="touchdown" if landed.size else "end of the recording")
+    if target is not None:
+        track.add_patch(plt.Circle((target[0], target[1]), target[2], color="orange", alpha=0.5))
+        track.plot(*target[:2], "+", color="darkorange", ms=14, label="target")
+    track.set_aspect("equal", adjustable="datalim")
+    track.set_xlabel("east [m] (map, ENU)")
+    track.set_ylabel("north [m]")
+    track.grid(alpha=0.3)
+    track.legend(fontsize=8)
+    save(figure, "ground track")
+
+    for name, series, label in (("altitude", [(cols["up_m"], "altitude above ground")], "altitude [m]"),
+                                ("speeds", [(np.hypot(cols["vel_east_mps"], cols["vel_north_mps"]), "horizontal"),
+                                            (-cols["vel_up_mps"], "sink rate"), (cols["airspeed_mps"], "airspeed")],
+                                 "speed [m/s]"),
+                                ("toggles", [(cols["toggle_left"], "left"), (cols["toggle_right"], "right")],
+                                 "toggles (0 hands up, 1 full brake)")):
+        figure, axis = plt.subplots(figsize=(9, 2.6))
+        for values, legend in series:
+            axis.plot(t, values, lw=1.0, label=legend)
+        for change_s, _ in stages(cols)[1:]:
+            axis.axvline(change_s, color="0.5", lw=0.6, ls=":")
+        axis.set_xlabel("t [s]")
+        axis.set_ylabel(label, fontsize=9)
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=8)
+        save(figure, name)
+    return pictures
+
+
+def landing_of(recorded):
+    """The last landing report the node published in this bag, or None."""
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import String
+    found = [m for m in recorded if m.topic.endswith("/landing")]
+    return json.loads(deserialize_message(found[-1].data, String).data) if found else None
+
+
+def page(title, setup, landing, pictures, events):
+    e = html.escape
+    rows = "".join(f"<tr><th>{e(label)}</th><td>{e(fmt.format(landing[key]) if landing[key] is not None else '-')}"
+                   "</td></tr>" for key, label, fmt in LANDING_FIELDS if key in landing) if landing else ""
+    landing_html = (f"<table class='landing'>{rows}</table>" if landing
+                    else "<p>No landing in this recording (the run did not reach the ground).</p>")
+    images = "".join(f"<figure><img alt='{e(name)}' src='data:image/png;base64,"
+                     f"{base64.b64encode(png).decode()}'><figcaption>{e(name)}</figcaption></figure>"
+                     for name, png in pictures.items())
+    events_html = "".join(f"<tr><td>{t_s:7.2f} s</td><td>{e(what)}</td></tr>" for t_s, what in events)
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{e(title)}</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em; color: #222; max-width: 1100px; }}
+h1 {{ font-size: 1.5em; }} h2 {{ font-size: 1.2em; border-bottom: 1px solid #ccc; }}
+table {{ border-collapse: collapse; }} th, td {{ text-align: left; padding: 2px 12px 2px 0; }}
+table.landing th {{ font-weight: normal; color: #555; }}
+.grade {{ font-size: 3em; font-weight: bold; color: #1a6; }}
+figure {{ display: inline-block; margin: 0 1em 1em 0; }} img {{ max-width: 100%; }}
+.small {{ color: #666; font-size: 0.85em; }}
+</style></head><body>
+<h1>{e(title)}</h1>
+<p class="small">scenario {e(setup.get("scenario_path", "?"))}, node {e(setup.get("node", "?"))},
+parafoil_sim_ros {e(setup.get("package_version", "?"))}; positions in the map frame (ENU, origin on the
+ground below the start) unless marked world ENU</p>
+<h2>Landing</h2>
+{f"<p class='grade'>{e(landing['grade'])} &nbsp; {landing['score']:.0f}/100</p>" if landing else ""}
+{landing_html}
+<h2>Flight</h2>
+{images}
+<h2>Timeline</h2>
+<table class="timeline">{events_html}</table>
+</body></html>
+"""
+
+
+def write_report(bag, output):
+    recorded = messages_of(bag)
+    setup = setup_of(bag)
+    cols = bag_columns(bag, recorded)
+    scenario = recorded_scenario(setup)
+    t0_ns = min(m.log_time_ns for m in recorded if m.topic.endswith("/odom"))
+    target = None
+    if scenario.target is not None:  # in the map frame, like the published poses
+        target = (scenario.target["east_m"] - scenario.east_m, scenario.target["north_m"] - scenario.north_m,
+                  scenario.target["radius_m"])
+    landing = landing_of(recorded)
+    title = f"Debrief: {setup.get('node', 'parafoil_sim')}, {str(bag).rstrip('/').rsplit('/', 1)[-1]}"
+    text = page(title, setup, landing, figures(cols, target), timeline(recorded, cols, t0_ns))
+    with open(output, "w", encoding="utf-8") as stream:
+        stream.write(text)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="parafoil-report", description=__doc__)
+    parser.add_argument("bag", help="bag directory or .mcap file")
+    parser.add_argument("-o", "--output", required=True, help="HTML file to write")
+    args = parse_own_args(parser, argv)
+    try:
+        write_report(args.bag, args.output)
+    except (OSError, ValueError) as error:
+        print(f"parafoil-report: {error}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
