@@ -35,7 +35,7 @@ def screenshot(page, png):
 
 
 @pytest.mark.usefixtures("ros")
-def test_the_debrief_page_of_a_recorded_landing_holds_the_report_and_the_instructors_change_and_renders(
+def test_the_debrief_page_of_a_recorded_landing_holds_the_report_and_the_instructors_change_and_renders_in_chromium(
         visualiser, tmp_path):
     low = scenario_file(tmp_path, "low", source=CONFIG / "scenarios" / "no_brakes.yaml", initial={"altitude_m": 40},
                         target={"east_m": 0.0, "north_m": 60.0, "radius_m": 5.0}, duration_s=60)
@@ -52,6 +52,9 @@ def test_the_debrief_page_of_a_recorded_landing_holds_the_report_and_the_instruc
         while not list(bags.glob("*/metadata.yaml")) and time.monotonic() < deadline:
             time.sleep(0.1)
     (bag,) = [p.parent for p in bags.glob("*/metadata.yaml")]
+    # the bag re-simulates exactly, the wind change and the landing report included
+    resim = subprocess.run([rh.command("parafoil-resim"), str(bag)], capture_output=True, text=True, timeout=120)
+    assert resim.returncode == 0 and "identical" in resim.stdout, resim.stdout + resim.stderr
     page = tmp_path / "debrief.html"
     result = report(bag, "-o", page)
     assert result.returncode == 0, result.stderr

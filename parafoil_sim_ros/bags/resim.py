@@ -67,6 +67,7 @@ def resimulate(bag):
     poses = {}
     twists = {}
     inputs = []  # (log time, kind, message) in recorded order
+    landing = None  # the landing report the node published, if the run landed
     for m in recorded:
         if m.topic.endswith("/pose"):
             pose = deserialize_message(m.data, PoseStamped)
@@ -76,6 +77,8 @@ def resimulate(bag):
             twists[stamp_ns(twist.header.stamp)] = twist
         elif m.topic.endswith("/toggles"):
             inputs.append((m.log_time_ns, "toggles", deserialize_message(m.data, Joy)))
+        elif m.topic.endswith("/landing"):
+            landing = json.loads(deserialize_message(m.data, String).data)
         elif m.topic.endswith("/jump_actions"):
             inputs.append((m.log_time_ns, "jump_action", deserialize_message(m.data, String)))
         elif m.topic == PARAMETER_EVENTS_TOPIC:
@@ -124,6 +127,8 @@ def resimulate(bag):
         if (detail := compare(frame)) is not None:
             return step, step, f"step {step} ({detail})"
         if session.clock_ns >= stamps[-1]:
+            if landing is not None and (session.landing is None or json.loads(session.landing.to_json()) != landing):
+                return step, step, f"the landing report: recorded {landing}, re-simulated {session.landing}"
             return len(stamps), None, "identical"
         frame = session.step()
         step += 1
