@@ -42,8 +42,8 @@ def cannot_resimulate(setup):
         return "recording was switched on during the run, so its start is not on record and it cannot be re-simulated"
     recorded = setup.get("package_version")
     if recorded != __version__:
-        return (f"recorded by parafoil_sim_ros {recorded}; this is {__version__}, whose flight model differs, so "
-                f"re-simulation is exact only with {recorded}")
+        return (f"recorded by parafoil_sim_ros {recorded}; this is {__version__}, so re-simulation is exact "
+                f"only with {recorded}")
     return None
 
 
