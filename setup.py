@@ -31,6 +31,7 @@ setup(
         "console_scripts": [
             "parafoil-sim = parafoil_sim_ros.cli:sim",
             "parafoil-sim-run = parafoil_sim_ros.cli:sim_run",
+            "parafoil-sim-batch = parafoil_sim_ros.cli:sim_batch",
             "parafoil-console = parafoil_sim_ros.cli:console",
             "parafoil-instructor = parafoil_sim_ros.cli:instructor",
             "parafoil-report = parafoil_sim_ros.cli:report",

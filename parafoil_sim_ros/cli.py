@@ -80,6 +80,7 @@ def _launcher(module):
 
 sim = _launcher("parafoil_sim_ros.node")
 sim_run = _launcher("parafoil_sim_ros.run_scenario")
+sim_batch = _launcher("parafoil_sim_ros.batch")
 console = _launcher("parafoil_sim_ros.console")
 instructor = _launcher("parafoil_sim_ros.instructor")
 report = _launcher("parafoil_sim_ros.bags.report")
