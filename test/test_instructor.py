@@ -21,7 +21,7 @@ def paused(visualiser, namespace):
 def test_the_instructor_lists_two_trainees_and_changes_one_trainees_wind_turbulence_and_pause(visualiser):
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     with rh.running_node(namespace="/alice"), rh.running_node(namespace="/bob", params={"publish_clock": "false"}):
-        terminal = Terminal(rh.command("parafoil-instructor"))
+        terminal = Terminal(rh.command("parafoil-instructor"), "--ros-args", "-r", "__node:=station")
         terminal.wait_for_text("/alice", timeout_s=30)
         terminal.wait_for_text("/bob", timeout_s=30)
         terminal.type("2")  # the second in the list: /bob

@@ -21,7 +21,7 @@ from conftest import REPO
 from parafoil_sim_ros.bags.bag_files import mcap_file
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.ros_messages import stamp_ns
-from test_console import Terminal
+from terminal import Terminal
 
 pytestmark = pytest.mark.usefixtures("ros")
 SAMPLE = REPO / "bags" / "sample_toggles"
@@ -229,6 +229,7 @@ def test_replay_renames_topics_like_ros2_bag_play(visualiser, how):
     ("parafoil-sim-run", ["config/scenarios/flare.yaml", "--out", "{tmp}/run.csv"]),
     ("parafoil-plot", ["bags/sample_toggles", "-o", "{tmp}/debrief.png"]),
     ("parafoil-resim", ["bags/sample_toggles"]),
+    ("parafoil-report", ["bags/sample_toggles", "-o", "{tmp}/debrief.html"]),
     ("parafoil-identify", ["config/canopies/g12.yaml", "--payload-mass-kg", "997.9", "--out", "{tmp}/id.yaml"]),
 ])
 def test_tools_that_are_not_nodes_accept_a_ros_args_block(tmp_path, tool, args):
