@@ -68,6 +68,38 @@ def init_rclpy(args):
     rclpy.init(args=["--ros-args", *args] if args else [], signal_handler_options=SignalHandlerOptions.NO)
 
 
+def start_rclpy(prog, ros_args):
+    """init_rclpy, or False after saying why not (rcl's argument parser raises RCLError)."""
+    try:
+        init_rclpy(ros_args)
+    except Exception as error:  # noqa: BLE001 - any rcl failure is a bad argument here
+        print(f"{prog}: cannot start: bad ROS arguments: {error}", file=sys.stderr)
+        return False
+    return True
+
+
+def terminal_main(prog, description, node_name, make_screen, run, argv=None):
+    """main() of a terminal tool on the ROS graph (parafoil-console, parafoil-instructor): no
+    arguments of its own, --ros-args for rclpy, a curses screen run(screen, make_screen(node), stop)
+    until it returns or a signal asks it to stop."""
+    import argparse
+    import curses
+    import rclpy
+    own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
+    argparse.ArgumentParser(prog=prog, description=description,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args(own)
+    with StopRequest() as stop:
+        if not start_rclpy(prog, ros_args):
+            return 2
+        node = rclpy.create_node(node_name)
+        try:
+            curses.wrapper(run, make_screen(node), stop)
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown()
+    return 0
+
+
 def _launcher(module):
     def run():
         try:

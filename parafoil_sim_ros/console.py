@@ -14,10 +14,8 @@ Keys (a held key repeats, so it pulls progressively):
 The jump keys call the node's deploy, cutaway and deploy_reserve services (a jump scenario); the
 console shows the node's answer.
 """
-import argparse
 import curses
 import math
-import sys
 import time
 
 import rclpy
@@ -30,7 +28,7 @@ from geometry_msgs.msg import Vector3Stamped
 
 from .frames import euler_from_quaternion
 from .ros_messages import compass_heading_deg, ground_velocity_enu
-from .cli import StopRequest, init_rclpy, split_ros_args
+from .cli import terminal_main
 
 PULL_STEP = 0.05         # toggle travel per key press
 PUBLISH_PERIOD_S = 0.05  # 20 Hz, like joy_node's autorepeat: toggles are levels, keep sending them
@@ -136,19 +134,8 @@ def run(screen, console, stop):
 
 
 def main(argv=None):
-    own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
-    parser = argparse.ArgumentParser(prog="parafoil-console", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.parse_args(own)
-    with StopRequest() as stop:
-        init_rclpy(ros_args)
-        node = rclpy.create_node("parafoil_console")
-        try:
-            curses.wrapper(run, Console(node), stop)
-        finally:
-            node.destroy_node()
-            rclpy.try_shutdown()
-    return 0
+    return terminal_main("parafoil-console", __doc__, "parafoil_console", Console, run, argv)
+
 
 if __name__ == "__main__":
     raise SystemExit(main())

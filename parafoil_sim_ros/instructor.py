@@ -16,10 +16,8 @@ Everything goes through the nodes' own interfaces, so a change is what ``ros2 pa
 each trainee's bag), services pause and reset. What it shows comes from /diagnostics (1 Hz),
 /parameter_events and each trainee's latched landing topic.
 """
-import argparse
 import curses
 import json
-import sys
 import time
 from dataclasses import dataclass, field
 
@@ -32,7 +30,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
-from .cli import StopRequest, init_rclpy, split_ros_args
+from .cli import terminal_main
 from .conditions import NO_MALFUNCTION, NO_TURBULENCE
 from .model.malfunctions import KINDS
 from .model.wind import W20_KT
@@ -265,23 +263,7 @@ def run(screen, instructor, stop):
 
 
 def main(argv=None):
-    own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
-    parser = argparse.ArgumentParser(prog="parafoil-instructor", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.parse_args(own)
-    with StopRequest() as stop:
-        try:
-            init_rclpy(ros_args)
-        except Exception as error:  # noqa: BLE001 - rcl's argument parser raises RCLError
-            print(f"parafoil-instructor: cannot start: bad ROS arguments: {error}", file=sys.stderr)
-            return 2
-        node = rclpy.create_node("parafoil_instructor")
-        try:
-            curses.wrapper(run, Instructor(node), stop)
-        finally:
-            node.destroy_node()
-            rclpy.try_shutdown()
-    return 0
+    return terminal_main("parafoil-instructor", __doc__, "parafoil_instructor", Instructor, run, argv)
 
 
 if __name__ == "__main__":

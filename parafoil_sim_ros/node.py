@@ -42,7 +42,7 @@ from .paths import resolve_config_path
 from .markers import MARKER_PERIOD_S, SceneMarkers
 from .ros_messages import StateMessages, stamp
 from .session import Session
-from .cli import StopRequest, init_rclpy, split_ros_args
+from .cli import StopRequest, split_ros_args, start_rclpy
 
 try:  # tf2_msgs ships with a full ROS 2 install, not as a PyPI wheel
     from tf2_msgs.msg import TFMessage
@@ -419,10 +419,7 @@ def main(argv=None):
               "--ros-args (e.g. --ros-args -p real_time_factor:=2.0 -r __ns:=/jumper1)", file=sys.stderr)
         return 2
     with StopRequest() as stop:
-        try:
-            init_rclpy(ros_args)
-        except Exception as error:  # noqa: BLE001 - rcl's argument parser raises RCLError
-            print(f"parafoil-sim: cannot start: bad ROS arguments: {error}", file=sys.stderr)
+        if not start_rclpy("parafoil-sim", ros_args):
             return 2
         try:
             node = ParafoilSimNode()

@@ -2,7 +2,6 @@
 landing topic over real DDS."""
 import json
 import math
-import os
 import subprocess
 import sys
 from pathlib import Path

@@ -14,7 +14,6 @@ minute, and the bytes its bags hold.
 """
 import argparse
 import math
-import os
 import shutil
 import statistics
 import sys
