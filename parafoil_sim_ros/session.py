@@ -88,6 +88,11 @@ class Session:
         self._events = []  # taken between steps, reported with the next frame
 
     @property
+    def is_jump(self):
+        """A jump scenario (model/jump.py: exit, freefall, actions), not a start under canopy."""
+        return hasattr(self.simulator, "act")
+
+    @property
     def origin_enu_m(self):
         """The map frame's origin: on the ground below the scenario's start."""
         return (self.scenario.east_m, self.scenario.north_m, 0.0)
@@ -106,7 +111,7 @@ class Session:
 
     def conditions_refusal(self, conditions):
         """Why these conditions cannot apply to this scenario, or None."""
-        if conditions.malfunction is not None and not hasattr(self.simulator, "act"):
+        if conditions.malfunction is not None and not self.is_jump:
             return "malfunction needs a jump scenario (one with a jump section): this one starts under canopy"
         return None
 
@@ -126,17 +131,16 @@ class Session:
             wind.change_turbulence(None if conditions.turbulence == NO_TURBULENCE
                                    else DrydenTurbulence(conditions.turbulence, seed),
                                    self.simulator.observation.height_m)
-        if hasattr(self.simulator, "act"):  # a jump: the main's next opening
+        if self.is_jump:  # the main's next opening
             self.simulator.settings = replace(self.simulator.settings, malfunction=conditions.malfunction)
 
     def act(self, action):
         """A jump action (deploy, cutaway, deploy_reserve: jump.py) taken now, between steps:
         (taken, what happened or why not). Either way the next frame carries it as an event."""
-        act = getattr(self.simulator, "act", None)
         try:
-            if act is None:
+            if not self.is_jump:
                 raise ActionRefused(f"{action}: this scenario starts under canopy (it has no jump section)")
-            taken, detail = True, act(action)
+            taken, detail = True, self.simulator.act(action)
         except ActionRefused as refusal:
             taken, detail = False, str(refusal)
         self._events.append(Event("jump_action" if taken else "jump_action_refused", self.clock_ns, detail))
