@@ -7,6 +7,7 @@ scenario keys to vary, by dotted name, each with a distribution:
     scenario: ../config/scenarios/default.yaml
     runs: 1000
     seed: 7
+    set: {initial.altitude_m: 300}  # optional: keys every run changes alike
     vary:
       wind_enu_mps: {normal: {mean: [3, 0, 0], std: [1.5, 1.5, 0]}}
       initial.east_m: {uniform: [-50, 50]}
@@ -70,6 +71,7 @@ class SweepFile(FileSection):
     scenario: str
     runs: Annotated[Integer, Field(ge=1, le=1_000_000)]
     seed: Annotated[Integer, Field(ge=0)] = 0
+    set: dict[str, object] = {}
     vary: dict[str, Union[NormalDistribution, UniformDistribution]] = {}
     turbulence_seed: Literal["per_run", "fixed"] = "per_run"
 
@@ -94,6 +96,8 @@ class Sweep:
         if isinstance(self.base.get("jump"), dict) and "reserve_canopy" in self.base["jump"]:
             self.base["jump"]["reserve_canopy"] = str((self.scenario_path.parent
                                                        / self.base["jump"]["reserve_canopy"]).resolve())
+        for key, value in keys.set.items():
+            assign(self.base, key, value)
         self.vary = {}
         for key in sorted(keys.vary):
             distribution = keys.vary[key]

@@ -77,13 +77,15 @@ def test_in_calm_air_an_offset_exit_lands_offset_by_the_same_amount_on_any_numbe
     """Translation invariance over flat ground: only the exit point varies, so each landing is the
     base landing moved by the exit's offset; and rows do not depend on how many workers fly them."""
     base = scenario(tmp_path, turbulence=False)
-    plan = sweep(tmp_path, base, runs=5, vary={"initial.east_m": {"uniform": [-100, 100]},
+    plan = sweep(tmp_path, base, runs=5, set={"initial.altitude_m": 40.0}, vary={"initial.east_m": {"uniform": [-100, 100]},
                                                "initial.north_m": {"uniform": [-100, 100]}})
     for workers in ("1", "2"):
         result = batch(plan, "--out", tmp_path / f"out{workers}", "--workers", workers)
         assert result.returncode == 0, result.stderr
     one, two = rows(tmp_path / "out1"), rows(tmp_path / "out2")
     assert one == two
+    assert all(yaml.safe_load(p.read_text())["initial"]["altitude_m"] == 40.0
+               for p in (tmp_path / "out1" / "scenarios").iterdir())  # the sweep's set
     offsets = [(float(r["touchdown_east_m"]) - float(r["initial.east_m"]),
                 float(r["touchdown_north_m"]) - float(r["initial.north_m"])) for r in one]
     for east, north in offsets[1:]:
@@ -141,3 +143,12 @@ def test_a_bad_sweep_file_is_named_without_a_traceback(tmp_path, text, named):
     path.write_text(text)
     result = batch(path, "--out", tmp_path / "out")
     assert result.returncode == 2 and named in result.stderr and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (CONFIG / "sweeps").glob("*.yaml")))
+def test_a_shipped_sweep_resolves_to_a_valid_scenario_for_its_runs(name):
+    from parafoil_sim_ros.batch import Sweep
+    from parafoil_sim_ros.model.scenario import parse_scenario
+    plan = Sweep(CONFIG / "sweeps" / name)
+    for run in (0, plan.runs - 1):
+        assert parse_scenario(plan.scenario_text(run)).canopy is not None
