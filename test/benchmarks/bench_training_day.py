@@ -81,8 +81,8 @@ def diagnostics_of(visualiser, namespace):
 
 
 def toggle_latency(visualiser, consoles, namespace, samples):
-    """As bench_node.latency, for one trainee while the others fly: a new level on its console,
-    the time until its toggles/applied first shows it."""
+    """As bench_node.latency, for one trainee while the others fly: a new level sent on its
+    console's publisher, the time until its toggles/applied first shows it."""
     topic = f"{namespace}/toggles/applied"
     arrivals = []
     subscription = visualiser.node.create_subscription(Joy, topic, lambda m: arrivals.append((time.monotonic(), m)), 50)
@@ -92,8 +92,9 @@ def toggle_latency(visualiser, consoles, namespace, samples):
     for i in range(samples):
         level = 0.1 + 0.02 * ((i + 1) % 2)  # within one step of the rate limit: it shows at once
         arrivals.clear()
+        consoles.override[namespace] = (level, level)  # its console goes on sending the new level
         sent = time.monotonic()
-        consoles.override[namespace] = (level, level)
+        consoles.publishers[namespace].publish(Joy(axes=[level, level]))  # sent now, not at the console's next tick
         deadline = sent + 2.0
         while time.monotonic() < deadline and not any(abs(m.axes[0] - level) < 1e-6 for _, m in list(arrivals)):
             time.sleep(0.001)
