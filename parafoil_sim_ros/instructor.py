@@ -81,8 +81,10 @@ class Instructor:
             trainee = self.trainees[namespace] = Trainee(namespace)
             self.node.create_subscription(String, trainee.service("landing"),
                                           lambda msg, t=trainee: setattr(t, "landing", json.loads(msg.data)), LATCHED)
-            self._call(trainee, GetParameters, f"{trainee.node_name}/get_parameters",
-                       GetParameters.Request(names=list(CONDITIONS)), self._got_conditions)
+        for trainee in self.trainees.values():
+            if not trainee.conditions.keys() >= set(CONDITIONS):  # asked again until its node answers
+                self._call(trainee, GetParameters, f"{trainee.node_name}/get_parameters",
+                           GetParameters.Request(names=list(CONDITIONS)), self._got_conditions, quiet=True)
         for namespace in self.trainees.keys() - present:
             del self.trainees[namespace]
         self.selected = min(self.selected, max(0, len(self.trainees) - 1))
@@ -110,8 +112,8 @@ class Instructor:
                     trainee.conditions[parameter.name] = parameter_value_to_python(parameter.value)
 
     def _got_conditions(self, trainee, response):
-        trainee.conditions.update({name: parameter_value_to_python(value)
-                                   for name, value in zip(CONDITIONS, response.values)})
+        for name, value in zip(CONDITIONS, response.values):
+            trainee.conditions.setdefault(name, parameter_value_to_python(value))  # a newer event's value stays
 
     # -- changes --------------------------------------------------------------------------------
     def key(self, code):
@@ -159,12 +161,15 @@ class Instructor:
         for trainee in targets:
             change(trainee)
 
-    def _call(self, trainee, srv_type, name, request, answered):
+    def _call(self, trainee, srv_type, name, request, answered, quiet=False):
+        """Call a service of the trainee's node; answered(trainee, response) when it replies. A
+        service not (yet) discovered is said on the screen unless quiet."""
         client = trainee.clients.get(name)
         if client is None:
             client = trainee.clients[name] = self.node.create_client(srv_type, name)
         if not client.service_is_ready():
-            self.answer = f"{trainee.namespace}: {name} is not available"
+            if not quiet:
+                self.answer = f"{trainee.namespace}: {name} is not available"
             return
         client.call_async(request).add_done_callback(lambda future: answered(trainee, future.result()))
 
