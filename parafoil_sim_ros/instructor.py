@@ -188,7 +188,7 @@ class Instructor:
     def lines(self):
         out = [f"parafoil instructor   {len(self.trainees)} simulator(s)   changes go to "
                + ("ALL trainees" if self.all else "the selected trainee (>)"), "",
-               f"  {'trainee':<14}{'phase':<11}{'alt m':>8}  {'toggles L/R':<12}{'wind e,n,u m/s':<17}"
+               f"  {'trainee':<14}{'phase':<19}{'alt m':>8}  {'toggles L/R':<12}{'wind e,n,u m/s':<17}"
                f"{'turbulence':<11}{'malfunction':<20}landing"]
         for index, trainee in enumerate(self.ordered()):
             s, c = trainee.status, trainee.conditions
@@ -197,7 +197,7 @@ class Instructor:
             paused = " (paused)" if s.get("paused") == "True" else ""
             altitude = f"{float(s['altitude_m']):8.1f}" if "altitude_m" in s else f"{'?':>8}"
             toggles = (f"{float(s['toggle_left']):.2f}/{float(s['toggle_right']):.2f}" if "toggle_left" in s else "?")
-            out.append(f"{mark} {trainee.namespace:<14}{s.get('phase', '?') + paused:<11}{altitude}  {toggles:<12}"
+            out.append(f"{mark} {trainee.namespace:<14}{s.get('phase', '?') + paused:<19}{altitude}  {toggles:<12}"
                        f"{wind:<17}{str(c.get('turbulence', '?')):<11}{str(c.get('malfunction', '?')):<20}"
                        + landing_text(trainee.landing))
         out += ["", self.answer, "",
