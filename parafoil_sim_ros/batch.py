@@ -123,7 +123,7 @@ class Sweep:
         return values, rng
 
     def scenario_text(self, run):
-        """The resolved scenario YAML of run `run`."""
+        """(the resolved scenario YAML of run `run`, its varied values)."""
         keys = copy.deepcopy(self.base)
         values, rng = self.varied(run)
         for key, value in values.items():
@@ -131,7 +131,7 @@ class Sweep:
         if self.turbulence_seed == "per_run" and isinstance(keys.get("turbulence"), dict):
             keys["turbulence"]["seed"] = int(rng.integers(0, 2**31 - 1))
         header = f"# run {run} of sweep {self.path} (seed {self.seed}): {json.dumps(values)}\n"
-        return header + yaml.safe_dump(keys, sort_keys=False)
+        return header + yaml.safe_dump(keys, sort_keys=False), values
 
 
 def lookup(keys, dotted_key):
@@ -186,7 +186,7 @@ def chunks(items, size):
 
 def execute(jobs, workers, scheduler, progress):
     """Rows of every chunk of (run, text), flown by local processes or a Dask cluster."""
-    work = chunks(jobs, max(1, min(20, len(jobs) // (4 * max(workers, 1)) or 1)))
+    work = chunks(jobs, max(1, min(20, len(jobs) // (4 * workers))))  # about four chunks a worker, for balance
     rows = []
     if scheduler:
         from distributed import Client, as_completed as dask_completed
@@ -260,14 +260,15 @@ def plot_dispersion(sweep, rows, summary, path):
     plt.close(figure)
 
 
-def write_rows(sweep, rows, path):
+def write_rows(sweep, rows, varied, path):
+    """runs.csv: each row with its run's varied values (varied[run], JSON for vectors)."""
     columns = RUN_COLUMNS + ([TARGET_COLUMN] if sweep.target is not None else []) + list(sweep.vary) + ["error"]
     with open(path, "w", newline="") as stream:
         writer = csv.DictWriter(stream, columns, restval="", extrasaction="ignore")
         writer.writeheader()
         for row in sorted(rows, key=lambda r: r["run"]):
-            varied = {key: json.dumps(value) for key, value in sweep.varied(row["run"])[0].items()}
-            writer.writerow({**{k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()}, **varied})
+            values = {key: json.dumps(value) for key, value in varied[row["run"]].items()}
+            writer.writerow({**{k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()}, **values})
 
 
 def progress_bar(total, stream=sys.stderr):
@@ -291,11 +292,12 @@ def run_sweep(sweep_path, out_dir, workers=None, scheduler=None, progress=True):
     sweep = Sweep(sweep_path)
     out = Path(out_dir)
     (out / "scenarios").mkdir(parents=True, exist_ok=True)
-    jobs = []
+    jobs, varied = [], []
     for run in range(sweep.runs):
-        text = sweep.scenario_text(run)
+        text, values = sweep.scenario_text(run)
         (out / "scenarios" / f"run_{run:05d}.yaml").write_text(text)
         jobs.append((run, text))
+        varied.append(values)
     from .model.scenario import parse_scenario
     parse_scenario(jobs[0][1], "run 0")  # a scenario the variations made invalid is named before any work starts
     workers = workers or os.cpu_count() or 1
@@ -303,7 +305,7 @@ def run_sweep(sweep_path, out_dir, workers=None, scheduler=None, progress=True):
     rows = execute(jobs, workers, scheduler, progress_bar(sweep.runs) if progress else (lambda done: None))
     wall_s = time.perf_counter() - start
     summary = summarize(sweep, rows, wall_s, workers, scheduler)
-    write_rows(sweep, rows, out / "runs.csv")
+    write_rows(sweep, rows, varied, out / "runs.csv")
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     plot_dispersion(sweep, rows, summary, out / "dispersion.png")
     return summary

@@ -58,8 +58,8 @@ class Trainee:
     def node_name(self):
         return f"{self.namespace.rstrip('/')}/{NODE_NAME}"
 
-    def service(self, name):
-        """A service of the trainee's node: relative names resolve in its namespace."""
+    def resolve(self, name):
+        """A relative topic or service name of the trainee's node, in its namespace."""
         return f"{self.namespace.rstrip('/')}/{name}"
 
 
@@ -79,7 +79,7 @@ class Instructor:
         present = {ns for name, ns in self.node.get_node_names_and_namespaces() if name == NODE_NAME}
         for namespace in sorted(present - self.trainees.keys()):
             trainee = self.trainees[namespace] = Trainee(namespace)
-            self.node.create_subscription(String, trainee.service("landing"),
+            self.node.create_subscription(String, trainee.resolve("landing"),
                                           lambda msg, t=trainee: setattr(t, "landing", json.loads(msg.data)), LATCHED)
         for trainee in self.trainees.values():
             if not trainee.conditions.keys() >= set(CONDITIONS):  # asked again until its node answers
@@ -133,10 +133,10 @@ class Instructor:
             self._each(lambda t: self.set_condition(t, "malfunction", after(
                 MALFUNCTION_CHOICES, str(t.conditions.get("malfunction", NO_MALFUNCTION)).partition(":")[0])))
         elif code == ord("p"):
-            self._each(lambda t: self._call(t, SetBool, t.service("pause"),
+            self._each(lambda t: self._call(t, SetBool, t.resolve("pause"),
                                             SetBool.Request(data=t.status.get("paused") != "True"), self._answered))
         elif code == ord("r"):
-            self._each(lambda t: self._call(t, Trigger, t.service("reset"), Trigger.Request(), self._answered))
+            self._each(lambda t: self._call(t, Trigger, t.resolve("reset"), Trigger.Request(), self._answered))
 
     def set_wind(self, text):
         """The w key's answer, 'east north up' in m/s."""

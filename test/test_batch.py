@@ -151,4 +151,4 @@ def test_a_shipped_sweep_resolves_to_a_valid_scenario_for_its_runs(name):
     from parafoil_sim_ros.model.scenario import parse_scenario
     plan = Sweep(CONFIG / "sweeps" / name)
     for run in (0, plan.runs - 1):
-        assert parse_scenario(plan.scenario_text(run)).canopy is not None
+        assert parse_scenario(plan.scenario_text(run)[0]).canopy is not None

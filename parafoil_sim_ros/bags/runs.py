@@ -86,7 +86,7 @@ class RunRecordings:
         if not self.max_mb or not self.bag_dir.is_dir():
             return
         with self._retention:
-            bags = [(path, _bytes(path)) for path in self.bag_dir.iterdir() if path.is_dir() and any(path.glob("*.mcap"))]
+            bags = [(path, _size_bytes(path)) for path in self.bag_dir.iterdir() if path.is_dir() and any(path.glob("*.mcap"))]
             total = sum(size for _, size in bags)
             finished = sorted(((path, size) for path, size in bags if (path / METADATA_FILE).exists()),
                               key=lambda bag: (_finished_at(bag[0]), bag[0].name))
@@ -125,7 +125,7 @@ class RunRecordings:
                 "recorded_messages": r.written if r else 0, "recorder_dropped": r.dropped if r else 0}
 
 
-def _bytes(path):
+def _size_bytes(path):
     return sum(f.stat().st_size for f in path.rglob("*") if f.is_file())
 
 
