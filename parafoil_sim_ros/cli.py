@@ -100,6 +100,18 @@ def terminal_main(prog, description, node_name, make_screen, run, argv=None):
     return 0
 
 
+def draw(screen, lines, whole=False):
+    """A terminal tool's lines on its curses screen, cut to its size. whole clears it first, so a
+    new answer is sent in full (curses otherwise sends only the characters that changed)."""
+    if whole:
+        screen.clear()
+    screen.erase()
+    rows, columns = screen.getmaxyx()
+    for row, text in enumerate(lines[: rows - 1]):
+        screen.addnstr(row, 0, text, max(1, columns - 1))
+    screen.refresh()
+
+
 def _launcher(module):
     def run():
         try:

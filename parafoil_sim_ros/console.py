@@ -28,7 +28,7 @@ from geometry_msgs.msg import Vector3Stamped
 
 from .frames import euler_from_quaternion
 from .ros_messages import compass_heading_deg, ground_velocity_enu
-from .cli import terminal_main
+from .cli import draw, terminal_main
 
 PULL_STEP = 0.05         # toggle travel per key press
 PUBLISH_PERIOD_S = 0.05  # 20 Hz, like joy_node's autorepeat: toggles are levels, keep sending them
@@ -123,13 +123,8 @@ def run(screen, console, stop):
             console.publish()
             next_publish = now + PUBLISH_PERIOD_S
         if now >= next_draw or console.repaint:
-            if console.repaint:
-                screen.clear()
-                console.repaint = False
-            screen.erase()
-            for row, text in enumerate(console.lines()):
-                screen.addnstr(row, 0, text, max(1, screen.getmaxyx()[1] - 1))
-            screen.refresh()
+            draw(screen, console.lines(), whole=console.repaint)
+            console.repaint = False
             next_draw = now + DRAW_PERIOD_S
 
 

@@ -30,7 +30,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
-from .cli import terminal_main
+from .cli import draw, terminal_main
 from .conditions import NO_MALFUNCTION, NO_TURBULENCE
 from .model.malfunctions import KINDS
 from .model.wind import W20_KT
@@ -256,14 +256,8 @@ def run(screen, instructor, stop):
             instructor.discover()
             next_discovery = now + DISCOVERY_PERIOD_S
         if now >= next_draw or instructor.answer != drawn_answer:
-            if instructor.answer != drawn_answer:  # a new answer: the whole screen again, so it reads at once
-                screen.clear()
-                drawn_answer = instructor.answer
-            screen.erase()
-            width = max(1, screen.getmaxyx()[1] - 1)
-            for row, text in enumerate(instructor.lines()[: screen.getmaxyx()[0] - 1]):
-                screen.addnstr(row, 0, text, width)
-            screen.refresh()
+            draw(screen, instructor.lines(), whole=instructor.answer != drawn_answer)
+            drawn_answer = instructor.answer
             next_draw = now + DRAW_PERIOD_S
 
 
