@@ -18,7 +18,7 @@ order, so a run's conditions do not depend on how many workers there are or in w
 finish: the same sweep gives the same rows on one machine or a Dask cluster. Each run's resolved
 scenario is written to DIR/scenarios/run_NNNNN.yaml (canopy paths made absolute), and
 ``parafoil-sim-run`` flies it to the same landing. Every run is flown by the headless runner's own
-code (session.run_scenario and landing.judge_landing): the same physics, step and results.
+code (session.run_scenario and its landing report): the same physics, step and results.
 
 Writes DIR/runs.csv (one row per run), DIR/summary.json (CEP about the target, or about the mean
 landing point without one; touchdown-speed percentiles; runs, steps, wall time) and
@@ -153,19 +153,17 @@ def assign(keys, dotted_key, value):
 
 def fly_run(run, text):
     """One run of the sweep (in a worker): its CSV row, by the headless runner's own code."""
-    from .landing import judge_landing
     from .model.scenario import parse_scenario
     from .model.simulator import SimulationDiverged
     from .session import run_scenario
 
     scenario = parse_scenario(text, f"run {run}")
     try:
-        observations = run_scenario(scenario)
+        flight = run_scenario(scenario)
     except SimulationDiverged as error:
         return {"run": run, "landed": False, "error": str(error)}
-    landing = judge_landing(observations, scenario.target, run)
-    row = {"run": run, "landed": landing is not None, "steps": len(observations) - 1,
-           "flight_time_s": observations[-1].t_s}
+    landing = flight.landing
+    row = {"run": run, "landed": landing is not None, "steps": len(flight) - 1, "flight_time_s": float(flight.t_s[-1])}
     if landing is not None:
         row.update(touchdown_east_m=landing.touchdown_east_m, touchdown_north_m=landing.touchdown_north_m,
                    vertical_speed_mps=landing.vertical_speed_mps, horizontal_speed_mps=landing.horizontal_speed_mps,

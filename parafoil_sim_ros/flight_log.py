@@ -6,7 +6,9 @@ import csv
 
 import numpy as np
 
-from parafoil_sim_ros.frames import enu_state
+from parafoil_sim_ros.frames import enu_states
+from parafoil_sim_ros.model.observation import (ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_RHO,
+                                                ROW_STALL_FRACTION, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT)
 
 COLUMNS = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad",
            "vel_east_mps", "vel_north_mps", "vel_up_mps", "p_radps", "q_radps", "r_radps",
@@ -17,35 +19,36 @@ COLUMNS = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad
 TEXT_COLUMNS = ["phase", "canopy", "malfunction"]
 
 
-def row(observation):
-    """One CSV row's numbers (a list in COLUMNS order) of a model Observation, in ENU / FLU."""
-    s = enu_state(observation)
-    return [s.t_s, *s.position_enu_m, s.roll_rad, s.pitch_rad, s.yaw_rad, *s.velocity_enu_mps,
-            *s.omega_flu_radps, observation.airspeed_mps, observation.alpha_rad, observation.beta_rad,
-            observation.rho_kgpm3, observation.toggles.left, observation.toggles.right,
-            int(observation.landed), observation.stall_fraction, *s.wind_enu_mps, observation.load_factor]
+def table(flight):
+    """(numbers (n, len(COLUMNS)) in ENU / FLU, words (n, len(TEXT_COLUMNS))) of a Flight
+    (model.observation)."""
+    rows = flight.rows
+    s = enu_states(flight.t_s, rows)
+    numbers = np.column_stack((flight.t_s, s.position_enu_m, s.roll_rad, s.pitch_rad, s.yaw_rad, s.velocity_enu_mps,
+                               s.omega_flu_radps, rows[:, ROW_AIRSPEED], rows[:, ROW_ALPHA], rows[:, ROW_BETA],
+                               rows[:, ROW_RHO], rows[:, ROW_TOGGLE_LEFT], rows[:, ROW_TOGGLE_RIGHT], flight.landed,
+                               rows[:, ROW_STALL_FRACTION], s.wind_enu_mps, rows[:, ROW_LOAD_FACTOR]))
+    words = np.column_stack((np.where(flight.landed, "landed", flight.phase), flight.canopy, flight.malfunction))
+    return numbers, words
 
 
-def text_row(observation):
-    """The TEXT_COLUMNS of an Observation."""
-    return ["landed" if observation.landed else observation.phase, observation.canopy, observation.malfunction]
-
-
-def columns(observations):
-    """{column name: array} of a sequence of Observations (text columns as arrays of str)."""
-    table = np.array([row(o) for o in observations], dtype=float)
-    cols = {name: table[:, i] for i, name in enumerate(COLUMNS)}
-    words = np.array([text_row(o) for o in observations], dtype=str)
+def columns(flight):
+    """{column name: array} of a Flight (text columns as arrays of str)."""
+    numbers, words = table(flight)
+    cols = {name: numbers[:, i] for i, name in enumerate(COLUMNS)}
     cols.update({name: words[:, i] for i, name in enumerate(TEXT_COLUMNS)})
     return cols
 
 
-def write_csv(path, observations):
+ROW_FORMAT = ",".join(["%.9g"] * len(COLUMNS)) + ",%s,%s,%s\r\n"
+
+
+def write_csv(path, flight):
+    """The CSV of a Flight: a header of COLUMNS and TEXT_COLUMNS, then a row a step."""
+    numbers, words = table(flight)
     with open(path, "w", newline="") as stream:
-        writer = csv.writer(stream)
-        writer.writerow(COLUMNS + TEXT_COLUMNS)
-        for observation in observations:
-            writer.writerow([f"{value:.9g}" for value in row(observation)] + text_row(observation))
+        stream.write(",".join(COLUMNS + TEXT_COLUMNS) + "\r\n")
+        stream.writelines(ROW_FORMAT % (*values, *texts) for values, texts in zip(numbers.tolist(), words.tolist()))
 
 
 def read_csv(path):

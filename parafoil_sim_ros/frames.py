@@ -11,10 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model.rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_multiply
+from .model.observation import ROW_V_AIR, ROW_VELOCITY_NED, ROW_WIND, ROW_X
+from .model.rotation import euler_from_quaternion, quaternion_multiply
 from .model.state import OMEGA, POSITION, QUATERNION, VELOCITY
 
-__all__ = ["EnuState", "enu_state", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
+__all__ = ["EnuState", "enu_state", "enu_states", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
 
 SQRT_HALF = math.sqrt(0.5)
 Q_NED_TO_ENU = np.array([0.0, SQRT_HALF, SQRT_HALF, 0.0])
@@ -22,19 +23,21 @@ Q_FLU_TO_FRD = np.array([0.0, 1.0, 0.0, 0.0])
 
 
 def ned_to_enu(v_ned):
-    """A world vector, shape (3,), from NED to ENU."""
-    return np.array([v_ned[1], v_ned[0], -v_ned[2]])
+    """World vectors (..., 3) from NED to ENU."""
+    v = np.asarray(v_ned, dtype=float)
+    return np.stack((v[..., 1], v[..., 0], -v[..., 2]), axis=-1)
 
 
 def frd_to_flu(v_frd):
-    """A body vector, shape (3,), from FRD to FLU."""
-    return np.array([v_frd[0], -v_frd[1], -v_frd[2]])
+    """Body vectors (..., 3) from FRD to FLU."""
+    v = np.asarray(v_frd, dtype=float)
+    return np.stack((v[..., 0], -v[..., 1], -v[..., 2]), axis=-1)
 
 
 def q_flu_to_enu(q_b2n):
-    """Attitude of the FLU body in the ENU world (w, x, y, z), from the model's q_b2n."""
+    """Attitudes (..., 4) of the FLU body in the ENU world (w, x, y, z), from the model's q_b2n."""
     q = quaternion_multiply(quaternion_multiply(Q_NED_TO_ENU, q_b2n), Q_FLU_TO_FRD)
-    return q if q[0] >= 0.0 else -q  # one sign for the same rotation, so outputs compare
+    return np.where(q[..., :1] >= 0.0, q, -q)  # one sign for the same rotation, so outputs compare
 
 
 def q_b2n_from_flu_enu(q_flu2enu):
@@ -45,7 +48,8 @@ def q_b2n_from_flu_enu(q_flu2enu):
 
 @dataclass(frozen=True)
 class EnuState:
-    """One observation in REP-103 frames, as every ROS topic and the CSV carry it.
+    """Observations in REP-103 frames, as every ROS topic and the CSV carry them: one (vectors
+    (3,), angles floats) or many (a leading axis on each).
 
     position_enu_m is relative to ``origin_enu_m`` (the map frame origin).
     """
@@ -63,23 +67,26 @@ class EnuState:
     wind_enu_mps: np.ndarray
 
 
-def enu_state(observation, origin_enu_m=(0.0, 0.0, 0.0)):
-    """EnuState of a model Observation (parafoil_sim_ros.model.simulator.Observation)."""
-    x = observation.x
-    q_b2n = x[QUATERNION]
-    q_enu = q_flu_to_enu(q_b2n)
+def enu_states(t_s, rows, origin_enu_m=(0.0, 0.0, 0.0)):
+    """EnuState of steps' rows (model.observation ROW_*), shape (..., ROW_WIDTH), at run times t_s."""
+    x = rows[..., ROW_X]
+    q_enu = q_flu_to_enu(x[..., QUATERNION])
     # REP-103 Euler angles: roll about x-forward, pitch about y-left, yaw about z-up, from the
     # same 3-2-1 extraction applied to the ENU/FLU quaternion.
     roll, pitch, yaw = euler_from_quaternion(q_enu)
-    v_frd = x[VELOCITY]
     return EnuState(
-        t_s=observation.t_s,
-        position_enu_m=ned_to_enu(x[POSITION]) - np.asarray(origin_enu_m, float),
+        t_s=t_s,
+        position_enu_m=ned_to_enu(x[..., POSITION]) - np.asarray(origin_enu_m, float),
         q_flu2enu=q_enu,
         roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw,
-        velocity_enu_mps=ned_to_enu(dcm_body_to_ned(q_b2n) @ v_frd),
-        velocity_flu_mps=frd_to_flu(v_frd),
-        omega_flu_radps=frd_to_flu(x[OMEGA]),
-        v_air_flu_mps=frd_to_flu(observation.v_air_frd_mps),
-        wind_enu_mps=ned_to_enu(observation.wind_ned_mps),
+        velocity_enu_mps=ned_to_enu(rows[..., ROW_VELOCITY_NED]),
+        velocity_flu_mps=frd_to_flu(x[..., VELOCITY]),
+        omega_flu_radps=frd_to_flu(x[..., OMEGA]),
+        v_air_flu_mps=frd_to_flu(rows[..., ROW_V_AIR]),
+        wind_enu_mps=ned_to_enu(rows[..., ROW_WIND]),
     )
+
+
+def enu_state(observation, origin_enu_m=(0.0, 0.0, 0.0)):
+    """EnuState of one model Observation (parafoil_sim_ros.model.observation.Observation)."""
+    return enu_states(observation.t_s, observation.row(), origin_enu_m)

@@ -25,6 +25,8 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Optional
 
+import numpy as np
+
 from .model.state import POSITION
 
 FLARE_TOGGLE = 0.5            # both toggles at least this far down: the jumper is flaring
@@ -81,13 +83,18 @@ class LandingJudge:
     def reset(self):
         self._flare_start = None  # (t_s, height_m) of the flare in progress
 
-    def observe(self, observation):
-        if observation.landed:
+    def observe(self, t_s, height_m, flare_depth):
+        """Flying steps, in order, as arrays: run times, heights, and the toggle both hands hold
+        (the lesser); a flare is the last unbroken stretch at FLARE_TOGGLE or deeper."""
+        if len(t_s) == 0:
             return
-        toggles = observation.toggles
-        if min(toggles.left, toggles.right) >= FLARE_TOGGLE:
+        broken = np.flatnonzero(flare_depth < FLARE_TOGGLE)
+        if broken.size == 0:
             if self._flare_start is None:
-                self._flare_start = (observation.t_s, observation.height_m)
+                self._flare_start = (float(t_s[0]), float(height_m[0]))
+        elif broken[-1] + 1 < len(t_s):
+            start = broken[-1] + 1
+            self._flare_start = (float(t_s[start]), float(height_m[start]))
         else:
             self._flare_start = None
 
@@ -141,13 +148,3 @@ def grade(score, vertical_speed_mps):
 def _fraction_left(value, full_at, none_at):
     """1 at or below full_at, 0 at or beyond none_at, linear between."""
     return min(1.0, max(0.0, (none_at - value) / (none_at - full_at)))
-
-
-def judge_landing(observations, target, run=0):
-    """The report of a whole run's observations (the headless runner's), or None if it did not land."""
-    judge = LandingJudge(target)
-    for observation in observations:
-        if observation.landed:
-            return judge.report(observation, run)
-        judge.observe(observation)
-    return None

@@ -10,15 +10,14 @@ from .cli import parse_own_args
 from .flight_log import columns, plot_flight, write_csv
 from .model.canopy import CanopyFileError
 from .model.scenario import ScenarioFileError, load_scenario
-from .landing import judge_landing
 from .session import landing_summary, run_scenario
 from .model.simulator import SimulationDiverged
 
 
-def summary(scenario, observations, landing, wall_s):
-    last = observations[-1]
+def summary(scenario, flight, wall_s):
+    last, landing = flight[-1], flight.landing
     sim_s = last.t_s
-    lines = [f"scenario {scenario.path}: {len(observations) - 1} steps, {sim_s:.2f} s simulated "
+    lines = [f"scenario {scenario.path}: {len(flight) - 1} steps, {sim_s:.2f} s simulated "
              f"in {wall_s:.2f} s wall ({sim_s / max(wall_s, 1e-9):.0f}x real time)"]
     if landing is not None:
         lines.append(landing_summary(landing))
@@ -37,25 +36,25 @@ def main(argv=None):
     try:
         scenario = load_scenario(args.scenario)
         start = time.perf_counter()
-        observations = run_scenario(scenario)
+        flight = run_scenario(scenario)
         wall_s = time.perf_counter() - start
     except (ScenarioFileError, CanopyFileError, SimulationDiverged, ValueError) as error:
         print(f"parafoil-sim-run: {error}", file=sys.stderr)
         return 2
-    landing = judge_landing(observations, scenario.target)
+    landing = flight.landing
     try:
-        write_csv(args.out, observations)
+        write_csv(args.out, flight)
         if args.plot:
-            plot_flight(columns(observations), args.plot, f"{scenario.path} ({scenario.canopy.name}, "
+            plot_flight(columns(flight), args.plot, f"{scenario.path} ({scenario.canopy.name}, "
                         f"{scenario.payload_mass_kg:g} kg)")
         if args.report:
             with open(args.report, "w") as report:
                 report.write((landing.to_json() if landing is not None else json.dumps(
-                    {"landed": False, "height_m": observations[-1].height_m})) + "\n")
+                    {"landed": False, "height_m": flight[-1].height_m})) + "\n")
     except OSError as error:
         print(f"parafoil-sim-run: cannot write {error.filename}: {error.strerror}", file=sys.stderr)
         return 2
-    print(summary(scenario, observations, landing, wall_s))
+    print(summary(scenario, flight, wall_s))
     return 0
 
 

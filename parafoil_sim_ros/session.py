@@ -23,6 +23,7 @@ from .commands import CommandSettings, ToggleCommands
 from .conditions import NO_TURBULENCE
 from .landing import LandingJudge
 from .model.jump import ActionRefused
+from .model.observation import ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, Flight, StepBlock
 from .model.simulator import SimulationDiverged
 from .model.wind import MEAN_CHANGE_S, DrydenTurbulence
 
@@ -166,23 +167,35 @@ class Session:
         A diverged model holds its last finite state until reset, and the run goes on being
         published (the error is an event and stays in status()).
         """
-        left, right = self.command()
+        self.advance(1)
+        return self.frame
+
+    def advance(self, max_steps):
+        """Take up to max_steps model steps (the headless runner's blocks; the live node takes one)
+        with the commands in force: a schedule's by run time, else the latest received, so more
+        than one only with a schedule. A block ends before a scenario event is due, and where the
+        model ends it (model.observation.StepBlock). Returns the block; self.frame is its last
+        step's Frame, with the events since the last frame."""
         self._apply_scenario_events()
-        self.clock_ns += self.dt_ns
+        steps = self._steps_before_next_event(max_steps) if self.schedule is not None else 1
         events, self._events = self._events, []
+        block = diverged = None
         if self.diverged is None:
             try:
-                observation = self.simulator.step(left, right)
+                block = self.simulator.advance(self._commands(steps))
             except SimulationDiverged as error:
-                self.diverged = error
-                events.append(Event("diverged", self.clock_ns, str(error)))
-                observation = self.simulator.observation
-        else:
-            observation = self.simulator.observation
+                self.diverged = diverged = error
+        if block is None:  # a diverged model holds its last finite state
+            block = StepBlock.of(self.simulator.observation, self.scenario.dt_s)
+        start_ns = self.clock_ns
+        self.clock_ns += len(block) * self.dt_ns
+        if diverged is not None:
+            events.append(Event("diverged", self.clock_ns, str(diverged)))
         model_events = getattr(self.simulator, "events", [])  # a jump's own: an AAD firing, a malfunction
         events += [Event(kind, self.clock_ns, detail) for kind, detail in model_events]
         model_events.clear()
-        return self._frame(observation, events)
+        self._take(block, start_ns, events)
+        return block
 
     def _apply_scenario_events(self):
         """The scenario's jump actions due by the run time of the next step."""
@@ -190,6 +203,25 @@ class Session:
         while self.next_event < len(self.scenario.events) and self.scenario.events[self.next_event][0] <= run_time_s:
             self.act(self.scenario.events[self.next_event][1])
             self.next_event += 1
+
+    def _steps_before_next_event(self, max_steps):
+        """How many steps from now, at most max_steps, come before the next scenario event is due."""
+        if self.next_event >= len(self.scenario.events):
+            return max_steps
+        due_s, index, dt_s = self.scenario.events[self.next_event][0], self.simulator.step_index, self.scenario.dt_s
+        steps = 1
+        while steps < max_steps and (index + steps) * dt_s < due_s:
+            steps = min(max_steps, max(steps + 1, int(due_s / dt_s) - index - 1))
+        return steps
+
+    def _commands(self, steps):
+        """(steps, 2) toggle commands from now: the schedule's at each step's run time, else the
+        watchdog's (one step)."""
+        if self.schedule is None:
+            return np.array([self.command()])
+        t_s = (self.simulator.step_index + np.arange(steps)) * self.scenario.dt_s
+        return np.column_stack((np.interp(t_s, self.schedule.t_s, self.schedule.left),
+                                np.interp(t_s, self.schedule.t_s, self.schedule.right)))
 
     def command(self):
         """(left, right) for the next step: the schedule's at the run time, else the watchdog's."""
@@ -210,24 +242,28 @@ class Session:
         self._events = []
         self.landing_judge.reset()
         self.landing = None
-        return self._frame(observation, [Event("run_started", self.clock_ns, f"run {self.run_index}")])
+        self._take(StepBlock.of(observation, self.scenario.dt_s), self.clock_ns - self.dt_ns,
+                   [Event("run_started", self.clock_ns, f"run {self.run_index}")])
+        return self.frame
 
-    def _frame(self, observation, events):
-        phase = LANDED if observation.landed else observation.phase
-        changed = phase != self.phase
-        self.phase = phase
-        if changed and phase == LANDED:
-            self.touchdown_clock_ns = self.clock_ns
-            self.landing = self.landing_judge.report(observation, self.run_index)
-            events.append(Event("touchdown", self.clock_ns, landing_summary(self.landing)))
-        else:
-            self.landing_judge.observe(observation)
+    def _take(self, block, start_ns, events):
+        """Phases, the landing and the run's completion from a block of steps stamped from start_ns
+        on; self.frame becomes its last step's."""
+        flying = block.rows[:block.landed_from]
+        if len(flying):
+            self.phase = block.phase
+            self.landing_judge.observe(block.t_s[:block.landed_from], -flying[:, 2],
+                                       np.minimum(flying[:, ROW_TOGGLE_LEFT], flying[:, ROW_TOGGLE_RIGHT]))
+        if block.landed_from < len(block) and self.phase != LANDED:
+            self.phase = LANDED
+            self.touchdown_clock_ns = start_ns + (block.landed_from + 1) * self.dt_ns
+            self.landing = self.landing_judge.report(block.observation(block.landed_from), self.run_index)
+            events.append(Event("touchdown", self.touchdown_clock_ns, landing_summary(self.landing)))
         if (not self.run_complete and self.touchdown_clock_ns is not None
                 and self.clock_ns - self.touchdown_clock_ns >= RUN_COMPLETE_AFTER_TOUCHDOWN_NS):
             self.run_complete = True
             events.append(Event("run_complete", self.clock_ns, f"run {self.run_index} complete"))
-        self.frame = Frame(self.clock_ns, self.run_index, observation, phase, tuple(events))
-        return self.frame
+        self.frame = Frame(self.clock_ns, self.run_index, block.observation(len(block) - 1), self.phase, tuple(events))
 
     # -- status ---------------------------------------------------------------------------------
     def status(self):
@@ -269,16 +305,17 @@ def landing_summary(landing):
     return text + f"; score {landing.score:.0f}, grade {landing.grade}"
 
 
-def run_scenario(scenario):
-    """Fly a scenario headless with its toggle schedule: the Observations from t = 0 to
-    touchdown or duration_s. Raises SimulationDiverged at the step that made the state non-finite."""
+def run_scenario(scenario, block_steps=4096):
+    """Fly a scenario headless with its toggle schedule: the Flight from t = 0 to touchdown or
+    duration_s, in blocks of up to block_steps, with its landing. Raises SimulationDiverged at the
+    step that made the state non-finite."""
     session = Session(scenario, schedule=scenario.toggles)
-    observations = [session.start().observation]
-    for _ in range(int(round(scenario.duration_s / scenario.dt_s))):
-        frame = session.step()
+    session.start()
+    blocks = [StepBlock.of(session.frame.observation, scenario.dt_s)]
+    steps_left = int(round(scenario.duration_s / scenario.dt_s))
+    while steps_left > 0 and not session.frame.observation.landed:
+        blocks.append(session.advance(min(block_steps, steps_left)))
         if session.diverged is not None:
             raise session.diverged
-        observations.append(frame.observation)
-        if frame.observation.landed:
-            break
-    return observations
+        steps_left -= len(blocks[-1])
+    return Flight(blocks, session.landing)

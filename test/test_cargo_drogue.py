@@ -8,14 +8,14 @@ import pytest
 
 from conftest import CONFIG
 from parafoil_sim_ros.flight_log import read_csv
-from parafoil_sim_ros.model.atmosphere import AirState
+from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
 from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
 from test_scenario_runner import run
 
 RATIO = 16.0
-SEA_LEVEL = AirState(1.225, 101325.0, 288.15)
+SEA_LEVEL = AirState(*air_values(UNIFORM_SEA_LEVEL, 0.0))
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +52,7 @@ def test_froude_scaled_pair_fly_as_the_scaling_law_says(pair):
     # model stepping at dt / sqrt(M), so that the two runs step at corresponding instants.
     sims = [scenario.build_simulator() for scenario in pair]
     for sim in sims:
-        sim.atmosphere = lambda altitude_m: SEA_LEVEL
+        sim.atmosphere_law = UNIFORM_SEA_LEVEL
         sim.reset()
     model, full = sims
     assert model.dt_s * math.sqrt(RATIO) == pytest.approx(full.dt_s)
@@ -81,7 +81,7 @@ def test_the_drogue_trails_the_cargo_and_it_falls_at_the_closed_form_terminal_sp
     # body falls at the speed where drag balances weight: W = 1/2 rho V^2 (CT0 S0 + CD S_payload).
     model, _ = pair
     sim = model.build_simulator()
-    sim.atmosphere = lambda altitude_m: SEA_LEVEL
+    sim.atmosphere_law = UNIFORM_SEA_LEVEL
     sim.initial = (400.0,) + sim.initial[1:]
     sim.reset()
     for _ in range(8000):  # 20 s

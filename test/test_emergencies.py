@@ -13,6 +13,7 @@ from conftest import CONFIG, REPO
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.flight_log import columns
 from parafoil_sim_ros.model.jump import AAD_DESCENT_MPS
+from parafoil_sim_ros.model.observation import Flight
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 from parafoil_sim_ros.model.malfunctions import (END_CELL_REINFLATION_S, LINE_TWISTS_KICK_OUT_S,
                                                  PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, STOWED_BRAKE)
@@ -41,7 +42,7 @@ def fly(scenario, until_s=None):
         frame = session.step()
         observations.append(frame.observation)
         events += [(e.kind, frame.observation.t_s, e.detail) for e in frame.events]
-    return columns(observations), events
+    return columns(Flight.of(observations, scenario.dt_s)), events
 
 
 def after_line_stretch(cols, start_s, end_s):

@@ -9,14 +9,14 @@ from std_msgs.msg import String
 import ros_harness as rh
 from conftest import CONFIG, REPO
 from parafoil_sim_ros.flight_log import read_csv
-from parafoil_sim_ros.model.atmosphere import AirState, isa_1976
+from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values, isa_1976
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
 from parafoil_sim_ros.session import run_scenario
 from test_scenario_runner import run
 
 G = 9.80665
-SEA_LEVEL = AirState(1.225, 101325.0, 288.15)
+SEA_LEVEL = AirState(*air_values(UNIFORM_SEA_LEVEL, 0.0))
 JUMP = CONFIG / "scenarios" / "jump.yaml"
 
 
@@ -48,7 +48,7 @@ def test_freefall_reaches_the_closed_form_terminal_speed_in_air_of_one_density()
     # (100 s from 9000 m: the exit's horizontal speed decays about as exp(-g t / V_t), to 1e-6 m/s)
     sim = scenario(jump_text(**{"deploy_altitude_m: 1000": "deploy_altitude_m: 10",
                                 "altitude_m: 4000": "altitude_m: 9000"})).build_simulator()
-    sim.main.atmosphere = lambda altitude_m: SEA_LEVEL
+    sim.main.atmosphere_law = UNIFORM_SEA_LEVEL
     sim.reset()
     for _ in range(10000):
         observation = sim.step(0.0, 0.0)

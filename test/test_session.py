@@ -2,6 +2,7 @@
 headless runner built on it. No DDS here: the node only wires this to topics."""
 import math
 
+import numpy as np
 import pytest
 
 from conftest import CONFIG
@@ -100,15 +101,15 @@ def test_the_runner_flies_the_schedule_by_run_time_through_the_same_core(low_sce
         assert (session.step().observation.x == expected.x).all()
 
 
-def test_a_diverged_model_holds_its_last_state_and_reports_it(default_scenario, monkeypatch):
+def test_a_diverged_model_holds_its_last_state_and_reports_it(default_scenario):
     session = Session(default_scenario)
     session.start()
     session.step()
     held = session.frame.observation
-    from parafoil_sim_ros.model import simulator
-    monkeypatch.setattr(simulator, "propagate", lambda x, *a, **k: x * math.nan)
+    session.simulator.x[10:13] = 1e200  # body rates no step can integrate: the next state overflows
     frame = session.step()
-    assert [e.kind for e in frame.events] == ["diverged"] and frame.observation is held
+    assert [e.kind for e in frame.events] == ["diverged"]
+    assert np.array_equal(frame.observation.x, held.x) and frame.observation.t_s == held.t_s
     assert "non-finite" in session.status()["diverged"]
     assert session.step().clock_ns == frame.clock_ns + DT_NS  # still published, still counting
 
@@ -122,3 +123,29 @@ def test_a_bag_recorded_by_another_version_is_refused_for_re_simulation_naming_b
     reason = cannot_resimulate({**setup, "package_version": "0.2.0"})
     assert "0.2.0" in reason and __version__ in reason
     assert "switched on during the run" in cannot_resimulate({**setup, "run_start_stamp_ns": 20})
+
+
+def test_blocks_of_steps_and_single_steps_give_the_same_floats_through_noise_refills_and_a_wind_change(
+        default_scenario):
+    # The compiled frame takes many steps a call (the runner) or one (the node): 6000 steps cross the
+    # turbulence's 4096-step noise draw and many re-inversions of the generalized mass; a live wind
+    # change rides in the middle.
+    blocked, single = default_scenario.build_simulator(), default_scenario.build_simulator()
+    rows = []
+    for sim in (blocked, single):
+        sim.wind.change_mean(np.array([0.0, -4.0, 0.0]))
+    while len(rows) < 6000:
+        rows.extend(blocked.advance(np.full((6000 - len(rows), 2), 0.3)).rows)
+    for row in rows:
+        single.step(0.3, 0.3)
+        assert np.array_equal(single.observation.row(), row)
+    assert single.step_index == blocked.step_index == 6000
+
+
+def test_the_runners_landing_report_is_the_one_the_run_core_makes_step_by_step(low_scenario):
+    flight = run_scenario(low_scenario, block_steps=97)  # blocks that end anywhere, the touchdown's too
+    session = Session(low_scenario)
+    session.start()
+    while session.landing is None:
+        session.step()
+    assert flight.landing == session.landing and flight[-1].landed and len(flight) == session.simulator.step_index + 1

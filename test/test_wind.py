@@ -116,3 +116,11 @@ def test_turbulence_repeats_with_the_same_seed_and_after_a_reset_and_differs_wit
 def test_unknown_turbulence_intensity_is_named():
     with pytest.raises(ValueError, match="extreme"):
         DrydenTurbulence("extreme", 0)
+
+
+def test_noise_drawn_in_blocks_is_the_stream_of_one_draw_a_step():
+    turbulence = DrydenTurbulence("light", 9)
+    rng = np.random.default_rng(9)
+    rng.standard_normal(6)  # the stationary start's draws
+    drawn = turbulence.noise_ahead()
+    assert np.array_equal(drawn[:500], np.array([rng.standard_normal(4) for _ in range(500)]))

@@ -95,19 +95,32 @@ class StallState(NamedTuple):
 ATTACHED = StallState(False, 0.0)
 
 
-def advance_stall(stall, state, alpha_c_rad, delta_s, airspeed_mps, chord_m, dt_s):
-    """StallState after dt_s at canopy angle of attack alpha_c_rad (module docstring); stall is
-    the canopy file's Stall section."""
-    alpha_stall = stall.alpha_stall_rad - stall.alpha_stall_drop_full_brake_rad * delta_s
-    separated = state.separated
+def stall_law(stall):
+    """The canopy file's Stall section as stall_step takes it (a tuple of floats)."""
+    return (stall.alpha_stall_rad, stall.alpha_stall_drop_full_brake_rad, stall.reattachment_hysteresis_rad,
+            stall.separation_lag_chords, stall.reattachment_lag_chords)
+
+
+@njit(cache=True)
+def stall_step(law, separated, fraction, alpha_c_rad, delta_s, airspeed_mps, chord_m, dt_s):
+    """(separated, separated fraction) after dt_s at canopy angle of attack alpha_c_rad (module
+    docstring), from (separated, fraction) now; law is stall_law's."""
+    alpha_stall_rad, drop_full_brake_rad, hysteresis_rad, separation_lag_chords, reattachment_lag_chords = law
+    alpha_stall = alpha_stall_rad - drop_full_brake_rad * delta_s
     if alpha_c_rad > alpha_stall:
         separated = True
-    elif alpha_c_rad < alpha_stall - stall.reattachment_hysteresis_rad:
+    elif alpha_c_rad < alpha_stall - hysteresis_rad:
         separated = False
-    lag_chords = stall.separation_lag_chords if separated else stall.reattachment_lag_chords
+    lag_chords = separation_lag_chords if separated else reattachment_lag_chords
     time_constant_s = lag_chords * chord_m / max(airspeed_mps, MIN_STALL_AIRSPEED_MPS)
     target = 1.0 if separated else 0.0
-    return StallState(separated, target + (state.fraction - target) * math.exp(-dt_s / time_constant_s))
+    return separated, target + (fraction - target) * math.exp(-dt_s / time_constant_s)
+
+
+def advance_stall(stall, state, alpha_c_rad, delta_s, airspeed_mps, chord_m, dt_s):
+    """StallState after dt_s (stall_step); stall is the canopy file's Stall section."""
+    return StallState(*stall_step(stall_law(stall), state.separated, state.fraction, alpha_c_rad, delta_s,
+                                  airspeed_mps, chord_m, dt_s))
 
 
 @njit(cache=True)

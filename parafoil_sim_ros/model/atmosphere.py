@@ -10,6 +10,8 @@ Two laws, chosen by name (scenario key ``atmosphere``):
 import math
 from dataclasses import dataclass
 
+from numba import njit
+
 T0_K = 288.15
 P0_PA = 101325.0
 RHO0_KGPM3 = 1.2250
@@ -33,14 +35,25 @@ class AirState:
     temperature_k: float
 
 
+@njit(cache=True)
 def geopotential_altitude_m(altitude_m):
     """H = r0 h / (r0 + h) (ISA 1976 eq. 18)."""
     return EARTH_RADIUS_M * altitude_m / (EARTH_RADIUS_M + altitude_m)
 
 
-def isa_1976(altitude_m):
-    """ISA 1976 air state up to 20 km geometric altitude."""
-    h_geo = geopotential_altitude_m(altitude_m)
+# The laws, by number for the compiled stepper. UNIFORM_SEA_LEVEL, the ISA's sea-level air at every
+# height, is not offered to scenario files: it is for checks against closed forms in air of one density.
+ISA, SEED_LINEAR, UNIFORM_SEA_LEVEL = 0, 1, 2
+LAWS = {"isa": ISA, "seed_linear": SEED_LINEAR, "uniform_sea_level": UNIFORM_SEA_LEVEL}
+
+
+@njit(cache=True)
+def air_values(law, altitude_m):
+    """(rho [kg/m^3], pressure [Pa], temperature [K]) of a law at altitude_m.
+
+    ISA 1976 up to 20 km geometric altitude; the seed's law replaces only the density.
+    """
+    h_geo = geopotential_altitude_m(altitude_m) if law != UNIFORM_SEA_LEVEL else 0.0
     if h_geo <= TROPOPAUSE_H_M:
         temperature_k = T0_K - LAPSE_KPM * h_geo
         pressure_pa = P0_PA * (temperature_k / T0_K) ** PRESSURE_EXPONENT
@@ -48,21 +61,29 @@ def isa_1976(altitude_m):
         temperature_k = T_TROPOPAUSE_K
         pressure_pa = P_TROPOPAUSE_PA * math.exp(
             -G0_MPS2 * (h_geo - TROPOPAUSE_H_M) / (R_AIR_JPKGK * T_TROPOPAUSE_K))
-    return AirState(pressure_pa / (R_AIR_JPKGK * temperature_k), pressure_pa, temperature_k)
+    rho_kgpm3 = 1.2 - altitude_m / 17500.0 if law == SEED_LINEAR else pressure_pa / (R_AIR_JPKGK * temperature_k)
+    return rho_kgpm3, pressure_pa, temperature_k
 
 
-def seed_linear(altitude_m):
-    """Seed density law rho = 1.2 - h/17500 with ISA pressure and temperature."""
-    isa = isa_1976(altitude_m)
-    return AirState(1.2 - altitude_m / 17500.0, isa.pressure_pa, isa.temperature_k)
-
-
-ATMOSPHERES = {"isa": isa_1976, "seed_linear": seed_linear}
+def atmosphere_law(name):
+    """The law number of a scenario's ``atmosphere`` key."""
+    try:
+        return LAWS[name]
+    except KeyError:
+        raise ValueError(f"atmosphere: unknown law {name!r}; choose one of {sorted(LAWS)}") from None
 
 
 def atmosphere_by_name(name):
-    """The air-state function for a scenario's ``atmosphere`` key."""
-    try:
-        return ATMOSPHERES[name]
-    except KeyError:
-        raise ValueError(f"atmosphere: unknown law {name!r}; choose one of {sorted(ATMOSPHERES)}") from None
+    """The air-state function (altitude [m] -> AirState) of a scenario's ``atmosphere`` key."""
+    law = atmosphere_law(name)
+    return lambda altitude_m: AirState(*air_values(law, altitude_m))
+
+
+def isa_1976(altitude_m):
+    """ISA 1976 air state up to 20 km geometric altitude."""
+    return AirState(*air_values(ISA, altitude_m))
+
+
+def seed_linear(altitude_m):
+    """The seed's density law rho = 1.2 - h/17500 with ISA pressure and temperature."""
+    return AirState(*air_values(SEED_LINEAR, altitude_m))

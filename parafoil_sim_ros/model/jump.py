@@ -49,7 +49,8 @@ from .atmosphere import G0_MPS2
 from .integrator import CLASSIC_RK4, runge_kutta_step
 from .malfunctions import MODELS, Malfunction
 from .rotation import dcm_body_to_ned, heading_rad, quaternion_from_euler
-from .simulator import DEPLOYING, FREEFALL, Observation, Touchdown, load_factor
+from .observation import DEPLOYING, FREEFALL, Observation, StepBlock, Touchdown
+from .simulator import load_factor
 from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import TogglePositions, check_toggle
 from .wind import wind_at
@@ -181,6 +182,15 @@ class JumpSimulator:
         return f"main released at {self.observation.height_m:.0f} m"
 
     # -- steps ---------------------------------------------------------------------------------
+    def advance(self, commands):
+        """Steps as ParafoilSimulator.advance takes them: the flying canopy's, else one in freefall."""
+        if self.flying is None:
+            return StepBlock.of(self.step(*commands[0]), self.dt_s)
+        block = self.flying.advance(commands)
+        self.observation, self.step_index, self.touchdown = (self.flying.observation, self.flying.step_index,
+                                                             self.flying.touchdown)
+        return block
+
     def step(self, left_command, right_command):
         """One dt_s; the toggle commands act only once a canopy is out."""
         if self.flying is not None:

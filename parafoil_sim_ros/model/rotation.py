@@ -52,17 +52,26 @@ def quaternion_from_euler(roll_rad, pitch_rad, yaw_rad):
 
 
 def euler_from_quaternion(q_b2n):
-    """(roll, pitch, yaw) [rad] of the 3-2-1 sequence; pitch is clipped at +-pi/2, never NaN."""
-    w, x, y, z = q_b2n
-    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
-    return roll, pitch, heading_rad(np.asarray(q_b2n))
+    """(roll, pitch, yaw) [rad] of the 3-2-1 sequence; pitch is clipped at +-pi/2, never NaN.
+    q_b2n is one quaternion (4,) or a stack (..., 4), which gives arrays."""
+    q = np.asarray(q_b2n, dtype=float)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return roll, pitch, yaw
+
+
+@njit(cache=True)
+def heading_of(q_b2n):
+    """NED yaw [rad] of a unit quaternion, shape (4,) (the Euler yaw, without forming the other two)."""
+    w, x, y, z = q_b2n[0], q_b2n[1], q_b2n[2], q_b2n[3]
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def heading_rad(q_b2n):
-    """NED yaw [rad] of a unit quaternion (the Euler yaw, without forming the other two)."""
-    w, x, y, z = q_b2n.tolist()
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    """NED yaw [rad] of a unit quaternion (heading_of, for any sequence of four numbers)."""
+    return heading_of(np.asarray(q_b2n, dtype=float))
 
 
 @njit(cache=True)
@@ -74,15 +83,16 @@ def point_down_m(x, r_from_cg_m):
 
 
 def quaternion_multiply(a, b):
-    """Hamilton product a (x) b of two quaternions, shape (4,)."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array([
+    """Hamilton product a (x) b of two quaternions (4,) or stacks of them (..., 4)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    return np.stack((
         aw * bw - ax * bx - ay * by - az * bz,
         aw * bx + ax * bw + ay * bz - az * by,
         aw * by - ax * bz + ay * bw + az * bx,
         aw * bz + ax * by - ay * bx + az * bw,
-    ])
+    ), axis=-1)
 
 
 @njit(cache=True)

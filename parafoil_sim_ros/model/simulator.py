@@ -14,26 +14,34 @@ Inputs that come from the first four models are held over the step (zero-order h
 100 Hz frame-based simulator does, except the gusts, which change linearly over it so that the
 canopy feels their rate (the apparent-mass gust load). The physics depends only on the number of steps taken and
 the commands given at each, never on wall-clock time.
+
+The frame is one compiled function (advance_canopy) that takes many steps in a call, so a headless
+run or a batch pays Python's cost once per block of steps, not per step; the live node calls it for
+one step at a time. Either way every step runs the same compiled code and gives the same floats.
+The generalized mass is inverted in Python between calls, when rho has moved (MASS_STALE).
 """
 import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy.optimize import fsolve
 
-from .aerodynamics import ATTACHED, ROUND, StallState, advance_stall, aero_parameters
-from .atmosphere import G0_MPS2, atmosphere_by_name
+from .aerodynamics import ATTACHED, ROUND, StallState, aero_parameters, stall_law, stall_step
+from .atmosphere import G0_MPS2, AirState, air_values, atmosphere_law
 from .equations_of_motion import StepInputs, air_data, generalized_mass, state_derivative, step_inputs
 from .integrator import CLASSIC_RK4, propagate
 from .mass_properties import system_mass_properties
-from .rotation import dcm_body_to_ned, euler_from_quaternion, heading_rad, point_down_m, quaternion_from_euler
+from .observation import FREEFALL, Observation  # noqa: F401  (the stepper's outputs, named here too)
+from .observation import (DEPLOYING, FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
+                          ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_WIDTH,
+                          ROW_X, StepBlock, Touchdown)
+from .rotation import dcm_body_to_ned, heading_of, matvec, point_down_m, quaternion_from_euler
 from .state import OMEGA, QUATERNION, VELOCITY, make_state, normalized
-from .toggles import TogglePositions, check_toggle, deflections, rate_limited
-from .wind import WindField
+from .toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
+from .wind import WindField, advance_wind
 
 DEFAULT_STEP_S = 0.01
-# The phases of a run before it lands (jump.py has the first two).
-FREEFALL, DEPLOYING, FLYING = "freefall", "deploying", "flying"
 # The generalized mass is re-inverted when rho has changed by more than this fraction since the
 # last inversion (about every metre of altitude in the ISA): apparent mass tracks rho to 1e-4.
 RHO_REFACTOR_TOLERANCE = 1e-4
@@ -48,50 +56,6 @@ class SimulationDiverged(RuntimeError):
                          "the last finite state is kept")
         self.step_index = step_index
         self.t_s = t_s
-
-
-@dataclass(frozen=True)
-class Touchdown:
-    t_s: float
-    vertical_speed_mps: float
-    horizontal_speed_mps: float
-
-
-@dataclass(frozen=True)
-class Observation:
-    """Everything an output needs after one step; vectors in NED / FRD as in the model."""
-
-    step_index: int
-    t_s: float
-    x: np.ndarray
-    toggles: TogglePositions
-    airspeed_mps: float
-    alpha_rad: float
-    beta_rad: float
-    stall_fraction: float
-    v_air_frd_mps: np.ndarray
-    wind_ned_mps: np.ndarray
-    rho_kgpm3: float
-    pressure_pa: float
-    temperature_k: float
-    landed: bool
-    touchdown: Touchdown = None
-    phase: str = FLYING            # FREEFALL, DEPLOYING (jump.py) or FLYING; landed is `landed`
-    canopy: str = "main"           # the canopy overhead: none (freefall), main or reserve
-    load_factor: float = 1.0       # |a - g| / g of the c.g. over the last step
-    malfunction: str = "none"      # the malfunction in force (malfunctions.py), or none
-
-    @property
-    def height_m(self):
-        return -self.x[2]
-
-    @property
-    def velocity_ned_mps(self):
-        return dcm_body_to_ned(self.x[QUATERNION]) @ self.x[VELOCITY]
-
-    @property
-    def euler_ned_rad(self):
-        return euler_from_quaternion(self.x[QUATERNION])
 
 
 class ParafoilSimulator:
@@ -123,7 +87,7 @@ class ParafoilSimulator:
         self.canopy = canopy
         self.aero = aero_parameters(canopy)
         self.mass_props = system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2)
-        self.atmosphere = atmosphere_by_name(atmosphere)
+        self.atmosphere_law = atmosphere_law(atmosphere)
         self.wind = wind if wind is not None else WindField(np.zeros(3))
         self.dt_s = dt_s
         self.table = table
@@ -132,8 +96,18 @@ class ParafoilSimulator:
         self.initial_velocity_ned_mps = initial_velocity_ned_mps
         # A round canopy's flow is separated by design: no stall model, the flow state stays ATTACHED.
         self.stall_model = canopy.stall
+        controls = canopy.controls
+        self.kernel_controls = (float(controls.toggle_rate_limit_per_s), float(controls.toggle_lag_s),
+                                BRAKE_MAPPINGS[controls.brake_mapping], float(canopy.geometry.span_m))
+        self.kernel_stall = ((True, tuple(float(v) for v in stall_law(canopy.stall))) if canopy.stall is not None
+                             else (False, (0.0,) * 5))
+        self.carried = np.zeros(CARRIED)
         self.role = "main"  # or "reserve" (jump.py): what the observations call this canopy
         self.reset()
+
+    def atmosphere(self, altitude_m):
+        """The AirState of this simulator's atmosphere law at altitude_m."""
+        return AirState(*air_values(self.atmosphere_law, altitude_m))
 
     # -- an opening canopy (jump.py) --------------------------------------------------------------
     def begin_opening(self, x, step_index, inflation_s, malfunction=None):
@@ -142,7 +116,7 @@ class ParafoilSimulator:
         (malfunctions.Malfunction) until it clears."""
         self.x = normalized(np.array(x, dtype=float))
         self.step_index = step_index
-        self.touchdown = None
+        self.touchdown = self.diverged = None
         self.toggles = TogglePositions(0.0, 0.0)
         self.stall = StallState(True, 1.0) if self.stall_model is not None else ATTACHED
         self.inflation_s, self.opening_elapsed_s = float(inflation_s), 0.0
@@ -175,7 +149,7 @@ class ParafoilSimulator:
         self.step_index = 0
         self.toggles = TogglePositions(0.0, 0.0)
         self.stall = ATTACHED
-        self.touchdown = None
+        self.touchdown = self.diverged = None
         self.inflation_s, self.opening_elapsed_s = 0.0, 0.0
         self.malfunction = None
         air = self.atmosphere(altitude_m + self.ground_elevation_m)
@@ -195,80 +169,103 @@ class ParafoilSimulator:
         self.observation = self._observe(air, self.wind.now(), 0.0)
         return self.observation
 
-    # -- one frame ------------------------------------------------------------------------
+    # -- steps ----------------------------------------------------------------------------
+    @property
+    def toggles(self):
+        return TogglePositions(float(self.carried[CARRY_TOGGLE_LEFT]), float(self.carried[CARRY_TOGGLE_RIGHT]))
+
+    @toggles.setter
+    def toggles(self, positions):
+        self.carried[CARRY_TOGGLE_LEFT], self.carried[CARRY_TOGGLE_RIGHT] = positions.left, positions.right
+
+    @property
+    def stall(self):
+        return StallState(bool(self.carried[CARRY_SEPARATED]), float(self.carried[CARRY_STALL_FRACTION]))
+
+    @stall.setter
+    def stall(self, state):
+        self.carried[CARRY_SEPARATED], self.carried[CARRY_STALL_FRACTION] = float(state.separated), state.fraction
+
     def step(self, left_command, right_command):
         """Advance one dt_s with the given toggle commands in [0, 1]; return the Observation."""
-        left_command = check_toggle("left", left_command)
-        right_command = check_toggle("right", right_command)
+        commands = np.array([[check_toggle("left", left_command), check_toggle("right", right_command)]])
+        self.advance(commands)
+        return self.observation
+
+    def advance(self, commands):
+        """Take up to len(commands) steps, step i with the toggle commands commands[i] (an (n, 2)
+        array of numbers in [0, 1], checked by the caller); the StepBlock of those taken. At least
+        one is taken; fewer than asked when the payload touches down (the touchdown's is the last
+        row) and while the canopy opens or malfunctions, when each step is taken on its own.
+        Raises SimulationDiverged at a step that would make the state non-finite (the steps before
+        it are returned first)."""
+        if self.diverged is not None:
+            raise self.diverged
         if self.touchdown is not None:
             self.step_index += 1
             self.observation = self._landed_observation()
-            return self.observation
-
-        dt = self.dt_s
-        controls = self.canopy.controls
-        self.toggles = rate_limited(self.toggles, left_command, right_command, controls.toggle_rate_limit_per_s, dt,
-                                    controls.toggle_lag_s)
-        height = -self.x[2]
-        air = self.atmosphere(height + self.ground_elevation_m)
-        wind = self.wind.step(height, self.observation.airspeed_mps, heading_rad(self.x[QUATERNION]),
-                              self.canopy.geometry.span_m, dt)
-        if abs(air.rho_kgpm3 / self._mass_rho - 1.0) > RHO_REFACTOR_TOLERANCE:
-            self._mass_rho = air.rho_kgpm3
-            self._mass = generalized_mass(self.mass_props, air.rho_kgpm3)
-        edges = self.toggles if self.malfunction is None else self.malfunction.trailing_edges(self.toggles)
-        delta_s, delta_a = deflections(edges, controls.brake_mapping)
-        if self.malfunction is not None and self.malfunction.model.flow_separated:
-            self.stall = StallState(True, 1.0)
-        elif self.stall_model is not None:
-            self.stall = advance_stall(self.stall_model, self.stall, self._canopy_alpha_rad + self.aero.rigging_angle_rad,
-                                       delta_s, self._canopy_airspeed_mps, self.aero.chord_m, dt)
-        aero, mass = (self.aero, self._mass) if self.inflated_fraction >= 1.0 else self._opening(air.rho_kgpm3)
-        inputs = StepInputs(wind, air.rho_kgpm3, delta_s, delta_a, self.stall.fraction, *mass)
-        x_next = propagate(self.x, dt, self.table, self.mass_props, aero, inputs)
-        self.opening_elapsed_s += dt
-        if self.malfunction is not None:
-            self.malfunction = self.malfunction.after(self.toggles, dt)
-        if not math.isfinite(x_next.sum()):  # a sum is finite only when every entry is
+            return StepBlock.of(self.observation, self.dt_s)
+        steady = self.inflated_fraction >= 1.0 and self.malfunction is None
+        wanted = len(commands) if steady else 1
+        rows = np.empty((wanted, ROW_WIDTH))
+        first, taken, status = self.step_index + 1, 0, RAN
+        while taken < wanted and status == RAN:
+            if steady:
+                aero, mass, mass_rho = self.aero, self._mass, self._mass_rho
+            else:
+                mass_rho = air_values(self.atmosphere_law, -self.x[2] + self.ground_elevation_m)[0]
+                aero, mass = self._opening(mass_rho)
+            wind_state, noise = self.wind.kernel_state()
+            steps, status = advance_canopy(
+                self.x, self.carried, commands[taken:wanted], rows[taken:], wind_state, noise,
+                self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m, self.mass_props, aero,
+                mass, mass_rho, self.table, self.kernel_controls, self.kernel_stall, self._kernel_edges(), self.dt_s)
+            self.wind.used_noise(steps)
+            taken += steps
+            if status == MASS_STALE:
+                self._mass_rho = air_values(self.atmosphere_law, -self.x[2] + self.ground_elevation_m)[0]
+                self._mass = generalized_mass(self.mass_props, self._mass_rho)
+                status = RAN
+            elif status == NOISE_USED:
+                status = RAN
+        if status == DIVERGED:
             names = ["north", "east", "down", "qw", "qx", "qy", "qz", "u", "v", "w", "p", "q", "r"]
-            raise SimulationDiverged(self.step_index + 1, (self.step_index + 1) * dt,
-                                     [n for n, ok in zip(names, np.isfinite(x_next)) if not ok])
-        self.step_index += 1
-        load = load_factor(self.observation.velocity_ned_mps, dcm_body_to_ned(x_next[QUATERNION]) @ x_next[VELOCITY],
-                           dt)
-        if self._payload_down_m(x_next) >= 0.0:
-            self._touch_down(x_next)
-        else:
-            self.x = x_next
-        self.observation = self._observe(air, wind, dt, load)
-        return self.observation
+            self.diverged = SimulationDiverged(first + taken, (first + taken) * self.dt_s,
+                                               [n for n, ok in zip(names, np.isfinite(rows[taken, ROW_X])) if not ok])
+            if taken == 0:
+                raise self.diverged
+        self.step_index += taken
+        self.opening_elapsed_s += taken * self.dt_s
+        if self.malfunction is not None:
+            self.malfunction = self.malfunction.after(self.toggles, self.dt_s)
+        if status == TOUCHED_DOWN:
+            c = self.carried
+            self.touchdown = Touchdown((self.step_index - 1 + c[CARRY_TOUCHDOWN_FRACTION]) * self.dt_s,
+                                       float(c[CARRY_TOUCHDOWN_DOWN_MPS]), float(c[CARRY_TOUCHDOWN_HORIZONTAL_MPS]))
+        block = StepBlock(first, self.dt_s, rows[:taken], DEPLOYING if self.opening_elapsed_s < self.inflation_s
+                          else FLYING, self.role, "none" if self.malfunction is None else self.malfunction.kind,
+                          taken - 1 if status == TOUCHED_DOWN else taken, self.touchdown)
+        self.observation = block.observation(taken - 1)
+        return block
 
-    def _payload_down_m(self, x):
-        """NED down coordinate of the payload (the jumper's feet touch the ground first)."""
-        return point_down_m(x, self.mass_props.r_payload_from_cg_m)
+    def _kernel_edges(self):
+        """(held left edge, held right edge, toggles act, flow separated) of the malfunction in force."""
+        if self.malfunction is None:
+            return NO_MALFUNCTION
+        model = self.malfunction.model
+        held = (model.held_edge, 0.0) if self.malfunction.side == "left" else (0.0, model.held_edge)
+        return (*held, model.toggles_act, model.flow_separated)
 
-    def _touch_down(self, x_next):
-        """Interpolate to the payload's ground crossing; the system then rests there until reset."""
-        down_before, down_after = self._payload_down_m(self.x), self._payload_down_m(x_next)
-        fraction = down_before / (down_before - down_after)
-        x_contact = normalized(self.x + fraction * (x_next - self.x))
-        v_ned = dcm_body_to_ned(x_contact[QUATERNION]) @ x_contact[VELOCITY]
-        self.touchdown = Touchdown((self.step_index - 1 + fraction) * self.dt_s, float(v_ned[2]),
-                                   float(math.hypot(v_ned[0], v_ned[1])))
-        x_contact[VELOCITY] = 0.0
-        x_contact[OMEGA] = 0.0
-        self.x = x_contact
-
-    def _observe(self, air, wind, tau_s, load=1.0):
+    def _observe(self, air, wind, tau_s):
         """The Observation of the present state, with the wind at the canopy tau_s into the step."""
-        wind_ned, v_air, (airspeed, alpha, beta), (self._canopy_airspeed_mps, self._canopy_alpha_rad) = air_data(
-            self.x, self.mass_props, wind, tau_s)
+        wind_ned, v_air, (airspeed, alpha, beta), canopy = air_data(self.x, self.mass_props, wind, tau_s)
+        self.carried[CARRY_AIRSPEED] = airspeed
+        self.carried[CARRY_CANOPY_AIRSPEED], self.carried[CARRY_CANOPY_ALPHA] = canopy
         return Observation(self.step_index, self.step_index * self.dt_s, self.x.copy(), self.toggles,
                            airspeed, alpha, beta, self.stall.fraction, v_air, wind_ned,
-                           air.rho_kgpm3, air.pressure_pa, air.temperature_k,
-                           self.touchdown is not None, self.touchdown,
+                           air.rho_kgpm3, air.pressure_pa, air.temperature_k, False, None,
                            phase=DEPLOYING if self.opening_elapsed_s < self.inflation_s else FLYING, canopy=self.role,
-                           load_factor=load, malfunction="none" if self.malfunction is None else self.malfunction.kind)
+                           malfunction="none" if self.malfunction is None else self.malfunction.kind)
 
     def _landed_observation(self):
         previous = self.observation
@@ -277,11 +274,104 @@ class ParafoilSimulator:
                            previous.pressure_pa, previous.temperature_k, True, self.touchdown, canopy=self.role)
 
 
-def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s, gravity_mps2=G0_MPS2):
+# What one step carries to the next besides the state x and the wind (ParafoilSimulator.carried):
+# the toggle positions, the stall state, the airspeeds and canopy angle of attack of the step's end
+# (the next step's turbulence and stall are judged by them), and a touchdown's interpolation.
+(CARRY_TOGGLE_LEFT, CARRY_TOGGLE_RIGHT, CARRY_SEPARATED, CARRY_STALL_FRACTION, CARRY_AIRSPEED, CARRY_CANOPY_AIRSPEED,
+ CARRY_CANOPY_ALPHA, CARRY_TOUCHDOWN_FRACTION, CARRY_TOUCHDOWN_DOWN_MPS, CARRY_TOUCHDOWN_HORIZONTAL_MPS) = range(10)
+CARRIED = 10
+# How a call of advance_canopy ended: every step taken; stopped before a step because the air
+# density has moved RHO_REFACTOR_TOLERANCE from the generalized mass's, or the drawn noise is used
+# up; the last step touched down; the step after the last would make the state non-finite (it is
+# written to the next row, the state keeps the last finite one).
+RAN, MASS_STALE, NOISE_USED, TOUCHED_DOWN, DIVERGED = range(5)
+NO_MALFUNCTION = (0.0, 0.0, True, False)
+ZERO_3 = np.zeros(3)
+
+
+@njit(cache=True)
+def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s):
     """|a - g| / g over a step: the specific force the payload feels, in g (1 in steady flight)."""
-    accel = (np.asarray(v_after_ned_mps) - np.asarray(v_before_ned_mps)) / dt_s
-    accel[2] -= gravity_mps2
-    return float(np.linalg.norm(accel) / gravity_mps2)
+    accel = (v_after_ned_mps - v_before_ned_mps) / dt_s
+    accel[2] -= G0_MPS2
+    return math.sqrt(accel[0] ** 2 + accel[1] ** 2 + accel[2] ** 2) / G0_MPS2
+
+
+@njit(cache=True)
+def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m,
+                   mass_props, aero, mass, mass_rho_kgpm3, table, controls, stall, edges, dt_s):
+    """The frame, compiled: up to len(commands) steps of the models in order (module docstring),
+    advancing x, carried and the wind state in place and writing row k (ROW_*) of step k; returns
+    (steps taken, how it ended: RAN, MASS_STALE, NOISE_USED, TOUCHED_DOWN or DIVERGED).
+
+    mass is the generalized mass (M_a, I_a, inverse) formed at mass_rho_kgpm3; controls are (toggle
+    rate limit [1/s], toggle lag [s], brake mapping, span [m]); stall is (has a stall model,
+    aerodynamics.stall_law); edges are a malfunction's (_kernel_edges).
+    """
+    rate_limit_per_s, lag_s, brake_mapping, span_m = controls
+    has_stall, law = stall
+    held_left, held_right, toggles_act, flow_separated = edges
+    fluid_mass, fluid_inertia, mass_matrix_inverse = mass
+    r_payload = mass_props.r_payload_from_cg_m
+    for k in range(commands.shape[0]):
+        if turbulent and k >= noise.shape[0]:
+            return k, NOISE_USED
+        height = -x[2]
+        rho, pressure, temperature = air_values(atmosphere_law, height + ground_elevation_m)
+        if abs(rho / mass_rho_kgpm3 - 1.0) > RHO_REFACTOR_TOLERANCE:
+            return k, MASS_STALE
+        left, right = follow_commands(carried[CARRY_TOGGLE_LEFT], carried[CARRY_TOGGLE_RIGHT], commands[k, 0],
+                                      commands[k, 1], rate_limit_per_s, dt_s, lag_s)
+        carried[CARRY_TOGGLE_LEFT], carried[CARRY_TOGGLE_RIGHT] = left, right
+        wind = advance_wind(wind_state, noise[k if turbulent else 0], height, carried[CARRY_AIRSPEED],
+                            heading_of(x[3:7]), span_m, dt_s)
+        delta_s, delta_a = deflection_values(max(left if toggles_act else 0.0, held_left),
+                                             max(right if toggles_act else 0.0, held_right), brake_mapping)
+        if flow_separated:
+            carried[CARRY_SEPARATED], carried[CARRY_STALL_FRACTION] = 1.0, 1.0
+        elif has_stall:
+            separated, fraction = stall_step(law, carried[CARRY_SEPARATED] != 0.0, carried[CARRY_STALL_FRACTION],
+                                             carried[CARRY_CANOPY_ALPHA] + aero.rigging_angle_rad, delta_s,
+                                             carried[CARRY_CANOPY_AIRSPEED], aero.chord_m, dt_s)
+            carried[CARRY_SEPARATED], carried[CARRY_STALL_FRACTION] = 1.0 if separated else 0.0, fraction
+        inputs = StepInputs(wind, rho, delta_s, delta_a, carried[CARRY_STALL_FRACTION], fluid_mass, fluid_inertia,
+                            mass_matrix_inverse, True, ZERO_3, ZERO_3, G0_MPS2)
+        x_next = propagate(x, dt_s, table, mass_props, aero, inputs)
+        if not np.isfinite(np.sum(x_next)):  # a sum is finite only when every entry is
+            rows[k, 0:13] = x_next
+            return k, DIVERGED
+        load = load_factor(matvec(dcm_body_to_ned(x[3:7]), x[7:10]),
+                           matvec(dcm_body_to_ned(x_next[3:7]), x_next[7:10]), dt_s)
+        down_before, down_after = point_down_m(x, r_payload), point_down_m(x_next, r_payload)
+        touched_down = down_after >= 0.0
+        if touched_down:
+            # Interpolated to the payload's ground crossing; the system then rests there until reset.
+            fraction = down_before / (down_before - down_after)
+            x[:] = x + fraction * (x_next - x)
+            x[3:7] /= np.sqrt(np.sum(x[3:7] ** 2))
+            v_ned = matvec(dcm_body_to_ned(x[3:7]), x[7:10])
+            carried[CARRY_TOUCHDOWN_FRACTION] = fraction
+            carried[CARRY_TOUCHDOWN_DOWN_MPS] = v_ned[2]
+            carried[CARRY_TOUCHDOWN_HORIZONTAL_MPS] = math.hypot(v_ned[0], v_ned[1])
+            x[7:13] = 0.0
+        else:
+            x[:] = x_next
+        wind_ned, v_air, angles, canopy = air_data(x, mass_props, wind, dt_s)
+        carried[CARRY_AIRSPEED] = angles[0]
+        carried[CARRY_CANOPY_AIRSPEED], carried[CARRY_CANOPY_ALPHA] = canopy
+        row = rows[k]  # the ROW_* layout; its slices written out, as the compiled code needs
+        row[0:13] = x
+        row[ROW_TOGGLE_LEFT], row[ROW_TOGGLE_RIGHT] = left, right
+        row[ROW_AIRSPEED], row[ROW_ALPHA], row[ROW_BETA] = angles
+        row[ROW_STALL_FRACTION] = carried[CARRY_STALL_FRACTION]
+        row[19:22] = v_air
+        row[22:25] = wind_ned
+        row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature
+        row[ROW_LOAD_FACTOR] = load
+        row[29:32] = matvec(dcm_body_to_ned(x[3:7]), x[7:10])
+        if touched_down:
+            return k + 1, TOUCHED_DOWN
+    return commands.shape[0], RAN
 
 
 def trim_glide(aero, mass_props, rho_kgpm3, delta_s=0.0):

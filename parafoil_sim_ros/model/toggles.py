@@ -18,6 +18,8 @@ Montalvo & Costello 2015: T 2.0 s, 16 cm/s of 68 cm travel).
 import math
 from dataclasses import dataclass
 
+from numba import njit
+
 
 def check_toggle(name, value):
     """A toggle command as a float in [0, 1], or ValueError naming the toggle."""
@@ -34,23 +36,38 @@ class TogglePositions:
     right: float
 
 
-BRAKE_MAPPINGS = {"min": lambda left, right: min(left, right),
-                  "mean": lambda left, right: 0.5 * (left + right)}
+# The brake mappings, by number for the compiled stepper.
+MIN, MEAN = 0, 1
+BRAKE_MAPPINGS = {"min": MIN, "mean": MEAN}
+
+
+@njit(cache=True)
+def deflection_values(left, right, mapping):
+    """(delta_s, delta_a) of toggle positions under a brake mapping's number."""
+    return (min(left, right) if mapping == MIN else 0.5 * (left + right)), right - left
 
 
 def deflections(positions, brake_mapping):
     """(delta_s, delta_a) of toggle positions under a canopy's brake mapping."""
-    return BRAKE_MAPPINGS[brake_mapping](positions.left, positions.right), positions.right - positions.left
+    return deflection_values(positions.left, positions.right, BRAKE_MAPPINGS[brake_mapping])
 
 
+@njit(cache=True)
 def _follow(position, command, lag_fraction, max_change):
     return position + max(-max_change, min(max_change, lag_fraction * (command - position)))
 
 
-def rate_limited(positions, left_command, right_command, rate_limit_per_s, dt_s, lag_s=0.0):
-    """Toggle positions after dt_s, each moving toward its command through a first-order lag of
-    lag_s (none at 0) at most rate_limit_per_s."""
+@njit(cache=True)
+def follow_commands(left, right, left_command, right_command, rate_limit_per_s, dt_s, lag_s):
+    """(left, right) positions after dt_s, each moving toward its command through a first-order
+    lag of lag_s (none at 0) at most rate_limit_per_s."""
     max_change = rate_limit_per_s * dt_s
     lag_fraction = 1.0 - math.exp(-dt_s / lag_s) if lag_s > 0.0 else 1.0
-    return TogglePositions(_follow(positions.left, left_command, lag_fraction, max_change),
-                           _follow(positions.right, right_command, lag_fraction, max_change))
+    return (_follow(left, left_command, lag_fraction, max_change),
+            _follow(right, right_command, lag_fraction, max_change))
+
+
+def rate_limited(positions, left_command, right_command, rate_limit_per_s, dt_s, lag_s=0.0):
+    """TogglePositions after dt_s (follow_commands)."""
+    return TogglePositions(*follow_commands(positions.left, positions.right, left_command, right_command,
+                                            rate_limit_per_s, dt_s, lag_s))

@@ -123,9 +123,13 @@ def wind_at(wind, height_m, climb_rate_mps, tau_s):
     return value, rate
 
 
-def exceedance_sigma_mps(altitude_m, intensity):
-    """MIL-F-8785C high-altitude sigma [m/s] at altitude_m, interpolated in the exceedance table."""
-    return FT_M * float(np.interp(altitude_m / FT_M, EXCEEDANCE_ALTITUDES_FT, EXCEEDANCE_SIGMA_FTPS[intensity]))
+class DrydenParameters(NamedTuple):
+    """The constants of one named turbulence intensity, for the compiled filters."""
+
+    friction_velocity_mps: float
+    boundary_layer_depth_m: float
+    exceedance_altitudes_ft: np.ndarray
+    exceedance_sigma_ftps: np.ndarray
 
 
 @lru_cache(maxsize=None)
@@ -139,33 +143,51 @@ def boundary_layer_depth_m(intensity):
     return 0.3 * friction_velocity_mps(intensity) / CORIOLIS_PER_S
 
 
-def dryden_scales_and_sigmas(height_m, intensity):
-    """((L_u, L_v, L_w) [m], (sigma_u, sigma_v, sigma_w) [m/s]) at height_m above ground.
+@lru_cache(maxsize=None)
+def dryden_parameters(intensity):
+    """DrydenParameters of a named intensity (light, moderate, severe)."""
+    return DrydenParameters(friction_velocity_mps(intensity), boundary_layer_depth_m(intensity),
+                            np.array(EXCEEDANCE_ALTITUDES_FT), np.array(EXCEEDANCE_SIGMA_FTPS[intensity]))
+
+
+@njit(cache=True)
+def scales_and_sigmas(height_m, parameters):
+    """(L_u, L_w [m], sigma_u, sigma_w [m/s]) at height_m above ground (L_v = L_w, sigma_v = sigma_w).
 
     In the boundary layer, Hanna's (1982) neutral profiles: sigma_u = 2.0 u* exp(-3 f z / u*),
     sigma_v = sigma_w = 1.3 u* exp(-2 f z / u*), Lagrangian time T_L = 0.5 z / sigma_w /
     (1 + 15 f z / u*), and the scales L = T_L sigma / 0.5 that give each component that T_L.
     Near the ground this is MIL-F-8785C's low-altitude model (sigma_w = 0.1 W20, L_w = z). Above
-    the boundary layer, MIL-F-8785C's free atmosphere: L = 1750 ft and the exceedance table;
-    blended linearly between h and 2 h.
+    the boundary layer, MIL-F-8785C's free atmosphere: L = 1750 ft and the exceedance table
+    (interpolated in altitude); blended linearly between h and 2 h.
     """
     z = max(height_m, MIN_TURBULENCE_HEIGHT_FT * FT_M)
-    u_star = friction_velocity_mps(intensity)
-    depth = boundary_layer_depth_m(intensity)
+    u_star = parameters.friction_velocity_mps
+    depth = parameters.boundary_layer_depth_m
     height_ratio = CORIOLIS_PER_S * min(z, depth) / u_star
     sigma_u = 2.0 * u_star * math.exp(-3.0 * height_ratio)
     sigma_w = 1.3 * u_star * math.exp(-2.0 * height_ratio)
     lagrangian_s = 0.5 * min(z, depth) / sigma_w / (1.0 + 15.0 * height_ratio)
-    length_u, length_w = (sigma_u * lagrangian_s / LAGRANGIAN_SCALE_FACTOR,
-                          sigma_w * lagrangian_s / LAGRANGIAN_SCALE_FACTOR)
+    length_u = sigma_u * lagrangian_s / LAGRANGIAN_SCALE_FACTOR
+    length_w = sigma_w * lagrangian_s / LAGRANGIAN_SCALE_FACTOR
     blend = min(max((z - depth) / depth, 0.0), 1.0)
     if blend > 0.0:
-        high_length, high_sigma = HIGH_ALTITUDE_SCALE_FT * FT_M, exceedance_sigma_mps(z, intensity)
-        length_u, length_w = [(1.0 - blend) * low + blend * high_length for low in (length_u, length_w)]
-        sigma_u, sigma_w = [(1.0 - blend) * low + blend * high_sigma for low in (sigma_u, sigma_w)]
+        high_length = HIGH_ALTITUDE_SCALE_FT * FT_M
+        high_sigma = FT_M * np.interp(z / FT_M, parameters.exceedance_altitudes_ft, parameters.exceedance_sigma_ftps)
+        length_u = (1.0 - blend) * length_u + blend * high_length
+        length_w = (1.0 - blend) * length_w + blend * high_length
+        sigma_u = (1.0 - blend) * sigma_u + blend * high_sigma
+        sigma_w = (1.0 - blend) * sigma_w + blend * high_sigma
+    return length_u, length_w, sigma_u, sigma_w
+
+
+def dryden_scales_and_sigmas(height_m, intensity):
+    """((L_u, L_v, L_w) [m], (sigma_u, sigma_v, sigma_w) [m/s]) at height_m above ground (scales_and_sigmas)."""
+    length_u, length_w, sigma_u, sigma_w = scales_and_sigmas(height_m, dryden_parameters(intensity))
     return (length_u, length_w, length_w), (sigma_u, sigma_w, sigma_w)
 
 
+@njit(cache=True)
 def correlation_time_s(length_m, sigma_mps, airspeed_mps):
     """Time over which a body moving at airspeed_mps through turbulence of scale length_m and
     intensity sigma_mps sees a gust decorrelate (Csanady 1963; module docstring) [s]."""
@@ -175,9 +197,84 @@ def correlation_time_s(length_m, sigma_mps, airspeed_mps):
     return lagrangian_s / math.sqrt(1.0 + (airspeed_mps * lagrangian_s / length_m) ** 2)
 
 
+@njit(cache=True)
 def _exact_lag(state, decay, noise):
     """One exact step of a unit-variance first-order Gauss-Markov process."""
     return decay * state + math.sqrt(1.0 - decay * decay) * noise
+
+
+@njit(cache=True)
+def _shaped(first, second):
+    """Output of (1 + sqrt(3) T s)/(1 + T s)^2 from its two lags: y = x2 + sqrt(3)(x1 - x2); for
+    unit-variance x1 its variance is 2 (the integral of |G(jw)|^2), hence 1/sqrt(2)."""
+    return (second + SQRT3 * (first - second)) / SQRT2
+
+
+# The filters' state, one float array (DrydenTurbulence.filters): the unit-variance u lag; first and
+# second lags of v and of w; the p lag; the q and r filters' outputs; the canopy-lateral and down
+# gusts of the step before (for the q and r gradients), and whether there was one.
+LAG_U, LAG_V1, LAG_V2, LAG_W1, LAG_W2, LAG_P, ROTATION_Q, ROTATION_R, LATERAL_BEFORE, DOWN_BEFORE, HAS_BEFORE = range(11)
+FILTER_STATES = 11
+
+
+@njit(cache=True)
+def filters_gust_ned(filters, sigma_u, sigma_w, gust_axes_rad):
+    """The linear gust [m/s] of the filter states with these intensities, NED (u along gust_axes_rad)."""
+    gust_u, gust_v = sigma_u * filters[LAG_U], sigma_w * _shaped(filters[LAG_V1], filters[LAG_V2])
+    cos_a, sin_a = math.cos(gust_axes_rad), math.sin(gust_axes_rad)
+    return np.array([gust_u * cos_a - gust_v * sin_a, gust_u * sin_a + gust_v * cos_a,
+                     sigma_w * _shaped(filters[LAG_W1], filters[LAG_W2])])
+
+
+@njit(cache=True)
+def _advance_pair(filters, first, second, decay, noise):
+    """One exact step of the two lags of a second-order (v or w) filter, in place."""
+    first_before = filters[first]
+    filters[first] = _exact_lag(first_before, decay, noise)
+    filters[second] = decay * filters[second] + (1.0 - decay) * first_before
+
+
+@njit(cache=True)
+def advance_filters(filters, parameters, noise, height_m, airspeed_mps, gust_axes_rad, heading_rad, span_m, dt_s):
+    """Advance the filter states (in place) by dt_s with unit normal noise (4,); return (gust NED
+    [m/s], rotational gust FRD [rad/s]). gust_axes_rad is the bearing of the u axis (the mean
+    wind's), heading_rad the canopy's."""
+    length_u, length_w, sigma_u, sigma_w = scales_and_sigmas(height_m, parameters)
+    speed = max(airspeed_mps, 1e-3)
+    if filters[HAS_BEFORE] == 0.0:
+        before = filters_gust_ned(filters, sigma_u, sigma_w, gust_axes_rad)
+        filters[LATERAL_BEFORE] = -math.sin(heading_rad) * before[0] + math.cos(heading_rad) * before[1]
+        filters[DOWN_BEFORE] = before[2]
+        filters[HAS_BEFORE] = 1.0
+    filters[LAG_U] = _exact_lag(filters[LAG_U], math.exp(-dt_s / correlation_time_s(length_u, sigma_u, speed)),
+                                noise[0])
+    decay_vw = math.exp(-dt_s / correlation_time_s(length_w, sigma_w, speed))  # v and w share L and sigma
+    _advance_pair(filters, LAG_V1, LAG_V2, decay_vw, noise[1])
+    _advance_pair(filters, LAG_W1, LAG_W2, decay_vw, noise[2])
+    gust_ned = filters_gust_ned(filters, sigma_u, sigma_w, gust_axes_rad)
+
+    # MIL-F-8785C rotational gusts with the same slow-body time scale: p with
+    # sigma_p = 1.9 sigma_w / sqrt(L_w b) and scale L_p = sqrt(L_w b) / 2.6; q and r the
+    # gradients of w and of the canopy-lateral gust along the path, (s/V) / (1 + T s) with
+    # T = 4b / (pi V) and 3b / (pi V), stepped as lags of the per-step change over V dt.
+    length_p = math.sqrt(length_w * span_m) / 2.6
+    filters[LAG_P] = _exact_lag(filters[LAG_P], math.exp(-dt_s / correlation_time_s(length_p, sigma_w, speed)),
+                                noise[3])
+    lateral = -math.sin(heading_rad) * gust_ned[0] + math.cos(heading_rad) * gust_ned[1]
+    decay_q = math.exp(-dt_s * math.pi * speed / (4.0 * span_m))
+    decay_r = math.exp(-dt_s * math.pi * speed / (3.0 * span_m))
+    filters[ROTATION_Q] = (decay_q * filters[ROTATION_Q]
+                           + (1.0 - decay_q) * (gust_ned[2] - filters[DOWN_BEFORE]) / (speed * dt_s))
+    filters[ROTATION_R] = (decay_r * filters[ROTATION_R]
+                           - (1.0 - decay_r) * (lateral - filters[LATERAL_BEFORE]) / (speed * dt_s))
+    filters[LATERAL_BEFORE], filters[DOWN_BEFORE] = lateral, gust_ned[2]
+    sigma_p = 1.9 * sigma_w / math.sqrt(length_w * span_m)
+    return gust_ned, np.array([sigma_p * filters[LAG_P], filters[ROTATION_Q], filters[ROTATION_R]])
+
+
+# Noise is drawn from the generator this many steps at a time: numpy's Generator fills an array
+# draw by draw, so the stream, and the gusts, are those of one draw per step.
+NOISE_BLOCK_STEPS = 4096
 
 
 class DrydenTurbulence:
@@ -189,83 +286,41 @@ class DrydenTurbulence:
         if intensity not in W20_KT:
             raise ValueError(f"turbulence.intensity must be one of {sorted(W20_KT)}, got {intensity!r}")
         self.intensity = intensity
+        self.parameters = dryden_parameters(intensity)
         self.seed = int(seed)
         self.reset()
 
     def reset(self):
         """Generator re-seeded and filter states drawn again: the gust history repeats from here.
 
-        Unit-variance states: the u lag; first and second lags of v and of w (stationary: x1 unit
-        variance, x2 = x1 filtered once more, variance 1/2 and covariance 1/2 with x1); the p lag;
-        the q and r filters' outputs (from rest: they follow the gusts' changes).
+        Stationary unit-variance lags: x1 unit variance, x2 = x1 filtered once more (variance 1/2,
+        covariance 1/2 with x1); the q and r filters start from rest (they follow the gusts' changes).
         """
         self.rng = np.random.default_rng(self.seed)
         n = self.rng.standard_normal(6)
-        self.lag_u = n[0]
-        self.lags_v = (n[1], 0.5 * n[1] + 0.5 * n[2])
-        self.lags_w = (n[3], 0.5 * n[3] + 0.5 * n[4])
-        self.lag_p = n[5]
-        self.rotation_qr = (0.0, 0.0)
-        self.previous_lateral_down = None
+        self.filters = np.zeros(FILTER_STATES)
+        self.filters[[LAG_U, LAG_V1, LAG_V2, LAG_W1, LAG_W2, LAG_P]] = (n[0], n[1], 0.5 * n[1] + 0.5 * n[2], n[3],
+                                                                       0.5 * n[3] + 0.5 * n[4], n[5])
+        self.noise = np.empty((0, 4))
+        self.noise_used = 0
 
-    @staticmethod
-    def _shaped(lags):
-        """Output of (1 + sqrt(3) T s)/(1 + T s)^2 from its two lags: y = x2 + sqrt(3)(x1 - x2); for
-        unit-variance x1 its variance is 2 (the integral of |G(jw)|^2), hence 1/sqrt(2)."""
-        first, second = lags
-        return (second + SQRT3 * (first - second)) / SQRT2
+    def noise_ahead(self):
+        """The drawn noise rows (one per step) not used yet; more are drawn when none are left."""
+        if self.noise_used == len(self.noise):
+            self.noise, self.noise_used = self.rng.standard_normal((NOISE_BLOCK_STEPS, 4)), 0
+        return self.noise[self.noise_used:]
 
-    @staticmethod
-    def _advance_pair(lags, decay, noise):
-        first, second = lags
-        return _exact_lag(first, decay, noise), decay * second + (1.0 - decay) * first
-
-    def linear_gust_ned(self, height_m, gust_axes_rad, sigmas=None):
-        """The linear gust [m/s] of the present filter states at height_m, NED (sigmas, if given,
-        are those of that height)."""
-        sigmas = sigmas or dryden_scales_and_sigmas(height_m, self.intensity)[1]
-        gust_u, gust_v = sigmas[0] * self.lag_u, sigmas[1] * self._shaped(self.lags_v)
-        cos_a, sin_a = math.cos(gust_axes_rad), math.sin(gust_axes_rad)
-        return np.array([gust_u * cos_a - gust_v * sin_a, gust_u * sin_a + gust_v * cos_a,
-                         sigmas[2] * self._shaped(self.lags_w)])
+    def linear_gust_ned(self, height_m, gust_axes_rad):
+        """The linear gust [m/s] of the present filter states at height_m, NED."""
+        _, _, sigma_u, sigma_w = scales_and_sigmas(height_m, self.parameters)
+        return filters_gust_ned(self.filters, sigma_u, sigma_w, gust_axes_rad)
 
     def update(self, height_m, airspeed_mps, gust_axes_rad, heading_rad, span_m, dt_s):
-        """Advance the filters by dt_s; return (gust NED [m/s], rotational gust FRD [rad/s]).
-
-        gust_axes_rad is the bearing of the u axis (the mean wind's), heading_rad the canopy's.
-        """
-        lengths, sigmas = dryden_scales_and_sigmas(height_m, self.intensity)
-        speed = max(airspeed_mps, 1e-3)
-        times = [correlation_time_s(length, sigma, speed) for length, sigma in zip(lengths, sigmas)]
-        noise_u, noise_v, noise_w, noise_p = self.rng.standard_normal(4)
-        if self.previous_lateral_down is None:
-            before = self.linear_gust_ned(height_m, gust_axes_rad, sigmas)
-            self.previous_lateral_down = (-math.sin(heading_rad) * before[0] + math.cos(heading_rad) * before[1],
-                                          before[2])
-        self.lag_u = _exact_lag(self.lag_u, math.exp(-dt_s / times[0]), noise_u)
-        self.lags_v = self._advance_pair(self.lags_v, math.exp(-dt_s / times[1]), noise_v)
-        self.lags_w = self._advance_pair(self.lags_w, math.exp(-dt_s / times[2]), noise_w)
-        gust_ned = self.linear_gust_ned(height_m, gust_axes_rad, sigmas)
-
-        # MIL-F-8785C rotational gusts with the same slow-body time scale: p with
-        # sigma_p = 1.9 sigma_w / sqrt(L_w b) and scale L_p = sqrt(L_w b) / 2.6; q and r the
-        # gradients of w and of the canopy-lateral gust along the path, (s/V) / (1 + T s) with
-        # T = 4b / (pi V) and 3b / (pi V), stepped as lags of the per-step change over V dt.
-        length_w, sigma_w = lengths[2], sigmas[2]
-        length_p = math.sqrt(length_w * span_m) / 2.6
-        self.lag_p = _exact_lag(self.lag_p, math.exp(-dt_s / correlation_time_s(length_p, sigma_w, speed)),
-                                noise_p)
-        lateral = -math.sin(heading_rad) * gust_ned[0] + math.cos(heading_rad) * gust_ned[1]
-        lateral_before, down_before = self.previous_lateral_down
-        q_before, r_before = self.rotation_qr
-        decay_q = math.exp(-dt_s * math.pi * speed / (4.0 * span_m))
-        decay_r = math.exp(-dt_s * math.pi * speed / (3.0 * span_m))
-        rotation_q = decay_q * q_before + (1.0 - decay_q) * (gust_ned[2] - down_before) / (speed * dt_s)
-        rotation_r = decay_r * r_before - (1.0 - decay_r) * (lateral - lateral_before) / (speed * dt_s)
-        self.rotation_qr = (rotation_q, rotation_r)
-        self.previous_lateral_down = (lateral, gust_ned[2])
-        sigma_p = 1.9 * sigma_w / math.sqrt(length_w * span_m)
-        return gust_ned, np.array([sigma_p * self.lag_p, rotation_q, rotation_r])
+        """Advance the filters by dt_s; return (gust NED [m/s], rotational gust FRD [rad/s])."""
+        noise = self.noise_ahead()[0]
+        self.noise_used += 1
+        return advance_filters(self.filters, self.parameters, noise, height_m, airspeed_mps, gust_axes_rad,
+                               heading_rad, span_m, dt_s)
 
 
 def finite_wind(wind_ned_mps):
@@ -323,35 +378,62 @@ class WindField:
             turbulence.reset()
             self.gust_ned_mps = turbulence.linear_gust_ned(height_m, self.gust_axes_rad)
 
-    def _field(self, gust_rate_ned_mps2, rotation_frd_radps):
-        shear = self.shear or WindShear(0.0, 0.0)
-        return WindStep(self.mean_ned_mps, shear.roughness_length_m, shear.reference_height_m,
-                        self.gust_ned_mps + self.change_ned_mps, gust_rate_ned_mps2, rotation_frd_radps)
-
     def now(self):
         """The WindStep of the present instant, held (no change in time)."""
-        return self._field(np.zeros(3), np.zeros(3))
+        shear = self.shear or NO_SHEAR
+        return WindStep(self.mean_ned_mps, shear.roughness_length_m, shear.reference_height_m,
+                        self.gust_ned_mps + self.change_ned_mps, np.zeros(3), np.zeros(3))
+
+    def kernel_state(self):
+        """(the field's state as advance_wind takes it, the noise rows drawn and not yet used): the
+        arrays are the field's own, which advance_wind advances in place."""
+        shear, turbulence = self.shear or NO_SHEAR, self.turbulence
+        if turbulence is None:
+            filters, parameters, noise = np.zeros(FILTER_STATES), dryden_parameters("light"), CALM_NOISE
+        else:
+            filters, parameters, noise = turbulence.filters, turbulence.parameters, turbulence.noise_ahead()
+        return (self.mean_ned_mps, self.change_ned_mps, self.change_rate_ned_mps2, self.gust_ned_mps,
+                shear.roughness_length_m, shear.reference_height_m, self.gust_axes_rad, turbulence is not None,
+                filters, parameters), noise
+
+    def used_noise(self, steps):
+        """Count steps' noise rows as used (after advance_wind has taken them)."""
+        if self.turbulence is not None:
+            self.turbulence.noise_used += steps
 
     def step(self, height_m, airspeed_mps, heading_rad, span_m, dt_s):
         """The WindStep for the next dt_s (advances the turbulence and a mean-wind change by one step)."""
-        change_rate, change_after = self._change_over(dt_s)
-        if self.turbulence is None:
-            field = self._field(change_rate, np.zeros(3))
-        else:
-            start = self.gust_ned_mps
-            end, rotation = self.turbulence.update(height_m, airspeed_mps, self.gust_axes_rad, heading_rad,
-                                                   span_m, dt_s)
-            field = self._field((end - start) / dt_s + change_rate, rotation)
-            self.gust_ned_mps = end
-        self.change_ned_mps = change_after
+        state, noise = self.kernel_state()
+        field = advance_wind(state, noise[0], height_m, airspeed_mps, heading_rad, span_m, dt_s)
+        self.used_noise(1)
         return field
 
-    def _change_over(self, dt_s):
-        """(rate over the next dt_s, value after it) of the mean-wind change still to come."""
-        remaining = self.change_ned_mps
-        if not remaining.any():
-            return remaining, remaining
-        after = remaining + self.change_rate_ned_mps2 * dt_s
-        if np.dot(after, remaining) <= 0.0:  # reached within this step
+
+NO_SHEAR = WindShear(0.0, 0.0)
+CALM_NOISE = np.zeros((NOISE_BLOCK_STEPS, 4))  # no turbulence: no limit on the steps of one kernel call
+
+
+@njit(cache=True)
+def advance_wind(state, noise, height_m, airspeed_mps, heading_rad, span_m, dt_s):
+    """The WindStep for the next dt_s of a WindField's kernel_state, which it advances in place by
+    one step: the turbulence (with this step's unit normal noise (4,)) and a mean-wind change
+    still to come, reached linearly at its rate (zero once the change would overshoot)."""
+    (mean_ned, change_ned, change_rate_ned, gust_ned, roughness_length_m, reference_height_m, gust_axes_rad,
+     turbulent, filters, parameters) = state
+    remaining = change_ned.copy()
+    after, change_rate = remaining.copy(), np.zeros(3)
+    if remaining[0] != 0.0 or remaining[1] != 0.0 or remaining[2] != 0.0:
+        after = remaining + change_rate_ned * dt_s
+        if after[0] * remaining[0] + after[1] * remaining[1] + after[2] * remaining[2] <= 0.0:  # reached
             after = np.zeros(3)
-        return (after - remaining) / dt_s, after
+        change_rate = (after - remaining) / dt_s
+    start = gust_ned + remaining
+    if turbulent:
+        end, rotation = advance_filters(filters, parameters, noise, height_m, airspeed_mps, gust_axes_rad,
+                                        heading_rad, span_m, dt_s)
+        gust_rate = (end - gust_ned) / dt_s + change_rate
+        gust_ned[:] = end
+    else:
+        gust_rate, rotation = change_rate, np.zeros(3)
+    change_ned[:] = after
+    return WindStep(mean_ned, roughness_length_m, reference_height_m, start, gust_rate, rotation)

@@ -1,12 +1,13 @@
 """Throughput of the headless tools, whole commands as a user runs them (start-up and output included).
 
-    ./dev bench batch [--runs 100] [--repeats 3]        -> results/batch.json
+    ./dev bench batch [--runs 100] [--repeats 3] [--full]   -> results/batch.json
 
-- parafoil-sim-batch: a sweep of the default jump's air (RA-1, 80 kg, light turbulence, shear,
-  target) from 150 m, wind and exit point varied, on both cores: model steps per second of the
-  whole command, and what a 1,000-run sweep of the full default jump (49,400 steps a run) would take.
+- parafoil-sim-batch: the shipped default-jump sweep (config/sweeps/default_jump.yaml: RA-1, 80 kg,
+  1000 m, light turbulence, shear, target; wind and exit point varied) cut to --runs runs, on both
+  cores: model steps per second of the whole command; with --full, the whole 1,000-run sweep once.
 - parafoil-sim-run: a 300 s RA-1 flight with its CSV written, x real time with and without the
-  command's start-up (timed on a 1 s flight of the same scenario).
+  command's start-up (timed on a 1 s flight of the same scenario), and its model steps per second
+  beside the batch's.
 Goals (issue 13): the batch at 1e5 model steps/s or more; the single runner at 200x or more.
 """
 import argparse
@@ -26,7 +27,6 @@ from common import write_results  # noqa: E402
 
 REPO = HERE.parents[1]
 BIN = Path(sys.executable).parent
-DEFAULT_JUMP_STEPS = 49_400
 
 
 def timed(*command):
@@ -47,23 +47,33 @@ def scenario(tmp, name, **changes):
     return path
 
 
-def batch_figures(tmp, runs, repeats):
-    base = scenario(tmp, "low_default", initial={"altitude_m": 150, "east_m": 0, "north_m": 0, "heading_deg": 0})
-    sweep = Path(tmp) / "sweep.yaml"
-    sweep.write_text(yaml.safe_dump({"scenario": base.name, "runs": runs, "seed": 1, "vary": {
-        "wind_enu_mps": {"normal": {"mean": [3, 0, 0], "std": [1.5, 1.5, 0]}}, "initial.east_m": {"uniform": [-50, 50]}}}))
-    rates, walls = [], []
-    for i in range(repeats):
-        out = Path(tmp) / f"out{i}"
-        wall_s = timed(BIN / "parafoil-sim-batch", sweep, "--out", out)
-        steps = json.loads((out / "summary.json").read_text())["steps"]
-        rates.append(steps / wall_s)
-        walls.append(wall_s)
+def sweep_rate(tmp, name, runs):
+    """(wall s, model steps, steps/s) of parafoil-sim-batch over the shipped default-jump sweep cut to runs."""
+    keys = yaml.safe_load((REPO / "config" / "sweeps" / "default_jump.yaml").read_text())
+    keys.update(scenario=str(REPO / "config" / "scenarios" / "default.yaml"), runs=runs)
+    sweep = Path(tmp) / f"{name}.yaml"
+    sweep.write_text(yaml.safe_dump(keys))
+    out = Path(tmp) / name
+    wall_s = timed(BIN / "parafoil-sim-batch", sweep, "--out", out)
+    summary = json.loads((out / "summary.json").read_text())
+    return wall_s, summary["steps"], summary["steps"] / wall_s, summary
+
+
+def batch_figures(tmp, runs, repeats, full):
+    measured = [sweep_rate(tmp, f"sweep{i}", runs) for i in range(repeats)]
+    rates = [rate for _, _, rate, _ in measured]
     best = max(rates)
-    return {"runs": runs, "steps_per_run_mean": steps / runs, "whole_command_wall_s": walls,
-            "steps_per_s (whole command)": {"best": best, "median": statistics.median(rates)},
-            "goal_steps_per_s": 1e5, "ratio_to_goal (best)": best / 1e5,
-            "estimated_minutes_for_1000_runs_of_the_default_jump": 1000 * DEFAULT_JUMP_STEPS / best / 60}
+    figures = {"runs": runs, "steps_per_run_mean": measured[0][1] / runs,
+               "whole_command_wall_s": [wall for wall, _, _, _ in measured],
+               "steps_per_s (whole command)": {"best": best, "median": statistics.median(rates)},
+               "goal_steps_per_s": 1e5, "ratio_to_goal (best)": best / 1e5,
+               "estimated_minutes_for_1000_runs": 1000 * measured[0][1] / runs / best / 60}
+    if full:
+        wall_s, steps, rate, summary = sweep_rate(tmp, "full", 1000)
+        figures["full 1000-run sweep"] = {"wall_min": wall_s / 60, "steps": steps, "steps_per_s": rate,
+                                          "landed": summary["landed"], "cep50_m": summary["cep50_m"],
+                                          "cep90_m": summary["cep90_m"]}
+    return figures
 
 
 def single_figures(tmp, repeats):
@@ -75,7 +85,7 @@ def single_figures(tmp, repeats):
         whole.append(timed(BIN / "parafoil-sim-run", flight, "--out", Path(tmp) / "run.csv"))
         startup.append(timed(BIN / "parafoil-sim-run", start_up, "--out", Path(tmp) / "short.csv"))
     net = [w - s for w, s in zip(whole, startup)]
-    return {"flight_s": 300, "whole_command_wall_s": whole, "start_up_wall_s (1 s flight)": startup,
+    return {"flight_s": 300, "steps_per_s (start-up excluded, best)": 30_000 / min(net), "whole_command_wall_s": whole, "start_up_wall_s (1 s flight)": startup,
             "x_real_time (whole command)": {"best": 300 / min(whole), "median": 300 / statistics.median(whole)},
             "x_real_time (start-up excluded)": {"best": 300 / min(net), "median": 300 / statistics.median(net)},
             "goal_x_real_time": 200}
@@ -85,9 +95,10 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--runs", type=int, default=100)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--full", action="store_true", help="also the whole 1,000-run sweep, once")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        figures = {"parafoil-sim-batch": batch_figures(tmp, args.runs, args.repeats),
+        figures = {"parafoil-sim-batch": batch_figures(tmp, args.runs, args.repeats, args.full),
                    "parafoil-sim-run": single_figures(tmp, args.repeats)}
     write_results("batch", figures)
 

@@ -6,6 +6,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import percentiles_us, write_results  # noqa: E402
 
@@ -38,14 +40,28 @@ def step_costs(scenario, n_steps):
     return figures
 
 
+def block_step_cost_us(scenario, n_steps, block_steps=4096):
+    """Per-step cost [us] when the compiled frame takes block_steps a call (the headless runner's
+    way), hands up: best and median of BLOCKS passes over n_steps."""
+    costs = []
+    for _ in range(BLOCKS):
+        simulator = scenario.build_simulator()
+        simulator.step(0.0, 0.0)  # compiled code loaded
+        taken, start = 0, time.perf_counter_ns()
+        while taken < n_steps and simulator.touchdown is None:
+            taken += len(simulator.advance(np.zeros((min(block_steps, n_steps - taken), 2))))
+        costs.append((time.perf_counter_ns() - start) / 1e3 / taken)
+    return {"best": min(costs), "median": sorted(costs)[len(costs) // 2]}
+
+
 def real_time_factor(scenario):
     """Best of REPEATS headless runs (the machine's noise only ever slows a run down)."""
     factors = []
     for _ in range(REPEATS):
         start = time.perf_counter()
-        observations = run_scenario(scenario)
-        factors.append(observations[-1].t_s / (time.perf_counter() - start))
-    return {"best": max(factors), "median": sorted(factors)[len(factors) // 2], "simulated_s": observations[-1].t_s}
+        flight = run_scenario(scenario)
+        factors.append(flight.t_s[-1] / (time.perf_counter() - start))
+    return {"best": max(factors), "median": sorted(factors)[len(factors) // 2], "simulated_s": float(flight.t_s[-1])}
 
 
 def main():
@@ -59,10 +75,14 @@ def main():
             "round (g12_riser_glide)": step_costs(load_scenario(CONFIG / "scenarios" / "g12_riser_glide.yaml"), 5_000),
             "stability derivatives (open_inlet_turn)": step_costs(
                 load_scenario(CONFIG / "scenarios" / "open_inlet_turn.yaml"), 5_000)},
+        "step_cost_in_blocks_of_4096_us": {"asymmetric": block_step_cost_us(asymmetric, 20_000),
+                                           "default, turbulence + shear": block_step_cost_us(default, 20_000)},
         "real_time_factor_at_p50_step": 1e4 / per_step["p50_best_block"],
         "headless_real_time_factor": {"asymmetric (120 s)": real_time_factor(asymmetric),
-                                      "default, turbulence + shear (to touchdown)": real_time_factor(default)},
-        "goal": ">= 200x real time, <= 50 us per step",
+                                      "default, turbulence + shear (to touchdown)": real_time_factor(default),
+                                      "jump (4000 m exit, freefall, opening, canopy)": real_time_factor(
+                                          load_scenario(CONFIG / "scenarios" / "jump.yaml"))},
+        "goal": ">= 200x real time, <= 50 us per step (one step a call, the node's way)",
     }
     write_results("model", figures)
 

@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from parafoil_sim_ros.flight_log import columns, plot_flight, read_csv  # noqa: E402
 from parafoil_sim_ros.model.canopy import load_canopy  # noqa: E402
+from parafoil_sim_ros.model.observation import Flight  # noqa: E402
 from parafoil_sim_ros.model.scenario import load_scenario  # noqa: E402
 from parafoil_sim_ros.model.simulator import ParafoilSimulator  # noqa: E402
 from parafoil_sim_ros.session import run_scenario  # noqa: E402
@@ -62,7 +63,7 @@ def derivative_canopies():
                          ("ra1", "tab:gray")):
         sim = ParafoilSimulator(load_canopy(CONFIG / "canopies" / f"{name}.yaml"), 80.0, altitude_m=1500.0)
         observations = [sim.step(0.0, 0.0 if k < 1000 else 0.05) for k in range(6000)]
-        cols = columns(observations)
+        cols = columns(Flight.of(observations, sim.dt_s))
         track.plot(cols["east_m"], cols["north_m"], color=colour, label=name)
         sink.plot(cols["t_s"], -cols["vel_up_mps"], color=colour, label=name)
     track.set_xlabel("east [m]")

@@ -1,0 +1,157 @@
+"""What the stepper produces: one step's Observation, the rows of steps taken together (a StepBlock)
+and a whole flight of them (a Flight).
+
+The compiled stepper writes each step's outputs as one row of floats (ROW_*), so many steps can be
+taken in one call; an Observation is made from a row when one is wanted (a live step, a landing).
+Vectors are NED / FRD, as in the model.
+"""
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from .rotation import dcm_body_to_ned, euler_from_quaternion, matvec
+from .state import QUATERNION, VELOCITY
+from .toggles import TogglePositions
+
+# The phases of a run before it lands (jump.py has the first two).
+FREEFALL, DEPLOYING, FLYING = "freefall", "deploying", "flying"
+
+# One step's row: the state x, then what an Observation reports of the step.
+ROW_X = slice(0, 13)
+ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_STALL_FRACTION = range(13, 19)
+ROW_V_AIR = slice(19, 22)
+ROW_WIND = slice(22, 25)
+ROW_RHO, ROW_PRESSURE, ROW_TEMPERATURE, ROW_LOAD_FACTOR = range(25, 29)
+ROW_VELOCITY_NED = slice(29, 32)   # the c.g.'s over the ground, NED (of x, for outputs)
+ROW_WIDTH = 32
+
+
+@dataclass(frozen=True)
+class Touchdown:
+    t_s: float
+    vertical_speed_mps: float
+    horizontal_speed_mps: float
+
+
+@dataclass(frozen=True)
+class Observation:
+    """Everything an output needs after one step; vectors in NED / FRD as in the model."""
+
+    step_index: int
+    t_s: float
+    x: np.ndarray
+    toggles: TogglePositions
+    airspeed_mps: float
+    alpha_rad: float
+    beta_rad: float
+    stall_fraction: float
+    v_air_frd_mps: np.ndarray
+    wind_ned_mps: np.ndarray
+    rho_kgpm3: float
+    pressure_pa: float
+    temperature_k: float
+    landed: bool
+    touchdown: Touchdown = None
+    phase: str = FLYING            # FREEFALL, DEPLOYING (jump.py) or FLYING; landed is `landed`
+    canopy: str = "main"           # the canopy overhead: none (freefall), main or reserve
+    load_factor: float = 1.0       # |a - g| / g of the c.g. over the last step
+    malfunction: str = "none"      # the malfunction in force (malfunctions.py), or none
+
+    @property
+    def height_m(self):
+        return -self.x[2]
+
+    @property
+    def velocity_ned_mps(self):
+        """The c.g.'s velocity over the ground, NED, as the compiled stepper forms it (ROW_VELOCITY_NED)."""
+        return matvec(dcm_body_to_ned(self.x[QUATERNION]), self.x[VELOCITY])
+
+    @property
+    def euler_ned_rad(self):
+        return euler_from_quaternion(self.x[QUATERNION])
+
+    def row(self):
+        """This observation as a row of floats (ROW_*)."""
+        return np.concatenate((self.x, [self.toggles.left, self.toggles.right, self.airspeed_mps, self.alpha_rad,
+                                        self.beta_rad, self.stall_fraction], self.v_air_frd_mps, self.wind_ned_mps,
+                               [self.rho_kgpm3, self.pressure_pa, self.temperature_k, self.load_factor],
+                               self.velocity_ned_mps))
+
+
+@dataclass(frozen=True)
+class StepBlock:
+    """Steps taken in one call of a simulator's advance: one row each (ROW_*), the first at step
+    first_step_index; rows from landed_from on are landed (the touchdown's is the first of them)."""
+
+    first_step_index: int
+    dt_s: float
+    rows: np.ndarray
+    phase: str
+    canopy: str
+    malfunction: str
+    landed_from: int
+    touchdown: Optional[Touchdown] = None
+
+    @classmethod
+    def of(cls, observation, dt_s):
+        """The one-step block of an Observation."""
+        return cls(observation.step_index, dt_s, observation.row()[None, :], observation.phase, observation.canopy,
+                   observation.malfunction, 0 if observation.landed else 1, observation.touchdown)
+
+    def __len__(self):
+        return len(self.rows)
+
+    @property
+    def t_s(self):
+        return (self.first_step_index + np.arange(len(self.rows))) * self.dt_s
+
+    def observation(self, i):
+        """The Observation of row i."""
+        row = self.rows[i]
+        step_index = self.first_step_index + i
+        landed = i >= self.landed_from
+        return Observation(step_index, step_index * self.dt_s, row[ROW_X].copy(),
+                           TogglePositions(float(row[ROW_TOGGLE_LEFT]), float(row[ROW_TOGGLE_RIGHT])),
+                           float(row[ROW_AIRSPEED]), float(row[ROW_ALPHA]), float(row[ROW_BETA]),
+                           float(row[ROW_STALL_FRACTION]), row[ROW_V_AIR].copy(), row[ROW_WIND].copy(),
+                           float(row[ROW_RHO]), float(row[ROW_PRESSURE]), float(row[ROW_TEMPERATURE]), landed,
+                           self.touchdown if landed else None, phase=self.phase, canopy=self.canopy,
+                           load_factor=float(row[ROW_LOAD_FACTOR]), malfunction=self.malfunction)
+
+
+class Flight:
+    """A run's steps in order, from its first state: a sequence of Observations, kept as the
+    blocks' rows (``rows``, ``phase``, ``canopy``, ``malfunction``, ``landed``, ``t_s`` as arrays).
+    ``landing`` is the run's LandingReport (landing.py) once it has landed."""
+
+    def __init__(self, blocks, landing=None):
+        self.blocks = list(blocks)
+        self.landing = landing
+        self.rows = np.concatenate([block.rows for block in self.blocks])
+        self.t_s = np.concatenate([block.t_s for block in self.blocks])
+        self._starts = np.cumsum([0] + [len(block) for block in self.blocks])
+        self.landed = np.concatenate([np.arange(len(block)) >= block.landed_from for block in self.blocks])
+        for name in ("phase", "canopy", "malfunction"):
+            setattr(self, name, np.concatenate([np.full(len(block), getattr(block, name)) for block in self.blocks]))
+
+    @classmethod
+    def of(cls, observations, dt_s):
+        """The Flight of a sequence of Observations stepped at dt_s."""
+        return cls([StepBlock.of(observation, dt_s) for observation in observations])
+
+    def __len__(self):
+        return len(self.rows)
+
+    def __getitem__(self, i):
+        """The Observation of step i, or a list of them for a slice."""
+        if isinstance(i, slice):
+            return [self[j] for j in range(len(self))[i]]
+        i = range(len(self))[i]
+        b = int(np.searchsorted(self._starts, i, side="right")) - 1
+        return self.blocks[b].observation(i - self._starts[b])
+
+    def __iter__(self):
+        for block in self.blocks:
+            for i in range(len(block)):
+                yield block.observation(i)
