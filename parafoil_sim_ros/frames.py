@@ -10,10 +10,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
-from .model.observation import ROW_V_AIR, ROW_VELOCITY_NED, ROW_WIND, ROW_X
-from .model.rotation import euler_from_quaternion, quaternion_multiply
-from .model.state import OMEGA, POSITION, QUATERNION, VELOCITY
+from .model.rotation import euler_angles, euler_from_quaternion, quaternion_multiply, quaternion_product
 
 __all__ = ["EnuState", "enu_state", "enu_states", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
 
@@ -22,22 +21,35 @@ Q_NED_TO_ENU = np.array([0.0, SQRT_HALF, SQRT_HALF, 0.0])
 Q_FLU_TO_FRD = np.array([0.0, 1.0, 0.0, 0.0])
 
 
+@njit(cache=True)
+def _ned_to_enu(v_ned):
+    return np.array([v_ned[1], v_ned[0], -v_ned[2]])
+
+
+@njit(cache=True)
+def _frd_to_flu(v_frd):
+    return np.array([v_frd[0], -v_frd[1], -v_frd[2]])
+
+
+@njit(cache=True)
+def _q_flu_to_enu(q_b2n):
+    q = quaternion_product(quaternion_product(Q_NED_TO_ENU, q_b2n), Q_FLU_TO_FRD)
+    return q if q[0] >= 0.0 else -q  # one sign for the same rotation, so outputs compare
+
+
 def ned_to_enu(v_ned):
-    """World vectors (..., 3) from NED to ENU."""
-    v = np.asarray(v_ned, dtype=float)
-    return np.stack((v[..., 1], v[..., 0], -v[..., 2]), axis=-1)
+    """A world vector, shape (3,), from NED to ENU."""
+    return _ned_to_enu(np.asarray(v_ned, dtype=float))
 
 
 def frd_to_flu(v_frd):
-    """Body vectors (..., 3) from FRD to FLU."""
-    v = np.asarray(v_frd, dtype=float)
-    return np.stack((v[..., 0], -v[..., 1], -v[..., 2]), axis=-1)
+    """A body vector, shape (3,), from FRD to FLU."""
+    return _frd_to_flu(np.asarray(v_frd, dtype=float))
 
 
 def q_flu_to_enu(q_b2n):
-    """Attitudes (..., 4) of the FLU body in the ENU world (w, x, y, z), from the model's q_b2n."""
-    q = quaternion_multiply(quaternion_multiply(Q_NED_TO_ENU, q_b2n), Q_FLU_TO_FRD)
-    return np.where(q[..., :1] >= 0.0, q, -q)  # one sign for the same rotation, so outputs compare
+    """Attitude of the FLU body in the ENU world (w, x, y, z), from the model's q_b2n."""
+    return _q_flu_to_enu(np.asarray(q_b2n, dtype=float))
 
 
 def q_b2n_from_flu_enu(q_flu2enu):
@@ -49,7 +61,7 @@ def q_b2n_from_flu_enu(q_flu2enu):
 @dataclass(frozen=True)
 class EnuState:
     """Observations in REP-103 frames, as every ROS topic and the CSV carry them: one (vectors
-    (3,), angles floats) or many (a leading axis on each).
+    (3,), angles floats) or many (enu_states: a leading axis on each).
 
     position_enu_m is relative to ``origin_enu_m`` (the map frame origin).
     """
@@ -67,26 +79,46 @@ class EnuState:
     wind_enu_mps: np.ndarray
 
 
+# Columns of enu_table: position, attitude quaternion, roll / pitch / yaw, velocity ENU, velocity FLU,
+# rates FLU, air velocity FLU, wind ENU.
+ENU_POSITION, ENU_Q, ENU_ROLL, ENU_PITCH, ENU_YAW = slice(0, 3), slice(3, 7), 7, 8, 9
+ENU_VELOCITY, ENU_VELOCITY_FLU, ENU_OMEGA, ENU_V_AIR, ENU_WIND = (slice(10, 13), slice(13, 16), slice(16, 19),
+                                                               slice(19, 22), slice(22, 25))
+ENU_WIDTH = 25
+
+
+@njit(cache=True)
+def enu_table(rows, origin_enu_m):
+    """Steps' rows (model.observation ROW_*, shape (n, ROW_WIDTH)) in REP-103 frames, (n, ENU_WIDTH)."""
+    table = np.empty((rows.shape[0], ENU_WIDTH))
+    for i in range(rows.shape[0]):
+        row, out = rows[i], table[i]
+        q_enu = _q_flu_to_enu(row[3:7])
+        out[0:3] = _ned_to_enu(row[0:3]) - origin_enu_m
+        out[3:7] = q_enu
+        # REP-103 Euler angles: roll about x-forward, pitch about y-left, yaw about z-up, from the
+        # same 3-2-1 extraction applied to the ENU/FLU quaternion.
+        out[ENU_ROLL], out[ENU_PITCH], out[ENU_YAW] = euler_angles(q_enu)
+        out[10:13] = _ned_to_enu(row[29:32])   # ROW_VELOCITY_NED
+        out[13:16] = _frd_to_flu(row[7:10])
+        out[16:19] = _frd_to_flu(row[10:13])
+        out[19:22] = _frd_to_flu(row[19:22])   # ROW_V_AIR
+        out[22:25] = _ned_to_enu(row[22:25])   # ROW_WIND
+    return table
+
+
 def enu_states(t_s, rows, origin_enu_m=(0.0, 0.0, 0.0)):
-    """EnuState of steps' rows (model.observation ROW_*), shape (..., ROW_WIDTH), at run times t_s."""
-    x = rows[..., ROW_X]
-    q_enu = q_flu_to_enu(x[..., QUATERNION])
-    # REP-103 Euler angles: roll about x-forward, pitch about y-left, yaw about z-up, from the
-    # same 3-2-1 extraction applied to the ENU/FLU quaternion.
-    roll, pitch, yaw = euler_from_quaternion(q_enu)
-    return EnuState(
-        t_s=t_s,
-        position_enu_m=ned_to_enu(x[..., POSITION]) - np.asarray(origin_enu_m, float),
-        q_flu2enu=q_enu,
-        roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw,
-        velocity_enu_mps=ned_to_enu(rows[..., ROW_VELOCITY_NED]),
-        velocity_flu_mps=frd_to_flu(x[..., VELOCITY]),
-        omega_flu_radps=frd_to_flu(x[..., OMEGA]),
-        v_air_flu_mps=frd_to_flu(rows[..., ROW_V_AIR]),
-        wind_enu_mps=ned_to_enu(rows[..., ROW_WIND]),
-    )
+    """EnuState of steps' rows (model.observation ROW_*), shape (n, ROW_WIDTH), at run times t_s
+    (each field with a leading axis of n)."""
+    table = enu_table(rows, np.asarray(origin_enu_m, dtype=float))
+    return EnuState(t_s, table[:, ENU_POSITION], table[:, ENU_Q], table[:, ENU_ROLL], table[:, ENU_PITCH],
+                    table[:, ENU_YAW], table[:, ENU_VELOCITY], table[:, ENU_VELOCITY_FLU], table[:, ENU_OMEGA],
+                    table[:, ENU_V_AIR], table[:, ENU_WIND])
 
 
 def enu_state(observation, origin_enu_m=(0.0, 0.0, 0.0)):
     """EnuState of one model Observation (parafoil_sim_ros.model.observation.Observation)."""
-    return enu_states(observation.t_s, observation.row(), origin_enu_m)
+    out = enu_table(observation.row()[None, :], np.asarray(origin_enu_m, dtype=float))[0]
+    return EnuState(observation.t_s, out[ENU_POSITION], out[ENU_Q], float(out[ENU_ROLL]), float(out[ENU_PITCH]),
+                    float(out[ENU_YAW]), out[ENU_VELOCITY], out[ENU_VELOCITY_FLU], out[ENU_OMEGA], out[ENU_V_AIR],
+                    out[ENU_WIND])

@@ -51,15 +51,19 @@ def quaternion_from_euler(roll_rad, pitch_rad, yaw_rad):
     ])
 
 
+@njit(cache=True)
+def euler_angles(q_b2n):
+    """(roll, pitch, yaw) [rad] of the 3-2-1 sequence of a unit quaternion (4,); pitch is clipped at
+    +-pi/2, never NaN."""
+    w, x, y, z = q_b2n[0], q_b2n[1], q_b2n[2], q_b2n[3]
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    return roll, pitch, heading_of(q_b2n)
+
+
 def euler_from_quaternion(q_b2n):
-    """(roll, pitch, yaw) [rad] of the 3-2-1 sequence; pitch is clipped at +-pi/2, never NaN.
-    q_b2n is one quaternion (4,) or a stack (..., 4), which gives arrays."""
-    q = np.asarray(q_b2n, dtype=float)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return roll, pitch, yaw
+    """(roll, pitch, yaw) [rad] of any sequence of four numbers (euler_angles)."""
+    return euler_angles(np.asarray(q_b2n, dtype=float))
 
 
 @njit(cache=True)
@@ -82,17 +86,22 @@ def point_down_m(x, r_from_cg_m):
             + (1.0 - 2.0 * (qx * qx + qy * qy)) * r_from_cg_m[2])
 
 
-def quaternion_multiply(a, b):
-    """Hamilton product a (x) b of two quaternions (4,) or stacks of them (..., 4)."""
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return np.stack((
+@njit(cache=True)
+def quaternion_product(a, b):
+    """Hamilton product a (x) b of two quaternions, shape (4,)."""
+    aw, ax, ay, az = a[0], a[1], a[2], a[3]
+    bw, bx, by, bz = b[0], b[1], b[2], b[3]
+    return np.array([
         aw * bw - ax * bx - ay * by - az * bz,
         aw * bx + ax * bw + ay * bz - az * by,
         aw * by - ax * bz + ay * bw + az * bx,
         aw * bz + ax * by - ay * bx + az * bw,
-    ), axis=-1)
+    ])
+
+
+def quaternion_multiply(a, b):
+    """quaternion_product of any two sequences of four numbers."""
+    return quaternion_product(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
 
 
 @njit(cache=True)
