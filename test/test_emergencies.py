@@ -12,6 +12,7 @@ import ros_harness as rh
 from conftest import CONFIG, REPO
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.flight_log import columns
+from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
 from parafoil_sim_ros.model.jump import AAD_DESCENT_MPS
 from parafoil_sim_ros.model.observation import Flight
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
@@ -20,6 +21,7 @@ from parafoil_sim_ros.model.malfunctions import (END_CELL_REINFLATION_S, LINE_TW
 from parafoil_sim_ros.model.scenario import parse_scenario
 from parafoil_sim_ros.session import Session
 
+SEA_LEVEL = AirState(*air_values(UNIFORM_SEA_LEVEL, 0.0))
 HANDS_UP_SINK_MPS = 1.93   # the RA-1's trimmed glide at 80 kg near sea level (docs/model.md section 7)
 
 
@@ -209,3 +211,35 @@ def test_over_dds_the_services_fly_the_emergency_procedure_and_the_bag_resimulat
     (bag,) = [p for p in tmp_path.iterdir() if p.is_dir()]
     steps, diverged_at, detail = resimulate(bag)
     assert diverged_at is None, detail
+
+
+def test_after_a_cutaway_the_jumper_falls_at_the_closed_form_terminal_speed_of_payload_and_packed_reserve():
+    # The released main has gone: W = (m_payload + m_reserve) g = 1/2 rho V^2 CdA in air of one density
+    # (60 s after the cutaway the approach to V_t, as exp(-2 g t / V_t), is below 1e-9).
+    scenario = jump_scenario("deploy_altitude_m: 8000, aad_altitude_m: null, malfunction: {kind: line_over}",
+                             events="events: [[40, cutaway]]", altitude_m=9000)
+    session = Session(scenario, schedule=scenario.toggles)
+    simulator = session.simulator
+    for canopy in (simulator.main, simulator.reserve):
+        canopy.atmosphere_law = UNIFORM_SEA_LEVEL
+    session.start()
+    while session.frame.observation.t_s < 100.0:
+        session.step()
+    mass = scenario.payload_mass_kg + scenario.reserve_canopy.mass.canopy_mass_kg
+    terminal = math.sqrt(2 * mass * 9.80665 / (SEA_LEVEL.rho_kgpm3 * scenario.jump.freefall_drag_area_m2))
+    with_main = terminal * math.sqrt(simulator.main.mass_props.mass_kg / mass)
+    vertical = session.frame.observation.velocity_ned_mps[2]
+    assert session.frame.observation.phase == "freefall" and vertical == pytest.approx(terminal, rel=1e-7)
+    assert with_main - vertical > 0.5  # not the speed of a jumper still carrying the main
+
+
+def test_the_reserve_opens_with_its_own_payload_where_the_jumper_was():
+    scenario = jump_scenario("malfunction: {kind: line_over}", events="events: [[22, cutaway], [23, deploy_reserve]]")
+    session = Session(scenario, schedule=scenario.toggles)
+    session.start()
+    while session.frame.observation.canopy != "reserve":
+        session.step()
+    x, simulator = session.frame.observation.x, session.simulator
+    payload = x[0:3] + dcm_body_to_ned(x[3:7]) @ simulator.reserve.mass_props.r_payload_from_cg_m
+    np.testing.assert_allclose(payload, simulator.position_ned_m, atol=1e-9)
+    assert not np.allclose(simulator.reserve.mass_props.r_payload_from_cg_m, simulator.main.mass_props.r_payload_from_cg_m)

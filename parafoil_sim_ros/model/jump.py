@@ -6,9 +6,9 @@ goes back to freefall, the reserve's deployment to deploying. ``canopy`` says wh
 carries the jumper: none, main or reserve.
 
 Exit and freefall. The jumper leaves the aircraft with its airspeed along the exit heading and falls
-belly to earth, arched and stable: the jumper with the packed rig is a point mass m (payload and
-canopy) with drag D = 1/2 rho CdA |v_a| v_a on the air-relative velocity v_a, CdA the belly-to-earth
-drag area, and the body holds a level, belly-down attitude at its heading. Its terminal speed is
+belly to earth, arched and stable: the jumper with the packed rig is a point mass m (payload and main
+canopy; after a cutaway, payload and reserve) with drag D = 1/2 rho CdA |v_a| v_a on the air-relative
+velocity v_a, CdA the belly-to-earth drag area, and the body holds a level, belly-down attitude at its heading. Its terminal speed is
 sqrt(2 m g / (rho CdA)): the thinner air aloft makes it faster (about 56 m/s at sea level for 87 kg and
 0.45 m^2, 68 m/s at 4000 m). Toggle commands do nothing: the toggles are stowed.
 
@@ -127,6 +127,16 @@ class JumpSimulator:
     @property
     def t_s(self):
         return self.step_index * self.dt_s
+
+    @property
+    def freefall_mass_kg(self):
+        """The falling jumper's mass: payload and main; after a cutaway, payload and the reserve still
+        packed (the released main has gone), or the payload alone in a jump without a reserve."""
+        if self.stages["main"] != RELEASED:
+            return self.main.mass_props.mass_kg
+        if self.reserve is not None:
+            return self.reserve.mass_props.mass_kg
+        return self.main.mass_props.mass_kg - self.main.canopy.mass.canopy_mass_kg
 
     # -- the jumper's actions (between steps) ----------------------------------------------------
     def act(self, action):
@@ -251,7 +261,7 @@ class JumpSimulator:
             self.events.append(("malfunction", f"{malfunction.kind} ({malfunction.side}) at line stretch"))
         self.flying = simulator
         self.observation = simulator.begin_opening(
-            self._state_at_line_stretch(), self.step_index,
+            self._state_at_line_stretch(simulator.mass_props), self.step_index,
             settings.inflation_s if canopy == "main" else settings.reserve_inflation_s, malfunction)
         return self.observation
 
@@ -259,7 +269,7 @@ class JumpSimulator:
     def _freefall_rk4(self, wind, rho_kgpm3, dt):
         """Position and velocity dt later: classic RK4 of the point mass, density held over the step."""
         drag_area_m2 = self.settings.freefall_drag_area_m2 + self.towed_drag_area_m2
-        drag_per_speed = 0.5 * rho_kgpm3 * drag_area_m2 / self.mass_props.mass_kg
+        drag_per_speed = 0.5 * rho_kgpm3 * drag_area_m2 / self.freefall_mass_kg
 
         def derivative(tau_s, y):
             position, velocity = y[:3], y[3:]
@@ -275,11 +285,12 @@ class JumpSimulator:
     def _q_level(self):
         return quaternion_from_euler(0.0, 0.0, self.heading_rad)
 
-    def _state_at_line_stretch(self):
-        """A canopy model's state: its payload where the jumper is, everything moving with it."""
+    def _state_at_line_stretch(self, mass_props):
+        """The state of the canopy model of mass_props: its payload where the jumper is, everything
+        moving with it."""
         q_level = self._q_level()
         c_b2n = dcm_body_to_ned(q_level)
-        cg = self.position_ned_m - c_b2n @ self.mass_props.r_payload_from_cg_m
+        cg = self.position_ned_m - c_b2n @ mass_props.r_payload_from_cg_m
         return make_state(cg, q_level, c_b2n.T @ self.velocity_ned_mps, np.zeros(3))
 
     def _freefall_observation(self, wind, tau_s, load):
