@@ -12,10 +12,10 @@ from typing import Optional
 
 from .model.jump import MalfunctionSettings
 from .model.malfunctions import KINDS, SIDES
+from .model.scenario import WIND_LIMIT_MPS
 from .model.wind import W20_KT
 
 CONDITION_PARAMETERS = ("wind_enu_mps", "turbulence", "malfunction")
-WIND_LIMIT_MPS = 60.0     # as a scenario's wind_enu_mps
 NO_TURBULENCE = "none"
 NO_MALFUNCTION = "none"
 

@@ -37,7 +37,7 @@ from .jump import ACTIONS, JumpSettings, JumpSimulator, MalfunctionSettings
 from .malfunctions import KINDS, SIDES
 from .files import FileSection, Integer, Number, Vector3, bounded, read_text, validate, yaml_mapping
 from .simulator import DEFAULT_STEP_S, ParafoilSimulator
-from .wind import DrydenTurbulence, WindField, WindShear
+from .wind import W20_KT, DrydenTurbulence, WindField, WindShear
 
 
 class ScenarioFileError(ValueError):
@@ -132,7 +132,7 @@ class Jump(FileSection):
 
 
 class Turbulence(FileSection):
-    intensity: Literal["light", "moderate", "severe"]
+    intensity: Literal[tuple(W20_KT)]  # the named intensities of wind.py
     seed: Annotated[Integer, Field(ge=0)] = 0
 
 
@@ -153,7 +153,8 @@ class WindShearKeys(FileSection):
         return self
 
 
-WIND_COMPONENT = bounded(ge=-60.0, le=60.0)
+WIND_LIMIT_MPS = 60.0  # each component of a mean wind, a scenario's or an instructor's (conditions.py)
+WIND_COMPONENT = bounded(ge=-WIND_LIMIT_MPS, le=WIND_LIMIT_MPS)
 TOGGLE = bounded(ge=0.0, le=1.0)
 
 
