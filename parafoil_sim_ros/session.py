@@ -216,17 +216,13 @@ class Session:
 
     def _commands(self, steps):
         """(steps, 2) toggle commands from now: the schedule's at each step's run time, else the
-        watchdog's (one step)."""
+        received command's (one step)."""
         if self.schedule is None:
             return np.array([self.command()])
-        t_s = (self.simulator.step_index + np.arange(steps)) * self.scenario.dt_s
-        return np.column_stack((np.interp(t_s, self.schedule.t_s, self.schedule.left),
-                                np.interp(t_s, self.schedule.t_s, self.schedule.right)))
+        return np.column_stack(self.schedule.at((self.simulator.step_index + np.arange(steps)) * self.scenario.dt_s))
 
     def command(self):
-        """(left, right) for the next step: the schedule's at the run time, else the watchdog's."""
-        if self.schedule is not None:
-            return self.schedule.at(self.simulator.step_index * self.scenario.dt_s)
+        """(left, right) of the latest received command now, eased to hands up by the watchdog."""
         left, right, _ = self.commands.command(self.clock_ns)
         return left, right
 

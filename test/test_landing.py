@@ -14,7 +14,7 @@ from conftest import CONFIG, REPO
 from parafoil_sim_ros.flight_log import read_csv
 from parafoil_sim_ros.landing import (FAST_HORIZONTAL_MPS, FLARE_TOGGLE, HARD_VERTICAL_MPS, SLOW_HORIZONTAL_MPS,
                                       SOFT_VERTICAL_MPS, LandingJudge, touchdown_band)
-from parafoil_sim_ros.model.simulator import Touchdown
+from parafoil_sim_ros.model.observation import Touchdown
 
 FLARE = CONFIG / "scenarios" / "flare.yaml"
 

@@ -13,7 +13,7 @@ from std_msgs.msg import String
 
 import ros_harness as rh
 from parafoil_sim_ros.bags.schema import schema_text
-from parafoil_sim_ros.model.simulator import FLYING
+from parafoil_sim_ros.model.observation import FLYING
 
 SUBPROTOCOL = "foxglove.sdk.v1"
 MESSAGE_DATA, TIME = 0x01, 0x02          # server binary opcodes

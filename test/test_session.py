@@ -8,7 +8,7 @@ import pytest
 from conftest import CONFIG
 from parafoil_sim_ros.commands import BadToggleMessage, CommandSettings
 from parafoil_sim_ros.model.scenario import load_scenario
-from parafoil_sim_ros.model.simulator import FLYING
+from parafoil_sim_ros.model.observation import FLYING
 from parafoil_sim_ros.session import LANDED, Session, run_scenario
 
 DT_NS = 10_000_000

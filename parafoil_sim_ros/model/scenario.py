@@ -53,7 +53,8 @@ class ToggleSchedule:
     right: np.ndarray
 
     def at(self, t_s):
-        return (float(np.interp(t_s, self.t_s, self.left)), float(np.interp(t_s, self.t_s, self.right)))
+        """(left, right) commands at run time t_s [s] (a number, or an array of times: arrays)."""
+        return np.interp(t_s, self.t_s, self.left), np.interp(t_s, self.t_s, self.right)
 
 
 @dataclass(frozen=True)

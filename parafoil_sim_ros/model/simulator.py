@@ -21,7 +21,6 @@ one step at a time. Either way every step runs the same compiled code and gives 
 The generalized mass is inverted in Python between calls, when rho has moved (MASS_STALE).
 """
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -32,12 +31,11 @@ from .atmosphere import G0_MPS2, AirState, air_values, atmosphere_law
 from .equations_of_motion import StepInputs, air_data, generalized_mass, state_derivative, step_inputs
 from .integrator import CLASSIC_RK4, propagate
 from .mass_properties import system_mass_properties
-from .observation import FREEFALL, Observation  # noqa: F401  (the stepper's outputs, named here too)
 from .observation import (DEPLOYING, FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
                           ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_WIDTH,
-                          ROW_X, StepBlock, Touchdown)
+                          ROW_X, Observation, StepBlock, Touchdown)
 from .rotation import dcm_body_to_ned, heading_of, matvec, point_down_m, quaternion_from_euler
-from .state import OMEGA, QUATERNION, VELOCITY, make_state, normalized
+from .state import VELOCITY, make_state, normalized
 from .toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
 from .wind import WindField, advance_wind
 
