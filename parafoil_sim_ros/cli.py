@@ -114,10 +114,26 @@ def draw(screen, lines, whole=False):
 
 def _launcher(module):
     def run():
+        # Ctrl-C during start-up, before StopRequest, has nothing to close yet. It is raised as usual,
+        # and remembered: landing inside a compiled module's import (numba's), it surfaces as that
+        # import's ImportError, which then ends as quietly as the interrupt.
+        interrupted = []
+
+        def on_interrupt(_signum, _frame):
+            interrupted.append(True)
+            raise KeyboardInterrupt
+
+        previous = signal.signal(signal.SIGINT, on_interrupt)
         try:
             return importlib.import_module(module).main()
-        except KeyboardInterrupt:  # Ctrl-C during start-up, before StopRequest: nothing to close yet
+        except KeyboardInterrupt:
             return 130
+        except ImportError:
+            if interrupted:
+                return 130
+            raise
+        finally:
+            signal.signal(signal.SIGINT, previous)
     run.__doc__ = f"The console script of {module}."
     return run
 
