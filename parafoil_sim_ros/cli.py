@@ -115,8 +115,9 @@ def draw(screen, lines, whole=False):
 def _launcher(module):
     def run():
         # Ctrl-C during start-up, before StopRequest, has nothing to close yet. It is raised as usual,
-        # and remembered: landing inside a compiled module's import (numba's), it surfaces as that
-        # import's ImportError, which then ends as quietly as the interrupt.
+        # and remembered: landing inside a compiled extension's initialisation, it surfaces as that
+        # import's ImportError, which then ends as quietly as the interrupt (numba's own import is
+        # guarded in model/__init__.py, since numba also prints it).
         interrupted = []
 
         def on_interrupt(_signum, _frame):

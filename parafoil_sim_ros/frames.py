@@ -10,9 +10,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from .model.rotation import euler_angles, euler_from_quaternion, quaternion_multiply, quaternion_product
+from numba import njit  # noqa: E402,I001  (after the model package: it imports numba with Ctrl-C held)
 
 __all__ = ["EnuState", "enu_state", "enu_states", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
 

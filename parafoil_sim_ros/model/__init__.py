@@ -6,12 +6,39 @@ stale kernel then crashes or, worse, computes with an old layout. So the cache l
 directory named after a hash of every model source file, and any change to the model starts a
 fresh cache. Set before numba is imported (it reads NUMBA_CACHE_DIR once); a NUMBA_CACHE_DIR set
 by the user is kept.
+
+numba is then imported here with Ctrl-C held until it is in: an interrupt that lands inside the
+initialisation of numba's compiled modules is printed by numba as a traceback and turned into an
+ImportError. The held interrupt is delivered again once the import is done (cli.py's launchers
+end a tool quietly on it).
 """
 import hashlib
+import importlib
 import os
+import signal
+import threading
 from pathlib import Path
 
 _SOURCES = sorted(Path(__file__).parent.glob("*.py"))
 _DIGEST = hashlib.sha1(b"".join(p.read_bytes() for p in _SOURCES)).hexdigest()[:16]
 os.environ.setdefault("NUMBA_CACHE_DIR", str(
     Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "parafoil_sim_ros" / "numba" / _DIGEST))
+
+
+def _import_numba_with_interrupts_held():
+    handler = signal.getsignal(signal.SIGINT)
+    # signals belong to the main thread, and a handler installed outside Python is left alone
+    hold = threading.current_thread() is threading.main_thread() and callable(handler)
+    held = []
+    if hold:
+        signal.signal(signal.SIGINT, lambda *_: held.append(True))
+    try:
+        importlib.import_module("numba")
+    finally:
+        if hold:
+            signal.signal(signal.SIGINT, handler)
+    if held:
+        signal.raise_signal(signal.SIGINT)
+
+
+_import_numba_with_interrupts_held()
