@@ -19,6 +19,10 @@ same. The rubric (docs/model.md §11) scores what instructors grade a landing on
   this project, not a published figure.
 
 A run with no target is scored on its touchdown alone, out of the same 100.
+
+An impact is not a landing: a touchdown with no canopy flying overhead (in freefall, under a towed
+pilot chute or a canopy still opening) or faster than IMPACT_VERTICAL_MPS is reported in its own
+band, ``impact``, with score 0 and grade F, whatever its horizontal speed and accuracy.
 """
 import json
 import math
@@ -39,7 +43,11 @@ VERTICAL_POINTS = 40.0
 HORIZONTAL_POINTS = 20.0
 ACCURACY_POINTS = 40.0
 ACCURACY_RANGE_M = 50.0       # beyond the target's radius, where accuracy marks reach 0 (a choice)
+# Twice the trials' hardest speed, a choice of this project: no survivable-landing limit is published
+# in the sources used here, and a canopy that flies lands far below it (docs/model.md section 11).
+IMPACT_VERTICAL_MPS = 2.0 * HARD_VERTICAL_MPS
 GRADES = ((90.0, "A"), (75.0, "B"), (60.0, "C"), (40.0, "D"), (0.0, "E"))
+IMPACT_GRADE = "F"
 
 
 @dataclass(frozen=True)
@@ -61,7 +69,7 @@ class LandingReport:
     flare_depth: float                         # the lesser toggle at contact, 0 hands up .. 1 full brake
     distance_to_target_m: Optional[float]
     target_radius_m: Optional[float]
-    touchdown_band: str                        # soft, firm, hard or beyond the trials (vertical speed)
+    touchdown_band: str                        # soft, firm, hard, beyond the trials, or impact
     vertical_points: float
     horizontal_points: float
     accuracy_points: Optional[float]
@@ -117,18 +125,27 @@ class LandingJudge:
             score = touchdown_points + accuracy_points
         else:
             score = touchdown_points * 100.0 / (VERTICAL_POINTS + HORIZONTAL_POINTS)
+        band = touchdown_band(vertical, canopy_flying=observation.canopy != "none" and observation.phase != "deploying")
+        if band == IMPACT:
+            vertical_points = horizontal_points = score = 0.0
+            accuracy_points = None if accuracy_points is None else 0.0
         return LandingReport(
             run=run, touchdown_t_s=touchdown.t_s, touchdown_east_m=east_m, touchdown_north_m=north_m,
             vertical_speed_mps=vertical, horizontal_speed_mps=touchdown.horizontal_speed_mps,
             canopy=observation.canopy, malfunction=observation.malfunction, flared=flare is not None,
             flare_start_height_m=None if flare is None else flare[1],
             flare_lead_s=None if flare is None else touchdown.t_s - flare[0], flare_depth=float(depth),
-            distance_to_target_m=distance, target_radius_m=radius, touchdown_band=touchdown_band(vertical),
+            distance_to_target_m=distance, target_radius_m=radius, touchdown_band=band,
             vertical_points=vertical_points, horizontal_points=horizontal_points, accuracy_points=accuracy_points, score=score,
-            grade=grade(score, vertical))
+            grade=IMPACT_GRADE if band == IMPACT else grade(score, vertical))
 
 
-def touchdown_band(vertical_speed_mps):
+IMPACT = "impact"
+
+
+def touchdown_band(vertical_speed_mps, canopy_flying=True):
+    if not canopy_flying or vertical_speed_mps > IMPACT_VERTICAL_MPS:
+        return IMPACT
     if vertical_speed_mps <= SOFT_VERTICAL_MPS:
         return "soft"
     if vertical_speed_mps <= FIRM_VERTICAL_MPS:

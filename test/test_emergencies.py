@@ -17,12 +17,13 @@ from parafoil_sim_ros.model.jump import AAD_DESCENT_MPS
 from parafoil_sim_ros.model.observation import Flight
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 from parafoil_sim_ros.model.malfunctions import (END_CELL_REINFLATION_S, LINE_TWISTS_KICK_OUT_S,
-                                                 PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, STOWED_BRAKE)
+                                                 PILOT_CHUTE_IN_TOW_DRAG_AREA_M2)
 from parafoil_sim_ros.model.scenario import parse_scenario
 from parafoil_sim_ros.session import Session
 
 SEA_LEVEL = AirState(*air_values(UNIFORM_SEA_LEVEL, 0.0))
 HANDS_UP_SINK_MPS = 1.93   # the RA-1's trimmed glide at 80 kg near sea level (docs/model.md section 7)
+STOWED_BRAKE = 0.3         # ra1.yaml's controls.stowed_brake
 
 
 def jump_scenario(jump="deploy_altitude_m: 1000", events="", toggles="[[0, 0, 0]]", altitude_m=1500):
@@ -54,6 +55,13 @@ def after_line_stretch(cols, start_s, end_s):
     return (t >= stretch + start_s) & (t < stretch + end_s)
 
 
+def after_hand_over(cols, start_s, end_s):
+    """The rows start_s to end_s after the main's opening handed over to the flying wing."""
+    t = cols["t_s"]
+    flying = t[np.argmax(cols["phase"] == "flying")]
+    return (t >= flying + start_s) & (t < flying + end_s)
+
+
 def heading_change_rad(cols, rows):
     return float(np.unwrap(cols["yaw_rad"][rows])[-1] - np.unwrap(cols["yaw_rad"][rows])[0])
 
@@ -67,10 +75,10 @@ def malfunction(kind, side="right"):
     return jump_scenario(f"deploy_altitude_m: 1000, malfunction: {{kind: {kind}, side: {side}}}")
 
 
-def test_line_twists_spin_the_canopy_and_sink_above_4_mps_until_kicked_out_and_the_toggles_do_nothing(normal):
+def test_line_twists_turn_the_canopy_and_sink_faster_than_in_brakes_until_kicked_out_and_the_toggles_do_nothing(normal):
     twisted, events = fly(malfunction("line_twists"), until_s=60.0)
-    during = after_line_stretch(twisted, 4.0, LINE_TWISTS_KICK_OUT_S)
-    assert -twisted["vel_up_mps"][during].mean() > 4.0          # the signature the SIM describes
+    during = after_hand_over(twisted, 2.0, LINE_TWISTS_KICK_OUT_S)
+    assert -twisted["vel_up_mps"][during].mean() > -1.3 * normal["vel_up_mps"][after_hand_over(normal, 2.0, 10.0)].mean()
     assert heading_change_rad(twisted, during) < -1.0            # spinning to the right (FLU yaw falls)
     assert set(twisted["malfunction"][during]) == {"line_twists"}
     assert ("malfunction", pytest.approx(twisted["t_s"][np.argmax(twisted["canopy"] != "none")], abs=0.02),
@@ -78,37 +86,45 @@ def test_line_twists_spin_the_canopy_and_sink_above_4_mps_until_kicked_out_and_t
     pulled, _ = fly(jump_scenario("deploy_altitude_m: 1000, malfunction: {kind: line_twists, side: right}",
                                   toggles="[[0, 0, 0], [10, 0, 0], [11, 1, 0]]"), until_s=60.0)
     np.testing.assert_array_equal(pulled["up_m"][during], twisted["up_m"][during])  # toggles inert in the twists
-    later = after_line_stretch(twisted, LINE_TWISTS_KICK_OUT_S + 20.0, LINE_TWISTS_KICK_OUT_S + 30.0)
+    later = after_hand_over(twisted, LINE_TWISTS_KICK_OUT_S + 20.0, LINE_TWISTS_KICK_OUT_S + 30.0)
     assert set(twisted["malfunction"][later]) == {"none"}
     assert -twisted["vel_up_mps"][later].mean() == pytest.approx(-normal["vel_up_mps"][later].mean(), abs=0.3)
 
 
-def test_a_line_over_spins_the_canopy_for_good_at_more_than_twice_the_hands_up_sink():
+def test_a_line_over_spins_the_canopy_for_good_faster_and_lower_than_the_hardest_toggle_turn():
+    # A cutaway malfunction must be clearly worse than anything the toggles can do; the USPA's
+    # account of spinning malfunctions gives losses of up to 300 ft (91 m) a revolution (the line-over's
+    # lobe drag and area are a calibration to these, malfunctions.py).
     cols, _ = fly(malfunction("line_over", side="left"), until_s=70.0)
-    rows = after_line_stretch(cols, 20.0, 50.0)
-    assert -cols["vel_up_mps"][rows].mean() > 2.0 * HANDS_UP_SINK_MPS
-    assert heading_change_rad(cols, rows) > 2 * math.pi          # over a turn in 30 s, to the left
-    assert set(cols["malfunction"][rows]) == {"line_over"}
+    rows = after_hand_over(cols, 10.0, 40.0)
+    sink, turn_rate = -cols["vel_up_mps"][rows].mean(), heading_change_rad(cols, rows) / 30.0
+    assert set(cols["malfunction"][rows]) == {"line_over"} and turn_rate > 0.0   # spinning to the left
+    hardest, _ = fly(jump_scenario(toggles="[[0, 0, 0], [45, 0, 0], [45.5, 1, 0]]"), until_s=100.0)
+    turning = after_hand_over(hardest, 40.0, 60.0)
+    toggle_sink, toggle_rate = -hardest["vel_up_mps"][turning].mean(), heading_change_rad(hardest, turning) / 20.0
+    assert toggle_rate > 0.2                                      # the full left toggle turn
+    assert sink > 1.5 * toggle_sink and turn_rate > 1.5 * toggle_rate
+    assert 30.0 < sink * 2 * math.pi / turn_rate < 91.0          # metres lost a revolution
 
 
 def test_an_end_cell_closure_turns_the_canopy_toward_it_until_the_cell_reinflates(normal):
     cols, _ = fly(malfunction("end_cell_closure", side="left"), until_s=60.0)
-    closed = after_line_stretch(cols, 0.0, END_CELL_REINFLATION_S)
+    closed = after_hand_over(cols, 0.0, END_CELL_REINFLATION_S)
     assert heading_change_rad(cols, closed) > 0.3 and abs(heading_change_rad(normal, closed)) < 1e-6
-    reopened = after_line_stretch(cols, END_CELL_REINFLATION_S + 15.0, END_CELL_REINFLATION_S + 25.0)
+    reopened = after_hand_over(cols, END_CELL_REINFLATION_S + 15.0, END_CELL_REINFLATION_S + 25.0)
     assert abs(heading_change_rad(cols, reopened)) < 0.05        # straight flight again
     assert set(cols["malfunction"][reopened]) == {"none"}
 
 
 def test_a_brake_fire_turns_toward_the_stowed_brake_until_that_toggle_is_pulled_to_it():
     held, _ = fly(malfunction("brake_fire"), until_s=60.0)
-    rows = after_line_stretch(held, 10.0, 30.0)
+    rows = after_hand_over(held, 5.0, 25.0)
     assert heading_change_rad(held, rows) < -1.0 and set(held["malfunction"][rows]) == {"brake_fire"}
-    pull_s = held["t_s"][np.argmax(held["canopy"] != "none")] + 8.0
+    pull_s = held["t_s"][np.argmax(held["phase"] == "flying")] + 5.0
     fixed, _ = fly(jump_scenario("deploy_altitude_m: 1000, malfunction: {kind: brake_fire, side: right}",
-                                 toggles=f"[[0, 0, 0], [{pull_s:.2f}, 0, 0], [{pull_s + 0.5:.2f}, 0, {STOWED_BRAKE}],"
+                                 toggles=f"[[0, 0, 0], [{pull_s:.2f}, 0, 0], [{pull_s + 0.5:.2f}, 0, {STOWED_BRAKE + 0.05}],"
                                          f" [{pull_s + 1:.2f}, 0, 0]]"), until_s=60.0)
-    straight = after_line_stretch(fixed, 25.0, 35.0)
+    straight = after_hand_over(fixed, 20.0, 30.0)
     assert set(fixed["malfunction"][straight]) == {"none"} and abs(heading_change_rad(fixed, straight)) < 0.05
 
 

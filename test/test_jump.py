@@ -18,6 +18,7 @@ from test_scenario_runner import run
 G = 9.80665
 SEA_LEVEL = AirState(*air_values(UNIFORM_SEA_LEVEL, 0.0))
 JUMP = CONFIG / "scenarios" / "jump.yaml"
+JUMP_LINE = "jump: {exit_airspeed_mps: 40, deploy_altitude_m: 1000, reserve_canopy: ../canopies/ra1_reserve.yaml}"
 
 
 def jump_text(**changes):
@@ -82,16 +83,118 @@ def test_the_jump_goes_through_its_phases_in_order_and_lands(jump):
     assert observations[-1].touchdown.vertical_speed_mps < 3.0
 
 
-def test_the_opening_shock_and_the_descent_after_it_are_within_published_ranges(jump):
-    # Ram-air openings (slider reefed): a peak of a few g and under 10 m/s descent a few seconds
-    # after the pull (the issue's 2-10 g and 2-8 s). The shock is computed by the dynamics.
+def line_elevation_deg(observation, mass_props):
+    """Elevation of the canopy seen from the jumper along the lines [deg]: 90 overhead, 0 at the horizon."""
+    line = dcm_body_to_ned(observation.x[3:7]) @ (mass_props.r_canopy_from_cg_m - mass_props.r_payload_from_cg_m)
+    return math.degrees(math.atan2(-line[2], math.hypot(line[0], line[1])))
+
+
+def opening_rows(jump, after_s=15.0):
+    """From the main's line stretch to after_s past the hand-over to the flying wing."""
     observations, t, phases = jump
-    pull = t[phases.index("deploying")]
-    opening = (t >= pull) & (t <= pull + 10.0)
-    peak = max(o.load_factor for o, keep in zip(observations, opening) if keep)
-    assert 2.0 < peak < 10.0
-    slow = next(ti for ti, o in zip(t, observations) if ti > pull and speeds(o)[1] < 10.0)
-    assert 2.0 < slow - pull < 8.0
+    stretch = next(i for i, o in enumerate(observations) if o.canopy == "main")
+    flying = phases.index("flying")
+    end = int(np.searchsorted(t, t[flying] + after_s))
+    return stretch, flying, observations[stretch:end]
+
+
+def test_behaviour_the_canopy_stays_above_the_jumper_through_the_opening_and_the_jumper_never_climbs(jump):
+    # Ram-air openings (Knacke 1992 ch. 6; Potvin's opening studies): the canopy inflates trailing
+    # above the jumper along the relative wind, the lines near vertical, and the jumper decelerates
+    # from terminal speed without climbing, then the canopy surges into its glide.
+    mass_props = load_scenario(JUMP).build_simulator().mass_props
+    _, _, rows = opening_rows(jump)
+    assert min(line_elevation_deg(o, mass_props) for o in rows) > 60.0
+    assert min(o.velocity_ned_mps[2] for o in rows) > 0.5       # descending all the way
+    assert all(o.x[2] < later.x[2] + 1e-9 for o, later in zip(rows, rows[1:]))
+
+
+def test_published_range_the_opening_peaks_at_3_to_6_g_during_inflation_not_in_the_glide(jump):
+    # A good slider-reefed ram-air opening loads the jumper a few g, 3-6 g the commonly quoted band
+    # (docs/model.md section 10); the load is the inflation's: its peak comes while the canopy still
+    # fills as a drag body with its flow separated, not from a dive of the flying wing.
+    observations, t, phases = jump
+    stretch, flying, rows = opening_rows(jump)
+    settings = load_scenario(JUMP).jump
+    peak = max(rows, key=lambda o: o.load_factor)
+    assert 3.0 < peak.load_factor < 6.0
+    assert t[stretch] <= peak.t_s <= t[stretch] + settings.inflation_s and peak.stall_fraction == 1.0
+    assert max(o.load_factor for o in observations[flying:]) < 1.5
+    # decelerated below 10 m/s within the inflation and a second after it
+    slow = next(o.t_s for o in rows if speeds(o)[1] < 10.0)
+    assert slow - t[stretch] < settings.inflation_s + 1.0
+
+
+def test_inflation_closed_form_the_carried_air_shares_the_impulse_and_creates_no_momentum():
+    # With the aerodynamic loads switched off the weight is the only external force: the impulse of
+    # jumper, canopy and the air it takes up grows by exactly m g t (momentum conservation), and the
+    # falling system, level, moves at (m v0 + m g t) / (m + rho M_zz f^1.5) as the fluid mass grows
+    # from nothing: the classical inflation force -(dM/dt) v, to round-off.
+    from parafoil_sim_ros.model.opening import Opening, WingTrim
+    from parafoil_sim_ros.model.wind import steady_wind
+    sim = scenario(JUMP.read_text()).build_simulator()
+    main, rho, dt = sim.main, SEA_LEVEL.rho_kgpm3, 0.01
+    opening = Opening(main, np.array([0.0, 0.0, -1000.0]), np.array([0.0, 0.0, 50.0]), 0.0, 3.0, 0.3,
+                      WingTrim(main, 0.3, rho))
+    opening.aerodynamic_force_ned = lambda v_air, rho_kgpm3, fraction: np.zeros(3)
+    m, m_zz = main.mass_props.mass_kg, main.mass_props.fluid_mass_per_rho_m3[2, 2]
+    impulse_0 = opening.impulse_ned.copy()
+    for k in range(1, 301):
+        opening.step(steady_wind(np.zeros(3)), rho, dt)
+        t = k * dt
+        np.testing.assert_allclose(opening.impulse_ned - impulse_0, [0.0, 0.0, m * G * t], rtol=1e-12, atol=1e-9)
+        fraction = min(1.0, (t / 3.0) ** 2)
+        assert opening.velocity_ned_mps[2] == pytest.approx((m * 50.0 + m * G * t) / (m + rho * m_zz * fraction ** 1.5),
+                                                            rel=1e-12)
+    assert opening.velocity_ned_mps[2] < 0.6 * (50.0 + G * 3.0)  # the air taken up slowed the fall
+
+
+def test_behaviour_the_canopy_opens_in_brakes_and_flies_at_the_stowed_setting_until_they_are_released(jump):
+    # Ram-air canopies are packed with the brakes stowed and fly in brakes until the jumper releases
+    # them: from the hand-over the flow stays attached and the glide settles at the wing model's trim
+    # with both trailing edges at the stowed setting, its sink about the trim's.
+    from parafoil_sim_ros.model.simulator import trim_glide
+    observations, t, phases = jump
+    sim = load_scenario(JUMP).build_simulator()
+    stowed = sim.main.canopy.controls.stowed_brake
+    flying = phases.index("flying")
+    in_brakes = [o for o in observations[flying:] if o.t_s < t[flying] + 60.0]
+    assert max(o.stall_fraction for o in in_brakes) < 1e-6
+    v_air, pitch = trim_glide(sim.main.aero, sim.main.mass_props, in_brakes[-1].rho_kgpm3, delta_s=stowed)
+    trim_sink = float(np.linalg.norm(v_air)) * math.sin(math.atan2(v_air[2], v_air[0]) - pitch)
+    settled = in_brakes[-500:]
+    assert np.mean([o.velocity_ned_mps[2] for o in settled]) == pytest.approx(trim_sink, rel=0.05)
+    _, hands_up_pitch = trim_glide(sim.main.aero, sim.main.mass_props, in_brakes[-1].rho_kgpm3)
+    assert trim_sink < 0.95 * float(np.linalg.norm(v_air)) and hands_up_pitch != pitch
+
+
+def test_the_brakes_release_when_the_toggles_are_first_pulled_to_the_stowed_setting():
+    # Released by a pull to the stowed setting (here at 80 s, under the canopy): then hands up flies
+    # the hands-up glide, faster than in brakes; the session reports the release as an event.
+    from parafoil_sim_ros.session import Session
+    text = jump_text(**{"toggles: [[0, 0, 0]]": "toggles: [[0, 0, 0], [80, 0, 0], [80.5, 0.35, 0.35], [81, 0, 0]]"})
+    released = scenario(text)
+    session = Session(released, schedule=released.toggles)
+    frame = session.start()
+    events, speeds_at = [], {}
+    while frame.observation.t_s < 120.0:
+        frame = session.step()
+        events += [(e.kind, frame.observation.t_s) for e in frame.events if e.kind == "brake_released"]
+        if round(frame.observation.t_s * 100) in (7900, 11900):
+            speeds_at[round(frame.observation.t_s)] = frame.observation.airspeed_mps
+    assert [kind for kind, _ in events] == ["brake_released", "brake_released"]
+    assert 80.0 < events[0][1] < 80.5
+    assert speeds_at[119] > 1.1 * speeds_at[79]
+
+
+def test_a_jump_that_can_call_for_the_reserve_is_refused_without_one():
+    no_reserve = JUMP_LINE.replace(", reserve_canopy: ../canopies/ra1_reserve.yaml", "")
+    with pytest.raises(ScenarioFileError, match=r"jump.reserve_canopy is missing.*an AAD"):
+        scenario(jump_text(**{JUMP_LINE: no_reserve}))
+    with pytest.raises(ScenarioFileError, match=r"a cutaway event"):
+        scenario(jump_text(**{JUMP_LINE: no_reserve.replace("}", ", aad_altitude_m: null}"),
+                              "toggles: [[0, 0, 0]]": "toggles: [[0, 0, 0]]\nevents: [[60, cutaway]]"}))
+    scenario(jump_text(**{JUMP_LINE: no_reserve.replace("}", ", aad_altitude_m: null}")}))  # no AAD, no reserve: flown
 
 
 def test_momentum_and_the_payloads_place_carry_over_at_line_stretch():
@@ -108,7 +211,7 @@ def test_momentum_and_the_payloads_place_carry_over_at_line_stretch():
 
 
 def test_a_deploy_event_pulls_at_its_time():
-    text = jump_text(**{"jump: {exit_airspeed_mps: 40, deploy_altitude_m: 1000}": "jump: {exit_airspeed_mps: 40}",
+    text = jump_text(**{"jump: {exit_airspeed_mps: 40, deploy_altitude_m: 1000, ": "jump: {exit_airspeed_mps: 40, ",
                         "toggles: [[0, 0, 0]]": "toggles: [[0, 0, 0]]\nevents: [[20, deploy]]"})
     observations = run_scenario(scenario(text))
     first = next(o for o in observations if o.phase == "deploying")
@@ -125,7 +228,7 @@ def test_runner_csv_has_the_phase_canopy_and_load_factor(tmp_path):
 
 
 @pytest.mark.parametrize("text, key", [
-    (lambda: jump_text(**{"jump: {exit_airspeed_mps: 40, deploy_altitude_m: 1000}": ""}) + "events: [[3, deploy]]\n",
+    (lambda: jump_text(**{JUMP_LINE: ""}) + "events: [[3, deploy]]\n",
      "events need a jump"),
     (lambda: jump_text(**{"exit_airspeed_mps: 40": "exit_airspeed_mps: -4"}), "jump.exit_airspeed_mps"),
     (lambda: jump_text(**{"toggles: [[0, 0, 0]]": "toggles: [[0, 0, 0]]\nevents: [[3, land]]"}), "events"),

@@ -59,6 +59,7 @@ stall:
 controls:
   toggle_rate_limit_per_s: 4.0
   brake_mapping: min
+  stowed_brake: 0.3
 assumptions:
   geometry.span_m: "b = sqrt(S AR) with AR 2.0 assumed (Rimani 2022 Table 1)"
   geometry.chord_m: "c = sqrt(S / AR) with AR 2.0"
@@ -102,3 +103,4 @@ assumptions:
   stall.CD_post_stall_delta_s: "0.4 more at full brakes: the pulled-down trailing edge of a deep stall"
   stall.Cm_post_stall: "calibration: -1.0 hands up so that, released from a held full stall, the canopy pitches forward, dives and flies again within about 5 s, as canopies recover"
   stall.Cm_post_stall_delta_s: "calibration: +1.0, so a canopy held at full brakes in the stall has no separated-flow pitching moment and stays stalled"
+  controls.stowed_brake: "0.3 of the toggle travel: the stow loop on the brake line holds the trailing edges a little down so that the canopy opens slowly and flies straight in brakes until the jumper releases them (not published for this canopy)"

@@ -57,6 +57,7 @@ stall:
 controls:
   toggle_rate_limit_per_s: 4.0
   brake_mapping: min
+  stowed_brake: 0.3
 assumptions:
   geometry.area_m2: "253 ft^2, a reserve size for an 80-100 kg exit weight"
   geometry.span_m: "b = sqrt(S AR) with AR 1.9, a 7-cell reserve's lower aspect ratio than the main's 2.0"
@@ -74,3 +75,4 @@ assumptions:
   aerodynamics.coefficient_source: "every aerodynamic coefficient is the main's, its calibrations included (ra1.yaml): no reserve polar is published"
   stall.alpha_stall_rad: "every stall value is the main's"
   controls.toggle_rate_limit_per_s: "the main's toggles and brake mapping"
+  controls.stowed_brake: "0.3 of the toggle travel: the stow loop on the brake line holds the trailing edges a little down so that the canopy opens slowly and flies straight in brakes until the jumper releases them (not published for this canopy)"

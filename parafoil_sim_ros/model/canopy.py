@@ -226,6 +226,9 @@ class Controls(FileSection):
     # delta_s from the toggles, as the coefficients' source defines it (toggles.py); "min" is how
     # files from before this key flew.
     brake_mapping: Literal["min", "mean"] = "min"
+    # The toggles' setting at which the brakes are stowed when the canopy is packed: it opens and flies
+    # at this setting until each toggle is pulled to it (jump.py); none: not packed to be jumped.
+    stowed_brake: Optional[bounded(gt=0.0, le=1.0)] = None
 
 
 class CanopyFile(FileSection):

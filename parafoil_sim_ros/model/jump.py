@@ -13,21 +13,22 @@ sqrt(2 m g / (rho CdA)): the thinner air aloft makes it faster (about 56 m/s at 
 0.45 m^2, 68 m/s at 4000 m). Toggle commands do nothing: the toggles are stowed.
 
 Deployment. At the pull (``deploy_altitude_m``, or a deploy action) the pilot chute extracts the
-bag and the lines are stretched ``line_stretch_s`` later; until then the jumper falls on as before.
-The reserve's spring-loaded pilot chute and free bag stretch its lines ``reserve_line_stretch_s``
-after its pull.
+bag and the lines are stretched ``line_stretch_s`` later; until then the jumper falls on, with the
+pilot chute's drag in the burble added. The reserve's spring-loaded pilot chute and free bag stretch
+its lines ``reserve_line_stretch_s`` after its pull.
 
-Opening. At line stretch a canopy model (simulator.ParafoilSimulator) takes over: the system's c.g.
-is placed so that the payload is where the jumper was, moving with the jumper's velocity, level at the
-heading with no rotation, and the canopy's flow separated (it has not flown yet). The canopy inflates
-over ``inflation_s`` (the reserve over ``reserve_inflation_s``; the slider's reefing time): its area
-grows as (t / t_inflation)^2, as the mouth's diameter grows in time (Knacke 1992, Parachute Recovery
-Systems Design Manual, ch. 5, the inflation's drag-area growth), and the air moving with it as that
-area to the power 3/2. The opening shock is not prescribed: it is the deceleration these loads give,
-reported as the load factor |a - g| / g. A main's opening may malfunction (malfunctions.py).
+Opening (opening.py). At line stretch the canopy inflates over ``inflation_s`` (the reserve over
+``reserve_inflation_s``; the slider's reefing time) as a drag body above the jumper along the
+relative wind, with the system's c.g. placed so that the payload is where the jumper was; once
+inflated it surges into its glide in brakes and the canopy's wing model (simulator.ParafoilSimulator)
+takes over, its brakes stowed at the canopy file's ``controls.stowed_brake`` until the jumper pulls
+each toggle to that setting. The opening shock is not prescribed: it is the deceleration of the
+inflation's loads, reported as the load factor |a - g| / g. A main's opening may malfunction
+(malfunctions.py).
 
 Cutaway. Releasing the main puts the jumper back in freefall from where the payload is, with the
 payload's velocity (the c.g.'s plus omega x r), at the canopy's heading. A released main is gone.
+It can be cut away while it opens (a slider hang-up never gets further).
 
 Reserve. The reserve (``reserve_canopy``) opens like the main, always without a malfunction. It is
 refused while the main is out or on its way to line stretch (two canopies out are not modelled);
@@ -39,7 +40,7 @@ descends faster than AAD_DESCENT_MPS, with no canopy open over the jumper and th
 way to line stretch.
 """
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Optional
 
 import numpy as np
@@ -47,7 +48,8 @@ import numpy as np
 from .aerodynamics import air_angles
 from .atmosphere import G0_MPS2
 from .integrator import CLASSIC_RK4, runge_kutta_step
-from .malfunctions import MODELS, Malfunction
+from .malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
+from .opening import Opening, WingTrim, path_angle_rad
 from .rotation import dcm_body_to_ned, heading_rad, quaternion_from_euler
 from .observation import DEPLOYING, FREEFALL, Observation, StepBlock, Touchdown
 from .simulator import load_factor
@@ -97,6 +99,7 @@ class JumpSimulator:
         if reserve is not None:
             reserve.role = "reserve"
         self.settings = settings
+        self._trims = {}             # canopy -> opening.WingTrim, its glide in brakes
         self.dt_s = main.dt_s
         self.mass_props = main.mass_props
         self.reset()
@@ -114,6 +117,8 @@ class JumpSimulator:
         self.stages = {"main": PACKED, "reserve": PACKED}
         self.line_stretch_at_s = {}  # canopy -> run time of its line stretch
         self.flying = None
+        self.opening = None          # the canopy opening now (opening.Opening), until its wing flies
+        self.malfunction = None      # the main's malfunction at line stretch (malfunctions.Malfunction)
         self.towed_drag_area_m2 = 0.0
         self.touchdown = None
         self.events = []             # (kind, detail) since the session last took them
@@ -169,6 +174,8 @@ class JumpSimulator:
             self.towed_drag_area_m2 = MODELS[malfunction.kind].towed_drag_area_m2
             self.events.append(("malfunction", f"{malfunction.kind}: the main does not leave its container"))
         else:
+            if canopy == "main":  # the pilot chute extracting the bag (the reserve's free bag: not modelled)
+                self.towed_drag_area_m2 = PILOT_CHUTE_IN_TOW_DRAG_AREA_M2
             self.line_stretch_at_s[canopy] = self.t_s + stretch_s
         return f"{canopy} pulled at {self.observation.height_m:.0f} m"
 
@@ -186,6 +193,11 @@ class JumpSimulator:
             self.velocity_ned_mps = c_b2n @ (x[VELOCITY] + np.cross(x[OMEGA], r))
             self.heading_rad = heading_rad(x[QUATERNION])
             self.flying = None
+        elif self.opening is not None and self.opening.simulator is self.main:
+            opening = self.opening
+            self.position_ned_m = opening.position_ned_m + opening.payload_offset_ned_m()
+            self.velocity_ned_mps = opening.velocity_ned_mps.copy()
+            self.opening = None
         self.stages["main"] = RELEASED
         self.line_stretch_at_s.pop("main", None)
         self.towed_drag_area_m2 = 0.0
@@ -193,27 +205,35 @@ class JumpSimulator:
 
     # -- steps ---------------------------------------------------------------------------------
     def advance(self, commands):
-        """Steps as ParafoilSimulator.advance takes them: the flying canopy's, else one in freefall."""
+        """Steps as ParafoilSimulator.advance takes them: the flying canopy's, else one in freefall
+        or in the opening."""
         if self.flying is None:
             return StepBlock.of(self.step(*commands[0]), self.dt_s)
         block = self.flying.advance(commands)
-        self.observation, self.step_index, self.touchdown = (self.flying.observation, self.flying.step_index,
-                                                             self.flying.touchdown)
+        self._follow_flying()
         return block
 
+    def _follow_flying(self):
+        flying = self.flying
+        self.observation, self.step_index, self.touchdown = flying.observation, flying.step_index, flying.touchdown
+        self.events += flying.events
+        flying.events.clear()
+
     def step(self, left_command, right_command):
-        """One dt_s; the toggle commands act only once a canopy is out."""
+        """One dt_s; the toggle commands act only once a canopy flies."""
         if self.flying is not None:
-            self.observation = self.flying.step(left_command, right_command)
-            self.step_index = self.flying.step_index
-            self.touchdown = self.flying.touchdown
+            self.flying.step(left_command, right_command)
+            self._follow_flying()
             return self.observation
         check_toggle("left", left_command)
         check_toggle("right", right_command)
         if self.touchdown is not None:
             self.step_index += 1
-            self.observation = self._freefall_observation(self.wind.now(), 0.0, 1.0)
+            self.observation = (self._opening_observation(self.wind.now(), 0.0, 1.0) if self.opening is not None
+                                else self._freefall_observation(self.wind.now(), 0.0, 1.0))
             return self.observation
+        if self.opening is not None:
+            return self._opening_step()
         sim, dt = self.main, self.dt_s
         height = -self.position_ned_m[2]
         if (self.settings.deploy_altitude_m is not None and height <= self.settings.deploy_altitude_m
@@ -233,7 +253,8 @@ class JumpSimulator:
                                        float(math.hypot(*self.velocity_ned_mps[:2])))
         for canopy, stretch_s in list(self.line_stretch_at_s.items()):
             if self.touchdown is None and self.t_s >= stretch_s - 1e-9:
-                return self._line_stretch(canopy)
+                self._line_stretch(canopy, wind)
+                return self.observation
         self.observation = self._freefall_observation(wind, dt, load)
         return self.observation
 
@@ -246,8 +267,8 @@ class JumpSimulator:
                                              f"{self.velocity_ned_mps[2]:.0f} m/s"))
             self._pull("reserve")
 
-    def _line_stretch(self, canopy):
-        """The canopy's lines are stretched: its model takes over the jumper's state."""
+    def _line_stretch(self, canopy, wind):
+        """The canopy's lines are stretched: its opening (opening.py) takes over the jumper."""
         del self.line_stretch_at_s[canopy]
         self.stages[canopy] = OPEN
         self.towed_drag_area_m2 = 0.0
@@ -255,14 +276,52 @@ class JumpSimulator:
             self.stages["main"] = RELEASED  # the main's pilot chute in tow: no longer modelled
         simulator = self.main if canopy == "main" else self.reserve
         settings = self.settings
-        malfunction = None
+        self.malfunction = None
+        model = None
         if canopy == "main" and settings.malfunction is not None:
-            malfunction = Malfunction(settings.malfunction.kind, settings.malfunction.side)
-            self.events.append(("malfunction", f"{malfunction.kind} ({malfunction.side}) at line stretch"))
+            self.malfunction = Malfunction(settings.malfunction.kind, settings.malfunction.side)
+            model = self.malfunction.model
+            self.events.append(("malfunction", f"{self.malfunction.kind} ({self.malfunction.side}) at line stretch"))
+        stowed = simulator.canopy.controls.stowed_brake
+        rho = simulator.atmosphere(-self.position_ned_m[2] + simulator.ground_elevation_m).rho_kgpm3
+        if canopy not in self._trims:
+            self._trims[canopy] = WingTrim(simulator, stowed, rho)
+        self.opening = Opening(simulator, self.position_ned_m, self.velocity_ned_mps, self.heading_rad,
+                               settings.inflation_s if canopy == "main" else settings.reserve_inflation_s, stowed,
+                               self._trims[canopy], 1.0 if model is None else model.area_fraction,
+                               flies=model is None or not model.flow_separated)
+        self.observation = self._opening_observation(wind, 0.0, self.observation.load_factor)
+
+    def _opening_step(self):
+        opening, simulator, dt = self.opening, self.opening.simulator, self.dt_s
+        height = opening.height_m
+        air = simulator.atmosphere(height + simulator.ground_elevation_m)
+        wind = self.wind.step(height, self.observation.airspeed_mps, self.heading_rad,
+                              simulator.canopy.geometry.span_m, dt)
+        load = opening.step(wind, air.rho_kgpm3, dt)
+        self.step_index += 1
+        if (opening.position_ned_m + opening.payload_offset_ned_m())[2] >= 0.0:
+            v = opening.velocity_ned_mps
+            self.touchdown = Touchdown(self.t_s, float(v[2]), float(math.hypot(v[0], v[1])))
+        elif opening.flying:
+            return self._hand_over(wind, air.rho_kgpm3)
+        self.observation = self._opening_observation(wind, dt, load)
+        return self.observation
+
+    def _hand_over(self, wind, rho_kgpm3):
+        """The opened canopy flies: its wing model takes over with the impulse of body and carried air."""
+        opening, simulator = self.opening, self.opening.simulator
+        wind_ned, _ = wind_at(wind, opening.height_m, -opening.velocity_ned_mps[2], self.dt_s)
+        gamma = path_angle_rad(opening.velocity_ned_mps - wind_ned, self.heading_rad)
+        q_b2n = quaternion_from_euler(0.0, gamma + opening.trim.alpha_rad, self.heading_rad)
+        stowed = simulator.canopy.controls.stowed_brake
+        stowed_brakes = (stowed, stowed) if self.malfunction is None else self.malfunction.stowed_brakes(stowed)
+        load = self.observation.load_factor
+        self.opening = None
         self.flying = simulator
-        self.observation = simulator.begin_opening(
-            self._state_at_line_stretch(simulator.mass_props), self.step_index,
-            settings.inflation_s if canopy == "main" else settings.reserve_inflation_s, malfunction)
+        simulator.begin_flight(opening.position_ned_m, q_b2n, opening.impulse_ned, wind_ned, self.step_index,
+                               stowed_brakes, self.malfunction)
+        self.observation = replace(simulator.observation, load_factor=load)
         return self.observation
 
     # -- freefall -----------------------------------------------------------------------------
@@ -285,14 +344,6 @@ class JumpSimulator:
     def _q_level(self):
         return quaternion_from_euler(0.0, 0.0, self.heading_rad)
 
-    def _state_at_line_stretch(self, mass_props):
-        """The state of the canopy model of mass_props: its payload where the jumper is, everything
-        moving with it."""
-        q_level = self._q_level()
-        c_b2n = dcm_body_to_ned(q_level)
-        cg = self.position_ned_m - c_b2n @ mass_props.r_payload_from_cg_m
-        return make_state(cg, q_level, c_b2n.T @ self.velocity_ned_mps, np.zeros(3))
-
     def _freefall_observation(self, wind, tau_s, load):
         sim = self.main
         height = -self.position_ned_m[2]
@@ -310,3 +361,19 @@ class JumpSimulator:
                            alpha, beta, 0.0, v_air, wind_ned, air.rho_kgpm3, air.pressure_pa, air.temperature_k,
                            self.touchdown is not None, self.touchdown, phase=DEPLOYING if deploying else FREEFALL,
                            canopy="none", load_factor=load, malfunction=towing)
+
+    def _opening_observation(self, wind, tau_s, load):
+        opening, simulator = self.opening, self.opening.simulator
+        air = simulator.atmosphere(opening.height_m + simulator.ground_elevation_m)
+        velocity = np.zeros(3) if self.touchdown is not None else opening.velocity_ned_mps
+        wind_ned, _ = wind_at(wind, opening.height_m, -velocity[2], tau_s)
+        q_b2n = opening.attitude()
+        c_b2n = dcm_body_to_ned(q_b2n)
+        v_air = c_b2n.T @ (velocity - wind_ned)
+        airspeed, alpha, beta = air_angles(v_air)
+        x = make_state(opening.position_ned_m, q_b2n, c_b2n.T @ velocity, np.zeros(3))
+        return Observation(self.step_index, self.t_s, x, TogglePositions(0.0, 0.0), airspeed, alpha, beta,
+                           1.0 - opening.attached, v_air, wind_ned, air.rho_kgpm3, air.pressure_pa,
+                           air.temperature_k, self.touchdown is not None, self.touchdown, phase=DEPLOYING,
+                           canopy=simulator.role, load_factor=load,
+                           malfunction="none" if self.malfunction is None else self.malfunction.kind)

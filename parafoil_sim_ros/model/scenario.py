@@ -218,6 +218,8 @@ def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None, reserve_c
         reserve_canopy = canopy_of("jump.reserve_canopy", keys.jump.reserve_canopy, reserve_canopy)
     else:
         reserve_canopy = None
+    if keys.jump is not None:
+        _check_jump_rig(path, keys, canopy, reserve_canopy)
     table = np.array(keys.toggles, dtype=float)
     return Scenario(
         path=str(path), source_text=text, canopy=canopy, payload_mass_kg=keys.payload_mass_kg,
@@ -235,6 +237,27 @@ def parse_scenario(text, path="<scenario>", base_dir=".", canopy=None, reserve_c
         events=tuple(tuple(event) for event in keys.events),
         reserve_canopy=reserve_canopy,
     )
+
+
+def _check_jump_rig(path, keys, canopy, reserve_canopy):
+    """A jump's canopies must open as packed (a ram-air canopy with its brakes stowed), and a jump
+    that can call for the reserve (a cutaway or reserve event, or an AAD) must carry one: refused
+    with the reason rather than flown without (docs/model.md section 10)."""
+    for key, packed in (("canopy", canopy), ("jump.reserve_canopy", reserve_canopy)):
+        if packed is None:
+            continue
+        if getattr(packed, "stall", None) is None or getattr(packed.controls, "stowed_brake", None) is None:
+            raise ScenarioFileError(f"{path}: {key}: a jump's canopy must be a ram-air canopy whose file states "
+                                    "controls.stowed_brake (the brake setting it is packed with)")
+    if reserve_canopy is None:
+        reasons = [f"a {action} event" for action in dict.fromkeys(a for _, a in keys.events)
+                   if action in ("cutaway", "deploy_reserve")]
+        if keys.jump.aad_altitude_m is not None:
+            reasons.append(f"an AAD (jump.aad_altitude_m {keys.jump.aad_altitude_m:g})")
+        if reasons:
+            raise ScenarioFileError(f"{path}: jump.reserve_canopy is missing, but this jump can call for the reserve "
+                                    f"({', '.join(reasons)}); give the reserve, or set jump.aad_altitude_m: null "
+                                    "and drop those events for a jump without one")
 
 
 def jump_settings(keys):

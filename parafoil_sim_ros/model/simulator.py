@@ -31,11 +31,11 @@ from .atmosphere import G0_MPS2, AirState, air_values, atmosphere_law
 from .equations_of_motion import StepInputs, air_data, generalized_mass, state_derivative, step_inputs
 from .integrator import CLASSIC_RK4, propagate
 from .mass_properties import system_mass_properties
-from .observation import (DEPLOYING, FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
+from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
                           ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_WIDTH,
                           ROW_X, Observation, StepBlock, Touchdown)
 from .rotation import dcm_body_to_ned, heading_of, matvec, point_down_m, quaternion_from_euler
-from .state import VELOCITY, make_state, normalized
+from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
 from .wind import WindField, advance_wind
 
@@ -107,38 +107,55 @@ class ParafoilSimulator:
         """The AirState of this simulator's atmosphere law at altitude_m."""
         return AirState(*air_values(self.atmosphere_law, altitude_m))
 
-    # -- an opening canopy (jump.py) --------------------------------------------------------------
-    def begin_opening(self, x, step_index, inflation_s, malfunction=None):
-        """Take over a jump at line stretch: state x (its c.g.), the canopy still to inflate over
-        inflation_s, its flow separated (it has not flown yet), toggles up; with a malfunction
-        (malfunctions.Malfunction) until it clears."""
-        self.x = normalized(np.array(x, dtype=float))
+    # -- a canopy that has opened (jump.py) ---------------------------------------------------------
+    def begin_flight(self, cg_ned_m, q_b2n, impulse_ned, wind_ned_mps, step_index, stowed_brakes, malfunction=None):
+        """Take over a jump from its opening (opening.py) as a flying wing: c.g. cg_ned_m, attitude
+        q_b2n, no rotation, attached flow, toggles up and the brakes stowed at stowed_brakes (left,
+        right; 0 for a released brake), with a malfunction (malfunctions.Malfunction) until it clears.
+        The velocity is the one whose impulse of body and carried air is impulse_ned [N s], NED."""
         self.step_index = step_index
         self.touchdown = self.diverged = None
         self.toggles = TogglePositions(0.0, 0.0)
-        self.stall = StallState(True, 1.0) if self.stall_model is not None else ATTACHED
-        self.inflation_s, self.opening_elapsed_s = float(inflation_s), 0.0
+        self.stall = ATTACHED
+        self.carried[CARRY_STOWED_LEFT], self.carried[CARRY_STOWED_RIGHT] = stowed_brakes
         self.malfunction = malfunction
-        air = self.atmosphere(-self.x[2] + self.ground_elevation_m)
+        self._set_area_fraction(1.0 if malfunction is None else malfunction.model.area_fraction)
+        air = self.atmosphere(-float(cg_ned_m[2]) + self.ground_elevation_m)
+        self._refresh_mass(air.rho_kgpm3)
+        c_b2n = dcm_body_to_ned(q_b2n)
+        wind_frd = c_b2n.T @ np.asarray(wind_ned_mps, dtype=float)
+        fluid_mass = self._mass[0]
+        m = self.mass_props.mass_kg
+        v_frd = wind_frd + np.linalg.solve(m * np.eye(3) + fluid_mass, c_b2n.T @ impulse_ned - m * wind_frd)
+        self.x = make_state(np.asarray(cg_ned_m, dtype=float), q_b2n, v_frd, np.zeros(3))
         self.observation = self._observe(air, self.wind.now(), 0.0)
         return self.observation
 
-    @property
-    def inflated_fraction(self):
-        """Area of the canopy over its inflated area: (t / t_inflation)^2 while it opens (jump.py),
-        up to what a malfunction lets it reach."""
-        limit = 1.0 if self.malfunction is None else self.malfunction.model.area_fraction
-        if self.inflation_s <= 0.0:
-            return limit
-        return min(limit, (self.opening_elapsed_s / self.inflation_s) ** 2)
+    def _set_area_fraction(self, fraction):
+        """Fly with this share of the canopy's area (a malfunction's): the area times it, the air
+        moving with the canopy times its 3/2 power (a volume)."""
+        self.area_fraction = fraction
+        props = self.mass_props
+        self.flown_aero = self.aero._replace(area_m2=self.aero.area_m2 * fraction)
+        self.flown_mass_props = props._replace(fluid_mass_per_rho_m3=props.fluid_mass_per_rho_m3 * fraction ** 1.5,
+                                               fluid_inertia_per_rho_m5=props.fluid_inertia_per_rho_m5 * fraction ** 1.5)
 
-    def _opening(self, rho_kgpm3):
-        """(aerodynamic parameters, generalized mass) of the canopy as far as it has inflated: area
-        times the inflated fraction f, the air moving with it times f^(3/2) (a volume)."""
-        fraction = self.inflated_fraction
-        props = self.mass_props._replace(fluid_mass_per_rho_m3=self.mass_props.fluid_mass_per_rho_m3 * fraction ** 1.5,
-                                         fluid_inertia_per_rho_m5=self.mass_props.fluid_inertia_per_rho_m5 * fraction ** 1.5)
-        return self.aero._replace(area_m2=self.aero.area_m2 * fraction), generalized_mass(props, rho_kgpm3)
+    def _refresh_mass(self, rho_kgpm3):
+        self._mass_rho = rho_kgpm3
+        self._mass = generalized_mass(self.flown_mass_props, rho_kgpm3)
+
+    def _change_area_fraction(self, fraction):
+        """A malfunction's area change in flight: the generalized momentum of body and carried air
+        (the generalized mass times [v_air, omega], equations_of_motion.py) is kept."""
+        _, _, inverse_before = self._mass
+        matrix_before = np.linalg.inv(inverse_before)
+        self._set_area_fraction(fraction)
+        self._refresh_mass(self._mass_rho)
+        x = self.x
+        wind_frd = dcm_body_to_ned(x[QUATERNION]).T @ self.observation.wind_ned_mps
+        relative = np.concatenate((x[VELOCITY] - wind_frd, x[OMEGA]))
+        relative = self._mass[2] @ (matrix_before @ relative)
+        x[VELOCITY], x[OMEGA] = relative[:3] + wind_frd, relative[3:]
 
     # -- set-up ---------------------------------------------------------------------------
     def reset(self):
@@ -148,11 +165,12 @@ class ParafoilSimulator:
         self.toggles = TogglePositions(0.0, 0.0)
         self.stall = ATTACHED
         self.touchdown = self.diverged = None
-        self.inflation_s, self.opening_elapsed_s = 0.0, 0.0
         self.malfunction = None
+        self.events = []   # (kind, detail) since the session last took them: a brake released
+        self.carried[CARRY_STOWED_LEFT] = self.carried[CARRY_STOWED_RIGHT] = 0.0
+        self._set_area_fraction(1.0)
         air = self.atmosphere(altitude_m + self.ground_elevation_m)
-        self._mass_rho = air.rho_kgpm3
-        self._mass = generalized_mass(self.mass_props, air.rho_kgpm3)
+        self._refresh_mass(air.rho_kgpm3)
         self.wind.reset(altitude_m)
         position = np.array([north_m, east_m, -altitude_m])
         if self.initial_velocity_ned_mps is None:
@@ -203,26 +221,22 @@ class ParafoilSimulator:
             self.step_index += 1
             self.observation = self._landed_observation()
             return StepBlock.of(self.observation, self.dt_s)
-        steady = self.inflated_fraction >= 1.0 and self.malfunction is None
+        steady = self.malfunction is None
         wanted = len(commands) if steady else 1
         rows = np.empty((wanted, ROW_WIDTH))
         first, taken, status = self.step_index + 1, 0, RAN
+        stowed_before = (self.carried[CARRY_STOWED_LEFT], self.carried[CARRY_STOWED_RIGHT])
         while taken < wanted and status == RAN:
-            if steady:
-                aero, mass, mass_rho = self.aero, self._mass, self._mass_rho
-            else:
-                mass_rho = air_values(self.atmosphere_law, -self.x[2] + self.ground_elevation_m)[0]
-                aero, mass = self._opening(mass_rho)
             wind_state, noise = self.wind.kernel_state()
             steps, status = advance_canopy(
                 self.x, self.carried, commands[taken:wanted], rows[taken:], wind_state, noise,
-                self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m, self.mass_props, aero,
-                mass, mass_rho, self.table, self.kernel_controls, self.kernel_stall, self._kernel_edges(), self.dt_s)
+                self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m, self.flown_mass_props,
+                self.flown_aero, self._mass, self._mass_rho, self.table, self.kernel_controls, self.kernel_stall,
+                self._kernel_edges(), self.dt_s)
             self.wind.used_noise(steps)
             taken += steps
             if status == MASS_STALE:
-                self._mass_rho = air_values(self.atmosphere_law, -self.x[2] + self.ground_elevation_m)[0]
-                self._mass = generalized_mass(self.mass_props, self._mass_rho)
+                self._refresh_mass(air_values(self.atmosphere_law, -self.x[2] + self.ground_elevation_m)[0])
                 status = RAN
             elif status == NOISE_USED:
                 status = RAN
@@ -233,26 +247,39 @@ class ParafoilSimulator:
             if taken == 0:
                 raise self.diverged
         self.step_index += taken
-        self.opening_elapsed_s += taken * self.dt_s
-        if self.malfunction is not None:
-            self.malfunction = self.malfunction.after(self.toggles, self.dt_s)
+        for side, before, now in zip(("left", "right"), stowed_before,
+                                     (self.carried[CARRY_STOWED_LEFT], self.carried[CARRY_STOWED_RIGHT])):
+            if before > 0.0 and now == 0.0:
+                self.events.append(("brake_released", f"{side} brake released at {-self.x[2]:.0f} m"))
         if status == TOUCHED_DOWN:
             c = self.carried
             self.touchdown = Touchdown((self.step_index - 1 + c[CARRY_TOUCHDOWN_FRACTION]) * self.dt_s,
                                        float(c[CARRY_TOUCHDOWN_DOWN_MPS]), float(c[CARRY_TOUCHDOWN_HORIZONTAL_MPS]))
-        block = StepBlock(first, self.dt_s, rows[:taken], DEPLOYING if self.opening_elapsed_s < self.inflation_s
-                          else FLYING, self.role, "none" if self.malfunction is None else self.malfunction.kind,
+        block = StepBlock(first, self.dt_s, rows[:taken], FLYING, self.role,
+                          "none" if self.malfunction is None else self.malfunction.kind,
                           taken - 1 if status == TOUCHED_DOWN else taken, self.touchdown)
         self.observation = block.observation(taken - 1)
+        if self.malfunction is not None:
+            self._malfunction_after(self.malfunction.after(self.toggles, self.dt_s, self.brakes_stowed))
         return block
 
+    @property
+    def brakes_stowed(self):
+        """(left, right): a brake still stowed (held at its setting until its toggle is pulled to it)."""
+        return self.carried[CARRY_STOWED_LEFT] > 0.0, self.carried[CARRY_STOWED_RIGHT] > 0.0
+
+    def _malfunction_after(self, malfunction):
+        if malfunction is None and self.area_fraction != 1.0:
+            self._change_area_fraction(1.0)
+        self.malfunction = malfunction
+
     def _kernel_edges(self):
-        """(held left edge, held right edge, toggles act, flow separated) of the malfunction in force."""
+        """(held left edge, held right edge, toggles act) of the malfunction in force."""
         if self.malfunction is None:
             return NO_MALFUNCTION
         model = self.malfunction.model
         held = (model.held_edge, 0.0) if self.malfunction.side == "left" else (0.0, model.held_edge)
-        return (*held, model.toggles_act, model.flow_separated)
+        return (*held, model.toggles_act)
 
     def _observe(self, air, wind, tau_s):
         """The Observation of the present state, with the wind at the canopy tau_s into the step."""
@@ -262,7 +289,7 @@ class ParafoilSimulator:
         return Observation(self.step_index, self.step_index * self.dt_s, self.x.copy(), self.toggles,
                            airspeed, alpha, beta, self.stall.fraction, v_air, wind_ned,
                            air.rho_kgpm3, air.pressure_pa, air.temperature_k, False, None,
-                           phase=DEPLOYING if self.opening_elapsed_s < self.inflation_s else FLYING, canopy=self.role,
+                           phase=FLYING, canopy=self.role,
                            malfunction="none" if self.malfunction is None else self.malfunction.kind)
 
     def _landed_observation(self):
@@ -275,15 +302,19 @@ class ParafoilSimulator:
 # What one step carries to the next besides the state x and the wind (ParafoilSimulator.carried):
 # the toggle positions, the stall state, the airspeeds and canopy angle of attack of the step's end
 # (the next step's turbulence and stall are judged by them), and a touchdown's interpolation.
+# A stowed brake's setting (0 once released) is carried too: it holds that trailing edge down until
+# the toggle is pulled to it, which releases it (docs/model.md section 10).
 (CARRY_TOGGLE_LEFT, CARRY_TOGGLE_RIGHT, CARRY_SEPARATED, CARRY_STALL_FRACTION, CARRY_AIRSPEED, CARRY_CANOPY_AIRSPEED,
- CARRY_CANOPY_ALPHA, CARRY_TOUCHDOWN_FRACTION, CARRY_TOUCHDOWN_DOWN_MPS, CARRY_TOUCHDOWN_HORIZONTAL_MPS) = range(10)
-CARRIED = 10
+ CARRY_CANOPY_ALPHA, CARRY_TOUCHDOWN_FRACTION, CARRY_TOUCHDOWN_DOWN_MPS, CARRY_TOUCHDOWN_HORIZONTAL_MPS,
+ CARRY_STOWED_LEFT, CARRY_STOWED_RIGHT) = range(12)
+CARRIED = 12
 # How a call of advance_canopy ended: every step taken; stopped before a step because the air
 # density has moved RHO_REFACTOR_TOLERANCE from the generalized mass's, or the drawn noise is used
 # up; the last step touched down; the step after the last would make the state non-finite (it is
-# written to the next row, the state keeps the last finite one).
-RAN, MASS_STALE, NOISE_USED, TOUCHED_DOWN, DIVERGED = range(5)
-NO_MALFUNCTION = (0.0, 0.0, True, False)
+# written to the next row, the state keeps the last finite one); the last step released a stowed
+# brake (the block ends there, so its event is stamped with that step however the steps are taken).
+RAN, MASS_STALE, NOISE_USED, TOUCHED_DOWN, DIVERGED, BRAKE_RELEASED = range(6)
+NO_MALFUNCTION = (0.0, 0.0, True)
 ZERO_3 = np.zeros(3)
 
 
@@ -308,7 +339,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
     """
     rate_limit_per_s, lag_s, brake_mapping, span_m = controls
     has_stall, law = stall
-    held_left, held_right, toggles_act, flow_separated = edges
+    held_left, held_right, toggles_act = edges
     fluid_mass, fluid_inertia, mass_matrix_inverse = mass
     r_payload = mass_props.r_payload_from_cg_m
     for k in range(commands.shape[0]):
@@ -321,13 +352,18 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
         left, right = follow_commands(carried[CARRY_TOGGLE_LEFT], carried[CARRY_TOGGLE_RIGHT], commands[k, 0],
                                       commands[k, 1], rate_limit_per_s, dt_s, lag_s)
         carried[CARRY_TOGGLE_LEFT], carried[CARRY_TOGGLE_RIGHT] = left, right
+        released = False
+        if toggles_act:
+            if carried[CARRY_STOWED_LEFT] > 0.0 and left >= carried[CARRY_STOWED_LEFT]:
+                carried[CARRY_STOWED_LEFT], released = 0.0, True
+            if carried[CARRY_STOWED_RIGHT] > 0.0 and right >= carried[CARRY_STOWED_RIGHT]:
+                carried[CARRY_STOWED_RIGHT], released = 0.0, True
         wind = advance_wind(wind_state, noise[k if turbulent else 0], height, carried[CARRY_AIRSPEED],
                             heading_of(x[3:7]), span_m, dt_s)
-        delta_s, delta_a = deflection_values(max(left if toggles_act else 0.0, held_left),
-                                             max(right if toggles_act else 0.0, held_right), brake_mapping)
-        if flow_separated:
-            carried[CARRY_SEPARATED], carried[CARRY_STALL_FRACTION] = 1.0, 1.0
-        elif has_stall:
+        delta_s, delta_a = deflection_values(max(left if toggles_act else 0.0, held_left, carried[CARRY_STOWED_LEFT]),
+                                             max(right if toggles_act else 0.0, held_right, carried[CARRY_STOWED_RIGHT]),
+                                             brake_mapping)
+        if has_stall:
             separated, fraction = stall_step(law, carried[CARRY_SEPARATED] != 0.0, carried[CARRY_STALL_FRACTION],
                                              carried[CARRY_CANOPY_ALPHA] + aero.rigging_angle_rad, delta_s,
                                              carried[CARRY_CANOPY_AIRSPEED], aero.chord_m, dt_s)
@@ -369,6 +405,8 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
         row[29:32] = matvec(dcm_body_to_ned(x[3:7]), x[7:10])
         if touched_down:
             return k + 1, TOUCHED_DOWN
+        if released:
+            return k + 1, BRAKE_RELEASED
     return commands.shape[0], RAN
 
 
