@@ -254,7 +254,7 @@ class ParafoilSimNode(Node):
         if self.live_view is not None:
             self.live_view.flush()
         for event in frame.events:
-            if event.kind in ("touchdown", "jump_action", "aad_fired", "malfunction"):
+            if event.kind in ("touchdown", "jump_action", "aad_fired", "malfunction", "brake_released"):
                 self.get_logger().info(event.detail)
             elif event.kind == "jump_action_refused":
                 self.get_logger().warning(event.detail)

@@ -13,7 +13,7 @@ from std_msgs.msg import String
 from conftest import CONFIG, REPO
 from parafoil_sim_ros.flight_log import read_csv
 from parafoil_sim_ros.landing import (FAST_HORIZONTAL_MPS, FLARE_TOGGLE, HARD_VERTICAL_MPS, SLOW_HORIZONTAL_MPS,
-                                      SOFT_VERTICAL_MPS, LandingJudge, touchdown_band)
+                                      IMPACT_VERTICAL_MPS, SOFT_VERTICAL_MPS, LandingJudge, touchdown_band)
 from parafoil_sim_ros.model.observation import Touchdown
 
 FLARE = CONFIG / "scenarios" / "flare.yaml"
@@ -79,7 +79,7 @@ def test_touchdown_marks_run_between_the_landing_trial_speeds_and_the_injury_win
         touchdown = Touchdown(10.0, vertical_mps, horizontal_mps)
         x = [3.0, 4.0, 0.0]
         toggles = type("Toggles", (), {"left": 0.0, "right": 0.0})
-        canopy, malfunction = "main", "none"
+        canopy, malfunction, phase = "main", "none", "flying"
     report = LandingJudge({"east_m": 0.0, "north_m": 0.0, "radius_m": 5.0}).report(Landed, run=2)
     assert touchdown_band(vertical_mps) == report.touchdown_band == band
     assert report.vertical_points == pytest.approx(points)
@@ -87,6 +87,21 @@ def test_touchdown_marks_run_between_the_landing_trial_speeds_and_the_injury_win
     assert report.score == pytest.approx(points + horizontal_points + 40.0)
     assert report.distance_to_target_m == pytest.approx(5.0) and report.accuracy_points == pytest.approx(40.0)
     assert report.grade == ("E" if vertical_mps > HARD_VERTICAL_MPS else report.grade)
+
+
+def test_a_jump_with_no_pull_is_reported_as_an_impact_with_no_marks_whatever_its_accuracy(tmp_path):
+    # No pull, no AAD, no reserve: the jumper hits the ground at terminal speed, which is no landing
+    # (the impact band, docs/model.md 11), even with a target right below.
+    jump = scenario_file(tmp_path, "no_pull", source=CONFIG / "scenarios" / "jump.yaml",
+                         jump={"exit_airspeed_mps": 0.0, "aad_altitude_m": None},
+                         initial={"altitude_m": 300.0, "heading_deg": 0.0}, target={"east_m": 0.0, "north_m": 0.0})
+    report, cols = fly(jump, tmp_path, "no_pull")
+    assert report["canopy"] == "none" and report["vertical_speed_mps"] > 40.0
+    assert report["touchdown_band"] == touchdown_band(report["vertical_speed_mps"], canopy_flying=False) == "impact"
+    assert (report["score"], report["grade"], report["vertical_points"], report["horizontal_points"],
+            report["accuracy_points"]) == (0.0, "F", 0.0, 0.0, 0.0)
+    assert report["distance_to_target_m"] < 1.0                   # right on target, and still no marks
+    assert touchdown_band(IMPACT_VERTICAL_MPS + 0.01) == "impact" != touchdown_band(IMPACT_VERTICAL_MPS)
 
 
 @pytest.mark.usefixtures("ros")
