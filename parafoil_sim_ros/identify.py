@@ -60,6 +60,9 @@ COLLINEAR = 1e-3
 # estimate takes that share of what the data leave undetermined) is not
 # identified alone (least_squares).
 LEAK = 0.05
+# An entry of a unit null direction below this is round-off of the near-collinear columns, not a
+# member: pivoting on it would mix the other directions (seen with one LAPACK's 1e-8 entries).
+PIVOT_FLOOR = 1e-3
 STALL_MARGIN_RAD = math.radians(1.0)
 
 
@@ -137,7 +140,7 @@ def reduced_row_echelon(rows):
         if pivot_row == matrix.shape[0]:
             break
         best = pivot_row + int(np.argmax(np.abs(matrix[pivot_row:, column])))
-        if abs(matrix[best, column]) < 1e-9:
+        if abs(matrix[best, column]) < PIVOT_FLOOR:
             continue
         matrix[[pivot_row, best]] = matrix[[best, pivot_row]]
         matrix[pivot_row] /= matrix[pivot_row, column]

@@ -11,7 +11,8 @@ import ros_harness as rh
 from conftest import CONFIG, REPO
 from test_scenario_runner import run as run_scenario
 
-TABLE_1_SUMS = {"CL_alpha_dot + 0.999994 CL_q": 2.113513, "Cm_alpha_dot + 0.999994 Cm_q": -1.521249}
+# Table 1's sums, with the weight of q in them that the paper's motions give (alpha_dot and q agree to 6e-6)
+TABLE_1_SUMS = {("CL_alpha_dot", "CL_q"): 2.113513, ("Cm_alpha_dot", "Cm_q"): -1.521249}
 
 
 def identify(*args):
@@ -50,8 +51,12 @@ def test_the_papers_three_oscillations_identify_alpha_dot_with_q_only_as_table_1
                       "--motions", "paper")
     assert result.returncode == 0, result.stderr
     found = estimates(out)
-    for expression, table_value in TABLE_1_SUMS.items():
-        assert found["combinations"][expression]["value"] == pytest.approx(table_value, rel=1e-5)
+    for (first, second), table_value in TABLE_1_SUMS.items():
+        # the expression's weight is printed to 6 digits, which round-off can move in the last one
+        (expression, combination), = [(e, c) for e, c in found["combinations"].items()
+                                      if e.startswith(f"{first} + ") and e.endswith(f" {second}")]
+        assert float(expression.split()[2]) == pytest.approx(0.999994, abs=3e-6)
+        assert combination["value"] == pytest.approx(table_value, rel=1e-5)
     for name in ("CL_q", "CL_alpha_dot", "Cm_q", "Cm_alpha_dot", "Cn_r", "Cn_beta_dot"):
         assert name in found["not_identifiable"] and name not in found["derivatives"]
     assert_recovered(found)
