@@ -31,6 +31,7 @@ from typing import Optional
 
 import numpy as np
 
+from .model.observation import DEPLOYING
 from .model.state import POSITION
 
 FLARE_TOGGLE = 0.5            # both toggles at least this far down: the jumper is flaring
@@ -125,7 +126,7 @@ class LandingJudge:
             score = touchdown_points + accuracy_points
         else:
             score = touchdown_points * 100.0 / (VERTICAL_POINTS + HORIZONTAL_POINTS)
-        band = touchdown_band(vertical, canopy_flying=observation.canopy != "none" and observation.phase != "deploying")
+        band = touchdown_band(vertical, canopy_flying=observation.canopy != "none" and observation.phase != DEPLOYING)
         if band == IMPACT:
             vertical_points = horizontal_points = score = 0.0
             accuracy_points = None if accuracy_points is None else 0.0

@@ -164,8 +164,9 @@ def test_behaviour_the_canopy_opens_in_brakes_and_flies_at_the_stowed_setting_un
     trim_sink = float(np.linalg.norm(v_air)) * math.sin(math.atan2(v_air[2], v_air[0]) - pitch)
     settled = in_brakes[-500:]
     assert np.mean([o.velocity_ned_mps[2] for o in settled]) == pytest.approx(trim_sink, rel=0.05)
-    _, hands_up_pitch = trim_glide(sim.main.aero, sim.main.mass_props, in_brakes[-1].rho_kgpm3)
-    assert trim_sink < 0.95 * float(np.linalg.norm(v_air)) and hands_up_pitch != pitch
+    hands_up, hands_up_pitch = trim_glide(sim.main.aero, sim.main.mass_props, in_brakes[-1].rho_kgpm3)
+    hands_up_sink = float(np.linalg.norm(hands_up)) * math.sin(math.atan2(hands_up[2], hands_up[0]) - hands_up_pitch)
+    assert trim_sink < 0.95 * hands_up_sink                     # in brakes it sinks slower than hands up
 
 
 def test_the_brakes_release_when_the_toggles_are_first_pulled_to_the_stowed_setting():

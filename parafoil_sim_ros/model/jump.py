@@ -49,7 +49,7 @@ from .aerodynamics import air_angles
 from .atmosphere import G0_MPS2
 from .integrator import CLASSIC_RK4, runge_kutta_step
 from .malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
-from .opening import Opening, WingTrim, path_angle_rad
+from .opening import Opening, WingTrim
 from .rotation import dcm_body_to_ned, heading_rad, quaternion_from_euler
 from .observation import DEPLOYING, FREEFALL, Observation, StepBlock, Touchdown
 from .simulator import load_factor
@@ -304,23 +304,21 @@ class JumpSimulator:
             v = opening.velocity_ned_mps
             self.touchdown = Touchdown(self.t_s, float(v[2]), float(math.hypot(v[0], v[1])))
         elif opening.flying:
-            return self._hand_over(wind, air.rho_kgpm3)
+            return self._hand_over()
         self.observation = self._opening_observation(wind, dt, load)
         return self.observation
 
-    def _hand_over(self, wind, rho_kgpm3):
-        """The opened canopy flies: its wing model takes over with the impulse of body and carried air."""
+    def _hand_over(self):
+        """The opened canopy flies: its wing model takes over at the opening's attitude (by now the
+        trim's angle of attack on the present path) with the impulse of body and carried air."""
         opening, simulator = self.opening, self.opening.simulator
-        wind_ned, _ = wind_at(wind, opening.height_m, -opening.velocity_ned_mps[2], self.dt_s)
-        gamma = path_angle_rad(opening.velocity_ned_mps - wind_ned, self.heading_rad)
-        q_b2n = quaternion_from_euler(0.0, gamma + opening.trim.alpha_rad, self.heading_rad)
         stowed = simulator.canopy.controls.stowed_brake
         stowed_brakes = (stowed, stowed) if self.malfunction is None else self.malfunction.stowed_brakes(stowed)
         load = self.observation.load_factor
         self.opening = None
         self.flying = simulator
-        simulator.begin_flight(opening.position_ned_m, q_b2n, opening.impulse_ned, wind_ned, self.step_index,
-                               stowed_brakes, self.malfunction)
+        simulator.begin_flight(opening.position_ned_m, opening.attitude(), opening.impulse_ned, opening.wind_ned_mps,
+                               self.step_index, stowed_brakes, self.malfunction)
         self.observation = replace(simulator.observation, load_factor=load)
         return self.observation
 

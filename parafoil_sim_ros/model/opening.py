@@ -106,6 +106,7 @@ class Opening:
         self.elapsed_s = 0.0
         self.attached = 0.0
         self.velocity_ned_mps = np.array(velocity_ned_mps, dtype=float)
+        self.wind_ned_mps = np.zeros(3)  # at the c.g. as the last step ended
         self.pitch_rad = self._pitch(self.velocity_ned_mps)  # the wind at line stretch is the jumper's: no gust yet
         self.position_ned_m = np.asarray(payload_ned_m, dtype=float) - self.payload_offset_ned_m()
         rho = simulator.atmosphere(self.height_m + simulator.ground_elevation_m).rho_kgpm3
@@ -191,6 +192,7 @@ class Opening:
         self.position_ned_m, self.impulse_ned = y[:3], y[3:]
         self.elapsed_s = start_s + dt_s
         wind_ned, _ = wind_at(wind, self.height_m, -v_before[2], dt_s)
+        self.wind_ned_mps = wind_ned
         self.velocity_ned_mps = self._velocity(self.impulse_ned, wind_ned, rho_kgpm3,
                                                self.area_fraction(self.elapsed_s))
         v_air = self.velocity_ned_mps - wind_ned
@@ -201,7 +203,3 @@ class Opening:
         self.pitch_rad = self._pitch(v_air)
         self.velocity_ned_mps = self._velocity(self.impulse_ned, wind_ned, rho_kgpm3, self.area_fraction(self.elapsed_s))
         return load_factor(v_before, self.velocity_ned_mps, dt_s)
-
-    def fluid_impulse_ned(self, wind_ned, rho_kgpm3):
-        """The carried air's impulse M (v - w) now [N s] (the hand-over keeps body + fluid)."""
-        return self._fluid_mass_ned(rho_kgpm3, self.area_fraction(self.elapsed_s)) @ (self.velocity_ned_mps - wind_ned)
