@@ -29,6 +29,9 @@ SCHEMA_ENCODING = "ros2msg"
 MESSAGE_ENCODING = "cdr"
 TOGGLES_SCHEMA = "sensor_msgs/msg/Joy"
 TRANSFORMS_TOPIC = "/foxglove/tf"
+# Frames at least this share of the cap's interval apart in sim time (LiveView.__init__): below 1 so
+# that at real time the wall clock is what caps the rate (frames 30 or 40 ms apart at 30 Hz).
+VIEWER_INTERVAL_SHARE = 0.9
 
 
 class LiveViewError(RuntimeError):
@@ -52,11 +55,16 @@ class LiveView:
         # draws at its refresh rate, and each message costs the node a WebSocket send. Whole frames
         # fall due, at least 1 / max_rate_hz apart, so the channels published every step go out
         # from the same steps (a viewer's plots line up); a channel published no faster than the
-        # cap (the markers at 10 Hz, the diagnostics) goes out every time.
+        # cap (the markers at 10 Hz, the diagnostics) goes out every time. A frame must also be
+        # VIEWER_INTERVAL_SHARE of the interval after the last one in the viewer's time, the sim
+        # stamps: when the node catches up on steps it owes (several in one tick after a late one),
+        # a wall-clock cap alone would send a frame one step after the last.
         self._min_interval_s = 1.0 / max_rate_hz if max_rate_hz > 0 else 0.0
         self._next_frame_s = 0.0       # monotonic time from which the next frame goes out
+        self._next_frame_stamp_ns = -math.inf  # and the sim stamp (which never goes back) from which it does
+        self._min_interval_ns = VIEWER_INTERVAL_SHARE * self._min_interval_s * 1e9
         self._frame_sends = False      # the frame being gathered goes out
-        self._last_published_s = {}    # channel id -> monotonic time of its last message
+        self._last_published = {}      # channel id -> (monotonic time, sim stamp) of its last message
         # What a frame sends, handed to the SDK together by flush(): the first message after a pause
         # wakes the server's sending thread, which costs the caller about 60 us on this project's
         # machine, and every message after it in the same burst about 1 us (docs/ros.md, "Foxglove").
@@ -86,9 +94,10 @@ class LiveView:
         the server's time is the simulation's clock, and the latched topics' last messages go to
         the viewers that subscribed since the last frame."""
         now = time.monotonic()
-        self._frame_sends = now >= self._next_frame_s
+        self._frame_sends = now >= self._next_frame_s and stamp_ns >= self._next_frame_stamp_ns
         if self._frame_sends:
             self._next_frame_s = now + self._min_interval_s
+            self._next_frame_stamp_ns = stamp_ns + self._min_interval_ns
             self.server.broadcast_time(stamp_ns)
         while self._resend:
             channel_id = self._resend.popleft()
@@ -96,13 +105,15 @@ class LiveView:
                 data, log_time = self._latched[channel_id]
                 self._outbox.append((self._by_id[channel_id], data, log_time))
 
-    def _due(self, key):
+    def _due(self, key, stamp_ns):
         """True when a message on key goes out under the rate cap: with a frame that does, or at
-        any time on a channel published no faster than the cap."""
+        any time on a channel published no faster than the cap, in wall time and in sim time (a
+        channel of every step is not slow because a late tick left a gap in wall time)."""
         now = time.monotonic()
-        previous = self._last_published_s.get(key, -math.inf)
-        self._last_published_s[key] = now
-        return self._frame_sends or now - previous >= self._min_interval_s
+        previous_s, previous_ns = self._last_published.get(key, (-math.inf, -math.inf))
+        self._last_published[key] = (now, stamp_ns)
+        return self._frame_sends or (now - previous_s >= self._min_interval_s
+                                     and stamp_ns - previous_ns >= self._min_interval_ns)
 
     def publish(self, topic, cdr, stamp_ns):
         """Queue a message (its CDR bytes) for the viewers subscribed to topic; a latched topic's
@@ -112,13 +123,13 @@ class LiveView:
             self._latched[channel.id()] = (cdr, stamp_ns)
             if channel.has_sinks():
                 self._outbox.append((channel, cdr, stamp_ns))
-        elif self._due(channel.id()) and channel.has_sinks():  # every message counts for the cap
+        elif self._due(channel.id(), stamp_ns) and channel.has_sinks():  # every message counts for the cap
             self._outbox.append((channel, cdr, stamp_ns))
 
     def transform(self, stamp_ns, position_enu_m, q_flu2enu):
         """map -> base_link as foxglove.FrameTransforms (the PyPI wheels have no tf2_msgs for /tf),
         so Foxglove's 3D panel can follow the canopy."""
-        if not (self._due(TRANSFORMS_TOPIC) and self._transforms.has_sinks()):
+        if not (self._due(TRANSFORMS_TOPIC, stamp_ns) and self._transforms.has_sinks()):
             return
         seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
         w, x, y, z = (float(c) for c in q_flu2enu)

@@ -147,6 +147,30 @@ def test_a_viewer_steers_only_when_foxglove_client_publish_is_on(visualiser):
             assert right == 0.0
 
 
+def test_a_catch_up_burst_sends_no_frame_closer_than_the_cap_in_the_viewers_time(monkeypatch):
+    # The node steps at 100 Hz of sim time; after a late tick it takes the steps it owes at once. The
+    # frames that go out stay 1 / max_rate_hz apart in wall time and (within a step) in sim stamps.
+    from parafoil_sim_ros import live_view
+    wall = [0.0]
+    monkeypatch.setattr(live_view.time, "monotonic", lambda: wall[0])
+    view = live_view.LiveView("127.0.0.1", free_port(), "/toggles", max_rate_hz=30.0)
+    try:
+        sent, step_ns = [], 10_000_000
+        for k in range(1, 400):
+            # on time at 100 Hz, except that steps 50m + 1 .. 50m + 5 come late, all taken at the
+            # instant of the last (a catch-up burst after a 40 ms stall)
+            wall[0] = 0.01 * (k + 4 - (k - 1) % 50 if (k - 1) % 50 < 5 else k)
+            view.begin_frame(k * step_ns)
+            if view._frame_sends:
+                sent.append((wall[0], k * step_ns))
+    finally:
+        view.close()
+    gaps_wall = [b[0] - a[0] for a, b in zip(sent, sent[1:])]
+    gaps_stamp = [(b[1] - a[1]) / 1e9 for a, b in zip(sent, sent[1:])]
+    assert min(gaps_wall) >= 1.0 / 30.0 - 1e-12 and min(gaps_stamp) >= 0.03 - 1e-9
+    assert 20.0 < len(sent) / (sent[-1][1] / 1e9) <= 31.0
+
+
 def test_the_live_view_sends_each_channel_at_no_more_than_foxglove_max_rate_hz_all_from_the_same_steps():
     port = free_port()
 
