@@ -209,3 +209,19 @@ def test_every_bag_carries_tf_of_the_stock_type_with_map_to_base_link_at_each_re
         t, q = transform.transform.translation, transform.transform.rotation
         assert (t.x, t.y, t.z) == (pose.position.x, pose.position.y, pose.position.z)
         assert (q.x, q.y, q.z, q.w) == (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w)
+
+
+def test_the_shipped_layout_draws_from_topics_every_bag_carries(recorded_bag):
+    """The Foxglove layout the README imports serves bags as well as the live view: every topic its
+    panels draw (plots, 3D, diagnostics, /tf for the followed frame) is in a freshly recorded bag and in
+    the shipped sample, read with the mcap package's own reader."""
+    import runpy
+    layout_topics = runpy.run_path(str(REPO / "test" / "helpers" / "foxglove_viewer.py"))["layout_topics"]
+    wanted = layout_topics(REPO / "config" / "foxglove" / "parafoil_sim.json")
+    assert {"/tf", "/pose", "/markers", "/diagnostics"} <= wanted
+    for bag in (recorded_bag, REPO / "bags" / "sample_toggles"):
+        with open(mcap_file(bag), "rb") as stream:
+            summary = make_reader(stream).get_summary()
+        counts = {summary.channels[channel_id].topic: n
+                  for channel_id, n in summary.statistics.channel_message_counts.items()}
+        assert all(counts.get(topic, 0) > 0 for topic in wanted), (bag, wanted - set(counts))

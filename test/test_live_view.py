@@ -2,6 +2,7 @@
 Foxglove protocol to the node's server, next to a DDS visualiser (docs/ros.md, "Foxglove")."""
 import asyncio
 import json
+import runpy
 import socket
 import struct
 
@@ -13,7 +14,7 @@ from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
 import ros_harness as rh
-from parafoil_sim_ros.bags.schema import schema_text
+from parafoil_sim_ros.bags.schema import message_class, schema_text
 from parafoil_sim_ros.model.observation import FLYING
 
 SUBPROTOCOL = "foxglove.sdk.v1"
@@ -204,3 +205,79 @@ def test_the_live_view_sends_each_channel_at_no_more_than_foxglove_max_rate_hz_a
     assert {t for t in odom_s if both[0] <= t <= both[1]} == {t for t in pose_s if both[0] <= t <= both[1]}
     markers_s = [t / 1e9 for t, _ in client.messages[2]]
     assert (len(markers_s) - 1) / (markers_s[-1] - markers_s[0]) == pytest.approx(10.0, rel=0.15)  # under the cap
+
+
+LAYOUT = rh.REPO / "config" / "foxglove" / "parafoil_sim.json"
+foxglove_viewer = runpy.run_path(str(rh.REPO / "test" / "helpers" / "foxglove_viewer.py"))  # the benchmark's viewer
+STUDIO_PANEL_TYPES = {"3D", "Plot", "DiagnosticSummary"}  # as Foxglove Studio 1.48's panel list names them
+
+
+def mosaic_leaves(node):
+    """The panel ids of a react-mosaic split tree (a leaf is an id, a split has first and second)."""
+    if isinstance(node, str):
+        return [node]
+    assert set(node) >= {"first", "second", "direction"} and node["direction"] in ("row", "column")
+    return mosaic_leaves(node["first"]) + mosaic_leaves(node["second"])
+
+
+def plotted_value(message, path):
+    """The number a plot series' message path names in a decoded message: fields and [index], the
+    subset the layout uses (a trailing .@derivative is taken over the series, not here)."""
+    value = message
+    for part in path.split(".")[1:]:
+        if part == "@derivative":
+            break
+        name, _, index = part.partition("[")
+        value = getattr(value, name)
+        if index:
+            value = value[int(index.rstrip("]"))]
+    return float(value)
+
+
+def test_the_shipped_layout_is_the_classic_format_and_every_series_plots_by_header_stamp_from_the_live_view():
+    """The layout the README imports, read as Foxglove Studio 1.48 and Lichtblick read one (the classic
+    format: configById, a mosaic tree of its ids, globalVariables, userNodes, playbackConfig), against
+    the live view: every topic it draws is offered, every plot series resolves to a number in the
+    decoded message and is stamped by a header equal to the frame's time, the vertical-speed
+    derivative taken over header stamps is a steady canopy sink within half of its median (by arrival
+    it spikes: issue 21), and
+    the 3D panel's followed frame comes on /tf from map."""
+    layout = json.loads(LAYOUT.read_text())
+    assert set(layout) == {"configById", "layout", "globalVariables", "userNodes", "playbackConfig"}
+    panels = layout["configById"]
+    assert sorted(mosaic_leaves(layout["layout"])) == sorted(panels)
+    assert {panel_id.split("!")[0] for panel_id in panels} == STUDIO_PANEL_TYPES
+    series = [path for config in panels.values() for path in config.get("paths", [])]
+    assert series and all(path["timestampMethod"] == "headerStamp" for path in series)
+    topics = sorted(foxglove_viewer["layout_topics"](LAYOUT))
+    port = free_port()
+
+    async def script(client):
+        for subscription, topic in enumerate(topics):
+            await client.subscribe(subscription, topic)
+        await client.read(4.0)
+
+    with rh.running_node(params={"foxglove_port": port}):
+        client = asyncio.run(view(port, script))
+    decoded = {}
+    for subscription, topic in enumerate(topics):
+        channel = client.channels[topic]  # every topic the layout draws is offered
+        message_type = message_class(channel["schemaName"])
+        decoded[topic] = [(t, deserialize_message(data, message_type)) for t, data in client.messages[subscription]]
+        assert decoded[topic], topic
+    for path in series:
+        topic = path["value"].split(".")[0]
+        points = []
+        for log_time, message in decoded[topic]:
+            stamp = message.header.stamp
+            assert stamp.sec * 10**9 + stamp.nanosec == log_time  # the header stamp is the frame's sim time
+            points.append((stamp.sec + stamp.nanosec * 1e-9, plotted_value(message, path["value"])))
+        assert len(points) > 50 and all(abs(value) < 1e5 for _, value in points), path
+        if path["value"].endswith(".@derivative"):
+            rates = [(b[1] - a[1]) / (b[0] - a[0]) for a, b in zip(points, points[1:])]
+            sink = sorted(rates)[len(rates) // 2]
+            assert sink < 0 and all(abs(rate - sink) < 0.5 * abs(sink) for rate in rates), (min(rates), max(rates))
+    scene = next(config for panel_id, config in panels.items() if panel_id.startswith("3D!"))
+    frames = {(t.header.frame_id, t.child_frame_id) for _, m in decoded["/tf"] for t in m.transforms}
+    assert ("map", scene["followTf"]) in frames
+    assert {marker.header.frame_id for _, m in decoded["/markers"] for marker in m.markers} == {"map"}

@@ -19,24 +19,14 @@ SUBPROTOCOL = "foxglove.sdk.v1"
 
 
 def layout_topics(layout_path):
-    """The topics a layout's panels draw: plot series, 3D topics, its followed frame's transforms
-    and the diagnostics panel's /diagnostics."""
+    """The topics a classic-format layout's panels draw (as the viewer subscribes): plot series,
+    the diagnostics panel's topic, the 3D panel's topics and, for its followed frame, /tf."""
     topics = {"/tf"}
-
-    def walk(node):
-        if isinstance(node, dict):
-            if node.get("panelType") == "DiagnosticsSummary":
-                topics.add("/diagnostics")
-            for key, value in node.items():
-                if key == "value" and isinstance(value, str) and value.startswith("/"):
-                    topics.add(value.split(".")[0])
-                elif key == "topics" and isinstance(value, dict):
-                    topics.update(value)
-                walk(value)
-        elif isinstance(node, list):
-            for item in node:
-                walk(item)
-    walk(json.loads(Path(layout_path).read_text()))
+    for config in json.loads(Path(layout_path).read_text())["configById"].values():
+        topics.update(path["value"].split(".")[0] for path in config.get("paths", []))
+        topics.update(config.get("topics", {}))
+        if "topicToRender" in config:
+            topics.add(config["topicToRender"])
     return topics
 
 
