@@ -23,7 +23,7 @@ TARGET = Path(__file__).resolve().parents[2] / "config" / "foxglove" / "parafoil
 def plot(title, *series):
     return {"paths": [{"value": value, "label": label, "enabled": True, "timestampMethod": "headerStamp"}
                       for value, label in series],
-            "foxglovePanelTitle": title, "xAxisVal": "timestamp", "isSynced": True, "showLegend": True,
+            "foxglovePanelTitle": title, "xAxisVal": "timestamp", "isSynced": True, "showLegend": False,
             "legendDisplay": "floating", "showXAxisLabels": True, "showYAxisLabels": True,
             "minYValue": "", "maxYValue": ""}
 

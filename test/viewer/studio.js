@@ -1,0 +1,53 @@
+// Mounts Studio's App as its web build does, with in-memory layout storage holding the layout the
+// test serves at /layout.json (the file a user imports) and nothing that reaches beyond this host.
+"use strict";
+
+// Studio 1.24 offers the subprotocol foxglove.websocket.v1; the node's server (foxglove-sdk) accepts
+// only its successor foxglove.sdk.v1, the same protocol under a new name. The client's offer is
+// renamed here; nothing else about the connection changes.
+const NativeWebSocket = window.WebSocket;
+const OLD_NAME = "foxglove.websocket.v1", NEW_NAME = "foxglove.sdk.v1";
+window.WebSocket = class extends NativeWebSocket {
+  constructor(url, protocols) {
+    super(url, [].concat(protocols ?? []).map((p) => (p === OLD_NAME ? NEW_NAME : p)));
+  }
+  get protocol() { return super.protocol === NEW_NAME ? OLD_NAME : super.protocol; }
+};
+
+class MemoryLayoutStorage {
+  constructor(layouts) { this.layouts = new Map(layouts.map((l) => [l.id, l])); }
+  async list() { return [...this.layouts.values()]; }
+  async get(_namespace, id) { return this.layouts.get(id); }
+  async put(_namespace, layout) { this.layouts.set(layout.id, layout); return layout; }
+  async delete(_namespace, id) { this.layouts.delete(id); }
+  async importLayouts() {}
+  async migrateUnnamespacedLayouts() {}
+}
+
+class MemoryAppConfiguration {
+  constructor() { this.values = new Map(); this.listeners = new Map(); }
+  get(key) { return this.values.get(key); }
+  async set(key, value) {
+    this.values.set(key, value);
+    for (const listener of this.listeners.get(key) ?? []) listener(value);
+  }
+  addChangeListener(key, cb) { this.listeners.set(key, [...(this.listeners.get(key) ?? []), cb]); }
+  removeChangeListener(key, cb) { this.listeners.set(key, (this.listeners.get(key) ?? []).filter((c) => c !== cb)); }
+}
+
+async function main() {
+  const layoutName = new URL(window.location.href).searchParams.get("layoutId");
+  const data = await (await fetch("/layout.json")).json();
+  const layout = { id: layoutName, name: layoutName, permission: "CREATOR_WRITE",
+                   baseline: { data, savedAt: new Date().toISOString() }, working: undefined, syncInfo: undefined };
+  const dataSources = [new self.FoxgloveWebSocketDataSourceFactory(), new self.McapRemoteDataSourceFactory()];
+  ReactDOM.render(React.createElement(self.App, {
+    deepLinks: [window.location.href],
+    dataSources,
+    appConfiguration: new MemoryAppConfiguration(),
+    layoutStorage: new MemoryLayoutStorage([layout]),
+    extensionLoaders: [],
+    consoleApi: new self.ConsoleApi(window.location.origin),  // the data platform: never signed in here
+  }), document.getElementById("root"));
+}
+main();
