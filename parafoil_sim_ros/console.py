@@ -98,14 +98,18 @@ class Console:
                     f"sink rate  {sink:8.1f} m/s",
                     f"glide      {glide}",
                     f"heading    {compass_heading_deg(yaw):8.0f} deg"]
-        applied = self.applied.axes if self.applied is not None else (0.0, 0.0)
-        out += ["", f"toggles    left {bar(applied[0])} {applied[0]:4.2f}   right {bar(applied[1])} {applied[1]:4.2f}",
+        applied = list(self.applied.axes) if self.applied is not None else [0.0, 0.0]
+        left, right = (applied + [math.nan, math.nan])[:2]  # a short or empty message shows as bad, not a crash
+        out += ["", f"toggles    left {bar(left)} {left:4.2f}   right {bar(right)} {right:4.2f}",
                 f"hands      left {self.left:4.2f}   right {self.right:4.2f}", "", self.answer,
                 "a/z left   l/, right   g both   space release   p pull  c cut away  s reserve   r reset   q quit"]
         return out
 
 
 def bar(value, width=10):
+    """A toggle as a bar; a value that is not a toggle's (NaN, out of [0, 1]) as a row of '?'."""
+    if not 0.0 <= value <= 1.0:
+        return "[" + "?" * width + "]"
     filled = int(round(value * width))
     return "[" + "#" * filled + "." * (width - filled) + "]"
 

@@ -51,7 +51,7 @@ class Trainee:
     namespace: str
     status: dict = field(default_factory=dict)       # its latest diagnostics key-values
     conditions: dict = field(default_factory=dict)   # wind_enu_mps, turbulence, malfunction
-    landing: dict = None                             # its latest landing report (landing.py)
+    landing: object = None                           # its latest landing report (landing.py), parsed
     clients: dict = field(default_factory=dict)
 
     @property
@@ -80,7 +80,8 @@ class Instructor:
         for namespace in sorted(present - self.trainees.keys()):
             trainee = self.trainees[namespace] = Trainee(namespace)
             self.node.create_subscription(String, trainee.resolve("landing"),
-                                          lambda msg, t=trainee: setattr(t, "landing", json.loads(msg.data)), LATCHED)
+                                          lambda msg, t=trainee: setattr(t, "landing", parse_landing(msg.data)),
+                                          LATCHED)
         for trainee in self.trainees.values():
             if not trainee.conditions.keys() >= set(CONDITIONS):  # asked again until its node answers
                 self._call(trainee, GetParameters, f"{trainee.node_name}/get_parameters",
@@ -193,10 +194,10 @@ class Instructor:
         for index, trainee in enumerate(self.ordered()):
             s, c = trainee.status, trainee.conditions
             mark = "*" if self.all else (">" if index == self.selected else " ")
-            wind = ",".join(f"{v:g}" for v in c["wind_enu_mps"]) if "wind_enu_mps" in c else "?"
+            wind = wind_text(c.get("wind_enu_mps"))
             paused = " (paused)" if s.get("paused") == "True" else ""
-            altitude = f"{float(s['altitude_m']):8.1f}" if "altitude_m" in s else f"{'?':>8}"
-            toggles = (f"{float(s['toggle_left']):.2f}/{float(s['toggle_right']):.2f}" if "toggle_left" in s else "?")
+            altitude = number(s, "altitude_m", "8.1f")
+            toggles = f"{number(s, 'toggle_left', '.2f')}/{number(s, 'toggle_right', '.2f')}"
             out.append(f"{mark} {trainee.namespace:<14}{s.get('phase', '?') + paused:<19}{altitude}  {toggles:<12}"
                        f"{wind:<17}{str(c.get('turbulence', '?')):<11}{str(c.get('malfunction', '?')):<20}"
                        + landing_text(trainee.landing))
@@ -205,9 +206,45 @@ class Instructor:
         return out
 
 
+def wind_text(wind):
+    """e,n,u of a wind_enu_mps value, or '?' (unknown, or a parameter event's value of another type)."""
+    try:
+        return ",".join(f"{float(v):g}" for v in wind)
+    except (TypeError, ValueError):
+        return "?"
+
+
+def number(values, key, spec):
+    """A diagnostics value (text on the wire) formatted as a number, or '?' (absent, not a number)."""
+    try:
+        return format(float(values[key]), spec)
+    except (KeyError, ValueError, TypeError):
+        return format("?", ">" + spec.split(".")[0]) if spec[0].isdigit() else "?"
+
+
+LANDING_FIELDS = {"run": int, "score": float, "grade": str, "vertical_speed_mps": float}
+
+
+def parse_landing(text):
+    """A landing report (landing.LandingReport as JSON), or UNREADABLE_LANDING when the message is
+    not one: a bad latched message is shown as such and must not take the station down."""
+    try:
+        landing = json.loads(text)
+        return {key: kind(landing[key]) for key, kind in LANDING_FIELDS.items()} | {
+            "distance_to_target_m": None if landing.get("distance_to_target_m") is None
+            else float(landing["distance_to_target_m"])}
+    except (ValueError, TypeError, KeyError, AttributeError, RecursionError):
+        return UNREADABLE_LANDING
+
+
+UNREADABLE_LANDING = "unreadable landing report"
+
+
 def landing_text(landing):
     if not landing:
         return "-"
+    if landing == UNREADABLE_LANDING:
+        return f"({landing})"
     text = f"run {landing['run']}: {landing['score']:.0f} ({landing['grade']}) {landing['vertical_speed_mps']:.1f} m/s"
     if landing.get("distance_to_target_m") is not None:
         text += f", {landing['distance_to_target_m']:.0f} m off"

@@ -31,11 +31,12 @@ from visualization_msgs.msg import MarkerArray
 from . import __version__
 from .bags.bag_files import PARAMETER_EVENTS_TOPIC
 from .bags.cdr import to_cdr
-from .bags.runs import RunRecordings
+from .bags.runs import RunRecordings, StepInputCap
 from .commands import BadToggleMessage, CommandSettings
 from .conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
 from .diagnostics import simulator_status
 from .frames import enu_state
+from .log_limits import CauseLog
 from .model.canopy import CanopyFileError
 from .model.jump import ACTIONS as JUMP_ACTIONS
 from .model.scenario import ScenarioFileError, load_scenario
@@ -61,7 +62,7 @@ OFFERED = {id(STATE_QOS): ("reliable", "volatile", 10), id(COMMAND_QOS): ("best_
 DIAGNOSTICS_PERIOD_S = 1.0
 UNPACED_MAX_BACKLOG = 5_000  # messages (about 5 sim seconds): at real_time_factor 0 the writer sets the pace
 UNPACED_ACTION_STEPS = 100   # a simulate_steps goal's steps a tick at real_time_factor 0 (1 s of sim time)
-LOG_THROTTLE_S = 2.0
+MAX_RECORDED_INPUTS_PER_STEP = 4  # toggle messages a sim step records (bags/runs.StepInputCap)
 LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
 
 
@@ -85,7 +86,8 @@ class ParafoilSimNode(Node):
             # the conditions' parameters default to the scenario's own
             p.update(self._declare_parameters([q for q in PARAMETERS if q.default is None], scenario_conditions(scenario)))
             self.session = Session(scenario, CommandSettings.from_parameters(p), conditions=Conditions.from_parameters(p))
-            self.pacer = Pacer(scenario.dt_s, p["real_time_factor"], p["max_catch_up_steps"])
+            self.pacer = Pacer(scenario.dt_s, p["real_time_factor"], p["max_catch_up_steps"],
+                               tick_period_s=1.0 / p["rate_hz"])
         except (ScenarioFileError, CanopyFileError, ValueError, RuntimeError) as error:
             raise StartupError(str(error)) from None
         if (reason := refusal("real_time_factor", p["real_time_factor"], p)) is not None:
@@ -119,6 +121,8 @@ class ParafoilSimNode(Node):
         self.pub_clock = self._publisher(Clock, "/clock", STATE_QOS) if p["publish_clock"] else None
         self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", STATE_QOS)
         self.pub_tf = self._publisher(TFMessage, "/tf", TF_QOS)
+        self._log_input = CauseLog(self.get_logger().warning)  # refused input: one line a second per cause
+        self.toggles_recorded = StepInputCap(MAX_RECORDED_INPUTS_PER_STEP)
         self.sub_toggles = self.create_subscription(Joy, "toggles", self._on_toggles, COMMAND_QOS)
         self.live_view = self._open_live_view()
         self.create_service(Trigger, "reset", self._on_reset)
@@ -214,10 +218,11 @@ class ParafoilSimNode(Node):
         start = time.monotonic()
         due = self.pacer.steps_due(start)
         steps = 0
-        while (steps < due) if due is not None else self._unpaced_may_step(start):
+        while ((steps < due and self.pacer.budget_left(start, time.monotonic())) if due is not None
+               else self._unpaced_may_step(start)):
             self._output(self.session.step())
             steps += 1
-        self.pacer.done(steps, start, time.monotonic())
+        self.pacer.done(steps, start, time.monotonic(), owed=due)
 
     def _unpaced_may_step(self, tick_start_s):
         """As fast as possible, but never faster than the recorder writes: everything is recorded."""
@@ -226,6 +231,7 @@ class ParafoilSimNode(Node):
 
     def _output(self, frame):
         """Publish and record one frame, then act on its events."""
+        self._record_toggles(self.toggles_recorded.due(frame.clock_ns))  # the last step's last valid toggles
         m = StateMessages(frame.observation, frame.clock_ns, self.session.origin_enu_m)
         outputs = [(self.pub_pose, m.pose), (self.pub_twist, m.twist), (self.pub_odom, m.odom),
                    (self.pub_air_velocity, m.air_velocity), (self.pub_wind, m.wind),
@@ -258,7 +264,7 @@ class ParafoilSimNode(Node):
             if event.kind in ("touchdown", "jump_action", "aad_fired", "malfunction", "brake_released"):
                 self.get_logger().info(event.detail)
             elif event.kind == "jump_action_refused":
-                self.get_logger().warning(event.detail)
+                self._log_input("jump_action_refused", event.detail)
             elif event.kind == "diverged":
                 self.get_logger().error(f"{event.detail}; holding the last state until reset")
             elif event.kind == "run_complete":
@@ -296,17 +302,22 @@ class ParafoilSimNode(Node):
 
     # -- inputs ---------------------------------------------------------------------------------
     def _on_toggles(self, msg):
-        # recorded exactly as received, stamped with the sim time of receipt
-        self.recordings.record(self.sub_toggles.topic_name, Joy, to_cdr(msg), self.session.clock_ns,
-                               OFFERED[id(COMMAND_QOS)])
+        """Validated first, then recorded as received with the sim time of receipt (at most
+        MAX_RECORDED_INPUTS_PER_STEP a step, the step's last valid one always); a refused or clamped
+        message costs microseconds, its log line at most one a second."""
+        valid = True
         try:
             if self.session.receive_toggles(msg.axes):
-                self.get_logger().warning("toggle value outside toggle_input_range: clamped",
-                                          throttle_duration_sec=LOG_THROTTLE_S)
+                self._log_input("clamped", "toggle value outside toggle_input_range: clamped")
         except BadToggleMessage as error:
-            self.get_logger().warning(f"rejected toggle message: {error} "
-                                      f"({self.session.commands.counters.rejected} rejected so far)",
-                                      throttle_duration_sec=LOG_THROTTLE_S)
+            valid = False
+            self._log_input("rejected", lambda: f"rejected toggle message: {error} "
+                                                f"({self.session.commands.counters.rejected} rejected so far)")
+        self._record_toggles(self.toggles_recorded.offer(self.session.clock_ns, msg, valid))
+
+    def _record_toggles(self, messages):
+        for clock_ns, msg in messages:
+            self.recordings.record(self.sub_toggles.topic_name, Joy, to_cdr(msg), clock_ns, OFFERED[id(COMMAND_QOS)])
 
     def _on_reset(self, _request, response):
         frame = self.start_new_run()
@@ -316,6 +327,7 @@ class ParafoilSimNode(Node):
 
     def start_new_run(self):
         """A new run from the scenario's initial state, in a new bag (reset, reset_simulation)."""
+        self._record_toggles(self.toggles_recorded.due())  # the old run's last toggles, in its own bag
         self.recordings.finish()
         frame = self.session.reset()
         self.pacer.restart(time.monotonic())
@@ -386,6 +398,7 @@ class ParafoilSimNode(Node):
             self.pacer.max_catch_up_steps = changed["max_catch_up_steps"]
         if changed.keys() & {"rate_hz", "real_time_factor"}:
             self.tick_timer.timer_period_ns = int(self._tick_period_s() * 1e9)
+            self.pacer.tick_period_s = 1.0 / self.params["rate_hz"]
             self.pacer.stats.clear_periods()  # period percentiles describe the new timer only
         if "bag_dir" in changed:
             self.recordings.set_bag_dir(changed["bag_dir"])
@@ -406,7 +419,8 @@ class ParafoilSimNode(Node):
     # -- diagnostics ----------------------------------------------------------------------------
     def _publish_diagnostics(self):
         pacing = {k: f"{v:.3f}" for k, v in self.pacer.stats.summary().items()}
-        pacing.update(steps=self.pacer.stats.steps, overruns=self.pacer.stats.overruns, **self._rate_figures())
+        pacing.update(steps=self.pacer.stats.steps, overruns=self.pacer.stats.overruns, **self._rate_figures(),
+                      toggles_not_recorded=self.toggles_recorded.cut)
         level, message, values = simulator_status(self.session.status(), self.recordings.status(), pacing)
         status = DiagnosticStatus(level=LEVELS[level], name=f"{self.get_fully_qualified_name()}: simulator",
                                   hardware_id=self.session.scenario.canopy.name, message=message,

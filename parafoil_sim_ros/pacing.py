@@ -7,7 +7,11 @@ stall never turns into a burst that starves the executor. ``max_catch_up_steps``
 time and scales with r above 1: a tick may make up max_catch_up_steps * dt of wall time (0.1 s by
 default) at any speed, so at r = 10 and 100 Hz, where every tick already owes 10 steps, a late tick
 still catches up. real_time_factor 0 means as fast
-as possible: each tick runs steps for up to ``unpaced_budget_s`` of wall time.
+as possible: each tick runs steps for up to ``unpaced_budget_s`` of wall time. A paced tick stops
+at ``paced_budget_share`` of the tick period whatever it owes (real_time_factor 1000 with
+max_catch_up_steps 1000 owes a million steps, some 40 minutes of work: the node answered nothing
+and ignored Ctrl-C, issue 22); a tick cut short counts an overrun and re-anchors, so the
+simulation runs as fast as the machine allows and the executor is free between ticks.
 Jitter changes when steps run, never what they compute (CARLA's fixed-step synchronous mode).
 """
 from dataclasses import dataclass, field
@@ -47,13 +51,16 @@ class TickStats:
 class Pacer:
     """Decides how many model steps each tick runs."""
 
-    def __init__(self, dt_s, real_time_factor, max_catch_up_steps=10, unpaced_budget_s=0.02):
+    def __init__(self, dt_s, real_time_factor, max_catch_up_steps=10, unpaced_budget_s=0.02,
+                 tick_period_s=0.01, paced_budget_share=0.8):
         if real_time_factor < 0:
             raise ValueError(f"real_time_factor must be >= 0, got {real_time_factor}")
         self.dt_s = dt_s
         self.real_time_factor = real_time_factor
         self.max_catch_up_steps = max_catch_up_steps
         self.unpaced_budget_s = unpaced_budget_s
+        self.tick_period_s = tick_period_s
+        self.paced_budget_share = paced_budget_share
         self.stats = TickStats()
         self.restart(None)
 
@@ -83,11 +90,19 @@ class Pacer:
         return max(owed, 0)
 
     def budget_left(self, tick_start_wall_s, now_wall_s):
-        return now_wall_s - tick_start_wall_s < self.unpaced_budget_s
+        """Whether a tick that started at tick_start_wall_s may run another step now."""
+        budget_s = (self.unpaced_budget_s if self.real_time_factor == 0
+                    else self.paced_budget_share * self.tick_period_s)
+        return now_wall_s - tick_start_wall_s < budget_s
 
-    def done(self, steps, tick_start_wall_s, tick_end_wall_s):
-        """Account for a finished tick."""
-        self._steps_since_anchor += steps
+    def done(self, steps, tick_start_wall_s, tick_end_wall_s, owed=None):
+        """Account for a finished tick (owed: the steps it was due, if the budget cut it short)."""
         self.stats.steps += steps
+        if owed is not None and steps < owed:
+            self.stats.overruns += 1
+            self._anchor_wall_s = tick_end_wall_s
+            self._steps_since_anchor = 0
+        else:
+            self._steps_since_anchor += steps
         if self._period_s is not None:
             self.stats.record(self._period_s, tick_end_wall_s - tick_start_wall_s)

@@ -49,9 +49,11 @@ PARAMETERS = [
     Parameter("toggle_input_range", [0.0, 1.0],
               "Joy axis values at [hands up, full brake]; [1.0, -1.0] for a gamepad trigger"),
     Parameter("record", True, "record every run to MCAP (false finishes the current bag; true starts one)"),
-    Parameter("bag_dir", "bags", "directory for recorded runs (a change applies from the next bag)"),
-    Parameter("bag_dir_max_mb", 0.0, "most MB (1e6 bytes) of bags in bag_dir: the oldest finished runs are removed "
-              "first, never the one being recorded; 0 = no limit", _float_range(0, 1e9)),
+    Parameter("bag_dir", "bags", "directory for recorded runs (a change applies from the next bag; retention "
+              "keeps to the bag_dir the node started with)"),
+    Parameter("bag_dir_max_mb", 0.0, "most MB (1e6 bytes) of this node's bags in the bag_dir it started with: the "
+              "oldest finished runs are removed first, never the one being recorded, never a directory the recorder "
+              "did not write; 0 = no limit; only raised while running", _float_range(0, 1e9)),
     Parameter("publish_clock", True, "publish /clock (turn off on all but one instance sharing a graph)",
               fixed_because="/clock must not stop or appear mid-run under nodes that use sim time"),
     Parameter("max_catch_up_steps", 10, "steps (at real time; times real_time_factor above 1) one tick may run to catch up before counting an overrun",
@@ -101,4 +103,7 @@ def refusal(name, value, current):
                 "would starve the machine")
     if name == "bag_dir" and not str(value).strip():
         return "bag_dir must name a directory"
+    if name == "bag_dir_max_mb" and value and (not current[name] or value < current[name]):
+        return (f"bag_dir_max_mb can only be raised while running ({current[name]:g}, 0 = no limit): a lower "
+                f"limit removes finished runs at once; restart the node with the lower limit")
     return None

@@ -148,8 +148,9 @@ def test_recovered_and_shipped_bags_decode_too(checker, recorded_bag, tmp_path):
     crashed.mkdir()
     data = mcap_file(recorded_bag).read_bytes()
     (crashed / "crashed.mcap").write_bytes(data[: len(data) * 2 // 3])  # a kill -9 mid-chunk
-    kept, complete = recover(crashed)
-    assert kept > 0 and not complete
+    recovery = recover(crashed)
+    assert recovery.kept > 0 and not recovery.complete
+    assert recovery.original.read_bytes() == data[: len(data) * 2 // 3]  # the original is kept
     for bag in (crashed, SAMPLE):
         code, topics, _, stderr = decode(checker, bag / "metadata.yaml")
         assert code == 0, (bag, stderr)

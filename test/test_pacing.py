@@ -51,3 +51,18 @@ def test_unpaced_mode_spends_its_budget():
 def test_negative_real_time_factor_is_refused():
     with pytest.raises(ValueError, match="real_time_factor"):
         Pacer(0.01, -1.0)
+
+
+def test_a_paced_tick_stops_at_its_wall_budget_counts_an_overrun_and_does_not_carry_the_debt():
+    # real_time_factor 1000 with max_catch_up_steps 1000: a tick owes up to a million steps (issue 22)
+    pacer = Pacer(0.01, 1000.0, max_catch_up_steps=1000, tick_period_s=0.01, paced_budget_share=0.8)
+    assert pacer.steps_due(0.0) == 0
+    pacer.done(0, 0.0, 0.0)
+    owed = pacer.steps_due(0.01)
+    assert owed == 1000  # 0.01 s at r = 1000
+    assert pacer.budget_left(0.01, 0.0179) and not pacer.budget_left(0.01, 0.0181)  # 0.8 of the 10 ms period
+    pacer.done(37, 0.01, 0.018, owed=owed)  # what fitted in the budget
+    assert pacer.stats.overruns == 1 and pacer.stats.steps == 37
+    assert pacer.steps_due(0.02) == 200  # owed from the tick's end only: 2 ms at r = 1000, no backlog
+    pacer.done(200, 0.02, 0.021, owed=200)
+    assert pacer.stats.overruns == 1

@@ -27,6 +27,7 @@ import ros_harness as rh
 from conftest import REPO
 from parafoil_sim_ros.ros_messages import stamp_ns
 from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, read_records
+from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
 
 pytestmark = pytest.mark.usefixtures("ros")
@@ -207,7 +208,7 @@ def test_resimulation_of_a_recorded_run_with_toggle_changes_matches_exactly():
 
 def test_resimulation_reports_the_first_diverging_step(tmp_path):
     # The same bag with one coefficient of the stored canopy changed must not match.
-    records, _ = read_records(mcap_file(SAMPLE))
+    records = read_records(mcap_file(SAMPLE)).records
     copy = tmp_path / "changed.mcap"
     with open(copy, "wb") as stream:
         writer = Writer(stream)
@@ -292,27 +293,49 @@ def test_a_recorder_that_falls_behind_stops_taking_messages_but_finishes_the_bag
     assert [m.data for _, m in messages["/chatter"]] == [str(i) for i in range(recorder.written)]
 
 
-def test_bag_dir_max_mb_removes_the_oldest_finished_runs_first_and_never_the_one_being_recorded(tmp_path, visualiser):
-    bags = tmp_path / "bags"
+def own_copy_of_sample(path, age_s=0.0):
+    """The sample bag as if this node's recorder had written it (its marker file), finished age_s ago."""
+    shutil.copytree(SAMPLE, path)
+    (path / f"{SAMPLE.name}.mcap").rename(path / f"{path.name}.mcap")
+    (path / BAG_MARKER).write_text(BAG_MARKER_TEXT)
+    os.utime(path / "metadata.yaml", (time.time() - age_s,) * 2)
+
+
+def wait_until(condition, timeout_s=10.0):
+    deadline = time.monotonic() + timeout_s
+    while not condition() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return condition()
+
+
+def test_bag_dir_max_mb_removes_only_this_nodes_oldest_finished_runs_in_its_own_root_and_no_peer_can_widen_that(
+        tmp_path, visualiser):
+    bags, elsewhere = tmp_path / "bags", tmp_path / "elsewhere"
     bags.mkdir()
+    elsewhere.mkdir()
     for age_s, name in ((300, "oldest"), (200, "older"), (100, "newest")):  # a day's earlier finished runs
-        shutil.copytree(SAMPLE, bags / name)
-        os.utime(bags / name / "metadata.yaml", (time.time() - age_s,) * 2)
+        own_copy_of_sample(bags / name, age_s)
+    shutil.copytree(SAMPLE, bags / "foreign")            # a bag no recorder of this node wrote
+    own_copy_of_sample(bags / "annotated", 400)          # one of ours, with the instructor's notes added
+    (bags / "annotated" / "notes.txt").write_text("debrief notes")
+    own_copy_of_sample(elsewhere / "other_root", 500)    # another directory's runs
+    untouchable = {"foreign", "annotated"}
     sample_mb = sum(f.stat().st_size for f in SAMPLE.rglob("*") if f.is_file()) / 1e6
     visualiser.subscribe(PoseStamped, "/pose")
-    with rh.running_node(params={"record": "true", "bag_dir": bags, "bag_dir_max_mb": 2.2 * sample_mb}):
+    set_parameter = lambda name, value: visualiser.call(  # noqa: E731
+        SetParameters, "/parafoil_sim/set_parameters",
+        SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])).results[0]
+    with rh.running_node(params={"record": "true", "bag_dir": bags, "bag_dir_max_mb": 2.05 * sample_mb}):
         visualiser.wait_for("/pose", 10)
-        (running,) = [p for p in bags.iterdir() if p.name not in ("oldest", "older", "newest")]
-        assert {p.name for p in bags.iterdir()} == {"older", "newest", running.name}  # the oldest went at start-up
-        answer = visualiser.call(SetParameters, "/parafoil_sim/set_parameters", SetParameters.Request(
-            parameters=[Parameter("bag_dir_max_mb", value=0.001).to_parameter_msg()]))
-        assert answer.results[0].successful
-        deadline = time.monotonic() + 10
-        while len(list(bags.iterdir())) > 1 and time.monotonic() < deadline:
-            time.sleep(0.1)
-        assert [p.name for p in bags.iterdir()] == [running.name]  # over the limit, but it is being recorded
-        visualiser.call(Trigger, "/reset", Trigger.Request())  # run 1: run 0's bag finishes, then goes
-        deadline = time.monotonic() + 10
-        while running.exists() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        assert not running.exists() and len(list(bags.iterdir())) == 1
+        (running,) = [p for p in bags.iterdir() if p.name not in {"oldest", "older", "newest"} | untouchable]
+        assert {p.name for p in bags.iterdir()} == {"older", "newest", running.name} | untouchable  # oldest went
+        refused = set_parameter("bag_dir_max_mb", 0.001)  # a peer lowering the limit: refused, nothing goes
+        assert not refused.successful and "only be raised" in refused.reason
+        assert set_parameter("bag_dir", str(elsewhere)).successful  # the next bags go there
+        time.sleep(2.0)  # run 0's bag grows past the limit's slack
+        visualiser.call(Trigger, "/reset", Trigger.Request())  # run 0's bag finishes; the oldest of ours goes
+        assert wait_until(lambda: not (bags / "older").exists())
+        assert {p.name for p in bags.iterdir()} == {"newest", running.name} | untouchable
+        assert (elsewhere / "other_root").exists() and len(list(elsewhere.iterdir())) == 2  # and run 1's bag
+        assert set_parameter("bag_dir_max_mb", 100.0 * sample_mb).successful  # raising applies live
+    assert (bags / "foreign" / f"{SAMPLE.name}.mcap").exists() and (bags / "annotated" / "notes.txt").exists()

@@ -3,6 +3,7 @@
 Pure file handling with the ``mcap`` package; no rclpy, so the tools run anywhere. What rosbag2
 (Jazzy and later, metadata version 9) expects is written down in docs/recording.md.
 """
+import io
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,8 +11,8 @@ from pathlib import Path
 import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
-from mcap.records import Attachment, Channel, Message, Metadata, Schema
-from mcap.stream_reader import StreamReader
+from mcap.records import Attachment, Channel, Chunk, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import CompressionType, IndexType, Writer
 
 from .schema import type_hash
@@ -127,19 +128,75 @@ def mcap_file(bag):
     return files[0]
 
 
-def read_records(path):
-    """Every complete record of an MCAP file in file order, stopping quietly where it is truncated.
+MAGIC = b"\x89MCAP0\r\n"
+OPCODES = range(0x01, 0x10)  # Header .. DataEnd (the MCAP specification's record types)
+CHUNK_OPCODE = 0x06
 
-    Returns (records, complete): complete is False when the file ended early (a crash).
-    """
-    records = []
-    with open(path, "rb") as stream:
+
+@dataclass
+class RecordScan:
+    """What a record-by-record read of an MCAP file found."""
+
+    records: list
+    complete: bool = True        # the file ended with its footer and magic
+    lost_chunks: int = 0         # chunks whose compression or CRC failed, or whose framing was broken
+    lost_bytes: int = 0
+
+
+def _parse_record(data):
+    """The records of one top-level record's bytes: a chunk opened and its CRC checked."""
+    records = StreamReader(io.BytesIO(data), skip_magic=True, emit_chunks=True).records
+    record = next(records)  # one record; reading on would hit the end of these bytes (EndOfFile)
+    return breakup_chunk(record, validate_crc=True) if isinstance(record, Chunk) else [record]
+
+
+def _next_chunk(data, start):
+    """The offset of the next chunk after start that parses with a good CRC, or None."""
+    position = data.find(bytes([CHUNK_OPCODE]), start)
+    while position != -1:
+        if position + 9 <= len(data):
+            end = position + 9 + int.from_bytes(data[position + 1:position + 9], "little")
+            if end <= len(data):
+                try:
+                    _parse_record(data[position:end])
+                    return position
+                except Exception:  # noqa: BLE001 - not a chunk after all: keep looking
+                    pass
+        position = data.find(bytes([CHUNK_OPCODE]), position + 1)
+    return None
+
+
+def read_records(path):
+    """Every intact record of an MCAP file in file order, as a RecordScan. A chunk that does not
+    decompress or fails its CRC is skipped and the reading goes on after it (by its length, or at
+    the next chunk that parses when its framing is damaged); a truncated file ends quietly."""
+    data = Path(path).read_bytes()
+    if not data.startswith(MAGIC):
+        raise ValueError(f"{path}: not an MCAP file (no MCAP magic at its start)")
+    scan = RecordScan([])
+    position = len(MAGIC)
+    while position < len(data):
+        if data[position:] == MAGIC:
+            return scan  # the closing magic after the footer
+        end = position + 9 + int.from_bytes(data[position + 1:position + 9], "little")
+        framed = position + 9 <= len(data) and data[position] in OPCODES and end <= len(data)
         try:
-            for record in StreamReader(stream, skip_magic=False).records:
-                records.append(record)
-        except Exception:  # noqa: BLE001 - a truncated chunk or record ends what can be read
-            return records, False
-    return records, True
+            if not framed:
+                raise ValueError("broken framing")
+            scan.records.extend(_parse_record(data[position:end]))
+            position = end
+            continue
+        except Exception:  # noqa: BLE001 - any damage of one record: count it and read on
+            resume = end if framed else _next_chunk(data, position + 1)
+        scan.lost_chunks += int(data[position] == CHUNK_OPCODE)
+        if resume is None:  # nothing readable after here: a crash cut the file short, or its end is damaged
+            scan.lost_bytes += len(data) - position
+            scan.complete = False
+            return scan
+        scan.lost_bytes += resume - position
+        position = resume
+    scan.complete = False  # no closing magic
+    return scan
 
 
 def is_unfinished(bag_dir):
@@ -148,11 +205,28 @@ def is_unfinished(bag_dir):
     return bag_dir.is_dir() and any(bag_dir.glob("*.mcap")) and not (bag_dir / METADATA_FILE).exists()
 
 
+@dataclass(frozen=True)
+class Recovery:
+    kept: int                    # messages in the rewritten file
+    complete: bool               # the original ended with its footer
+    lost_chunks: int
+    lost_bytes: int
+    original: Path               # the original file, kept beside the rewritten one
+
+    def summary(self):
+        lost = "" if not self.lost_chunks and self.complete else (
+            f"; lost: {self.lost_chunks} damaged chunk(s), {self.lost_bytes} bytes"
+            + ("" if self.complete else ", the file's end missing or damaged"))
+        return f"{self.kept} messages kept{lost}; the original is kept as {self.original.name}"
+
+
 def recover(bag, library="parafoil-bag-recover"):
-    """Rewrite a bag's MCAP file with every readable message into a valid, indexed one, and write
-    its metadata.yaml. Returns (messages kept, file was complete)."""
+    """Rewrite a bag's MCAP file with every readable message, from every intact chunk, into a
+    valid, indexed one, and write its metadata.yaml. The original is kept beside it as
+    NAME.mcap.damaged; nothing is overwritten without that copy."""
     path = mcap_file(bag)
-    records, complete = read_records(path)
+    scan = read_records(path)
+    records = scan.records
     schemas = {r.id: r for r in records if isinstance(r, Schema)}
     channels = {r.id: r for r in records if isinstance(r, Channel)}
     tmp = path.with_suffix(".mcap.recovering")
@@ -161,7 +235,8 @@ def recover(bag, library="parafoil-bag-recover"):
     summary = BagSummary()
     kept = 0
     for record in records:
-        if isinstance(record, Message) and record.channel_id in channels:
+        if isinstance(record, Message) and record.channel_id in channels \
+                and channels[record.channel_id].schema_id in schemas:
             channel = channels[record.channel_id]
             if channel.id not in channel_ids:
                 schema = schemas[channel.schema_id]
@@ -183,10 +258,12 @@ def recover(bag, library="parafoil-bag-recover"):
     add_rosbag2_metadata(writer, metadata)
     writer.finish()
     stream.close()
+    original = path.with_suffix(".mcap.damaged")
+    os.replace(path, original)
     os.replace(tmp, path)
     if Path(bag).is_dir():
         write_metadata_yaml(bag, metadata)
-    return kept, complete
+    return Recovery(kept, scan.complete, scan.lost_chunks, scan.lost_bytes, original)
 
 
 @dataclass(frozen=True)
@@ -216,7 +293,7 @@ def setup_of(bag):
         if reader is not None and reader.get_summary().metadata_indexes:
             found = [m for m in reader.iter_metadata() if m.name == SETUP_METADATA]
         else:
-            found = [r for r in read_records(mcap_file(bag))[0] if isinstance(r, Metadata) and r.name == SETUP_METADATA]
+            found = [r for r in read_records(mcap_file(bag)).records if isinstance(r, Metadata) and r.name == SETUP_METADATA]
     if not found:
         raise ValueError(f"{bag}: no {SETUP_METADATA} metadata: not a parafoil_sim recording")
     return dict(found[0].metadata)
@@ -233,7 +310,7 @@ def messages_of(bag, topics=None):
                 out.append(BagMessage(channel.topic, schema.name, message.log_time, message.publish_time,
                                       message.data, channel.metadata.get("offered_qos_profiles", "")))
     if reader is None:
-        records, _ = read_records(mcap_file(bag))
+        records = read_records(mcap_file(bag)).records
         schemas = {r.id: r for r in records if isinstance(r, Schema)}
         channels = {r.id: r for r in records if isinstance(r, Channel)}
         for record in records:

@@ -19,14 +19,22 @@ from .bag_files import (SETUP_METADATA, BagSummary, TopicCount, add_rosbag2_meta
 from .schema import schema_text, type_hash, type_name
 
 FLUSH_PERIOD_S = 1.0
+# In each bag directory this node writes: retention removes only directories that carry it.
+BAG_MARKER = ".parafoil_sim_bag"
+BAG_MARKER_TEXT = "written by parafoil_sim_ros; bag_dir_max_mb retention may remove this directory\n"
 MAX_QUEUED = 50_000  # ~5 s of every topic at 100 Hz: beyond that the disk is not keeping up
 _CLOSE = object()
 
 
 class BagRecorder:
-    """Records one run to BAG_DIR/NAME/NAME.mcap plus metadata.yaml."""
+    """Records one run to BAG_DIR/NAME/NAME.mcap plus metadata.yaml, with the marker file that lets
+    retention (bags/runs.py) tell the node's own bags from anything else.
 
-    def __init__(self, bag_path, setup, attachments, library):
+    The thread also opens the bag (a directory, the set-up, an fsync: up to 0.3 s on a busy disk),
+    so a reset or a ``record`` change never holds the node's tick; messages queue meanwhile.
+    ``on_stop(reason)`` is called from the thread when recording stops on an error."""
+
+    def __init__(self, bag_path, setup, attachments, library, on_stop=None):
         self.bag_path = Path(bag_path)
         self.mcap_path = self.bag_path / f"{self.bag_path.name}.mcap"
         self.state = "starting"
@@ -34,23 +42,18 @@ class BagRecorder:
         self.dropped = 0
         self._queue = queue.SimpleQueue()
         self._disk_ok = True  # False after a write error: nothing more is written to the file
+        self._opened = False
         self._summary = BagSummary()
         self._channels = {}
         self._schemas = {}
-        self.bag_path.mkdir(parents=True, exist_ok=False)
-        self._stream, self._writer = open_writer(self.mcap_path, library)
-        self._writer.add_metadata(SETUP_METADATA, setup)
-        now_ns = time.time_ns()
-        for name, text in attachments.items():
-            self._writer.add_attachment(now_ns, 0, name, "application/yaml", text.encode())
-        self._flush()
-        self.state = "recording"
-        self._thread = threading.Thread(target=self._run, name="bag-recorder", daemon=True)
+        self._on_stop = on_stop
+        self._thread = threading.Thread(target=self._run, args=(setup, attachments, library), name="bag-recorder",
+                                        daemon=True)
         self._thread.start()
 
     def record(self, topic, msg_class, cdr, log_time_ns, qos):
         """Queue one message's CDR bytes (qos: (reliability, durability, depth) as offered). Never blocks."""
-        if self.state != "recording":
+        if self.state not in ("starting", "recording"):
             self.dropped += 1
             return
         if self._queue.qsize() > MAX_QUEUED:
@@ -71,7 +74,25 @@ class BagRecorder:
             self._thread.join()
 
     # -- the writer thread ------------------------------------------------------------------
-    def _run(self):
+    def _open(self, setup, attachments, library):
+        self.bag_path.mkdir(parents=True, exist_ok=False)
+        (self.bag_path / BAG_MARKER).write_text(BAG_MARKER_TEXT)
+        self._stream, self._writer = open_writer(self.mcap_path, library)
+        self._opened = True
+        self._writer.add_metadata(SETUP_METADATA, setup)
+        now_ns = time.time_ns()
+        for name, text in attachments.items():
+            self._writer.add_attachment(now_ns, 0, name, "application/yaml", text.encode())
+        self._flush()
+
+    def _run(self, setup, attachments, library):
+        try:
+            self._open(setup, attachments, library)
+        except OSError as error:
+            self._stop(f"stopped: cannot start: {error.strerror or error}", disk_ok=False)
+        else:
+            if self.state == "starting":
+                self.state = "recording"
         next_flush = time.monotonic() + FLUSH_PERIOD_S
         while True:
             try:
@@ -110,8 +131,10 @@ class BagRecorder:
         os.fsync(self._stream.fileno())
 
     def _stop(self, reason, disk_ok=True):
-        if self.state == "recording":
+        if self.state in ("starting", "recording"):
             self.state = reason
+            if self._on_stop is not None:
+                self._on_stop(reason)
         self._disk_ok = self._disk_ok and disk_ok
 
     def _finish(self):
@@ -127,6 +150,8 @@ class BagRecorder:
                 return
             except OSError as error:
                 self._stop(f"stopped: {error.strerror or error}", disk_ok=False)
+        if not self._opened:
+            return
         try:  # a failed disk: keep what was flushed; the next start-up recovers the bag
             self._stream.close()
         except OSError:

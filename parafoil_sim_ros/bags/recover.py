@@ -1,4 +1,5 @@
-"""``parafoil-bag-recover BAG``: rewrite a truncated bag into a valid, indexed one."""
+"""``parafoil-bag-recover BAG``: rewrite a truncated or damaged bag into a valid, indexed one, keeping
+every intact chunk and the original beside it (NAME.mcap.damaged)."""
 import argparse
 import sys
 
@@ -11,11 +12,11 @@ def main(argv=None):
     parser.add_argument("bag", help="bag directory or .mcap file")
     args = parse_own_args(parser, argv)
     try:
-        kept, complete = recover(args.bag)
+        recovery = recover(args.bag)
     except (OSError, ValueError) as error:
         print(f"parafoil-bag-recover: {error}", file=sys.stderr)
         return 2
-    print(f"{args.bag}: {kept} messages kept" + ("" if complete else "; the file was truncated, the rest was lost"))
+    print(f"{args.bag}: {recovery.summary()}")
     return 0
 
 

@@ -1,6 +1,13 @@
 """The node's runs on disk: one bag per run under bag_dir, its name and stored set-up, finishing
 in the background, recovery of bags an earlier process left unfinished, and retention: with a
-size limit, the oldest finished bags go first, never the one being written or finished."""
+size limit, the oldest finished bags go first, never the one being written or finished.
+
+Retention removes only what this project wrote: a directory in the bag root the node started with
+that carries the recorder's marker file and holds nothing but the files a bag has. A live
+``bag_dir`` change moves where the next bags go, never what retention may remove, and the limit
+can only be raised while running (parameters.py): a DDS peer cannot make the node delete runs
+(issue 22)."""
+import itertools
 import json
 import re
 import shutil
@@ -10,12 +17,14 @@ from pathlib import Path
 
 from .. import __version__
 from .bag_files import METADATA_FILE, is_unfinished, recover
-from .recorder import BagRecorder
+from .recorder import BAG_MARKER, BagRecorder
 
 
 class RunRecordings:
     def __init__(self, bag_dir, namespace, logger, max_mb=0.0):
         self.bag_dir = Path(bag_dir)
+        self.retention_root = self.bag_dir  # retention keeps to the bag root the node started with
+        self._names = set()  # bag names this process has used
         self.label = re.sub(r"\W+", "-", namespace).strip("-") or "root"
         self.logger = logger
         self.max_mb = max_mb  # bag_dir's size limit in MB (1e6 bytes); 0: no limit
@@ -29,15 +38,20 @@ class RunRecordings:
         return self.recorder is not None
 
     def recover_unfinished(self):
-        """Rewrite every unfinished bag in bag_dir (a crash or power loss of an earlier run)."""
+        """Rewrite every unfinished bag of this project in bag_dir (a crash or power loss of an
+        earlier run), keeping its original beside it. Anything else, or a bag that cannot be
+        recovered, is left as it is with a warning: start-up goes on whatever bag_dir holds."""
         for bag in sorted(self.bag_dir.glob("*")) if self.bag_dir.is_dir() else []:
-            if is_unfinished(bag):
-                try:
-                    kept, complete = recover(bag)
-                    self.logger.warning(f"recovered unfinished bag {bag}: {kept} messages"
-                                        + ("" if complete else " (the file was truncated)"))
-                except (OSError, ValueError) as error:
-                    self.logger.error(f"cannot recover {bag}: {error}")
+            if not is_unfinished(bag):
+                continue
+            if not (bag / BAG_MARKER).is_file():
+                self.logger.warning(f"{bag}: an unfinished bag this recorder did not write; left as it is "
+                                    f"(parafoil-bag-recover {bag} rewrites it)")
+                continue
+            try:
+                self.logger.warning(f"recovered unfinished bag {bag}: {recover(bag).summary()}")
+            except Exception as error:  # noqa: BLE001 - a damaged file must not stop the node starting
+                self.logger.error(f"cannot recover {bag}, left as it is: {type(error).__name__}: {error}")
 
     def set_bag_dir(self, bag_dir):
         """Where the next bag goes (the one being written stays where it is)."""
@@ -46,7 +60,13 @@ class RunRecordings:
     def start(self, run_index, scenario, params, first_stamp_ns, run_start_ns, node_name):
         """Open the bag of a run, storing everything needed to reproduce it. A bag whose first
         stamp is not the run's start (recording switched on mid-run) says so in run_start_stamp_ns."""
-        name = "_".join([time.strftime("%Y%m%d-%H%M%S"), Path(scenario.path).stem, self.label, f"run{run_index}"])
+        name = base = "_".join([time.strftime("%Y%m%d-%H%M%S"), Path(scenario.path).stem, self.label,
+                                f"run{run_index}"])
+        for suffix in itertools.count(2):  # record off and on within a second: the same run's next bag
+            if name not in self._names and not (self.bag_dir / name).exists():
+                break
+            name = f"{base}-{suffix}"
+        self._names.add(name)
         setup = {"scenario_path": str(scenario.path), "scenario_yaml": scenario.source_text,
                  "canopy_yaml": scenario.canopy.source_text, "parameters_json": json.dumps(params),
                  "package_version": __version__, "model_step_s": repr(scenario.dt_s),
@@ -55,13 +75,9 @@ class RunRecordings:
         attachments = {"scenario.yaml": scenario.source_text, "canopy.yaml": scenario.canopy.source_text}
         if scenario.reserve_canopy is not None:
             setup["reserve_canopy_yaml"] = attachments["reserve_canopy.yaml"] = scenario.reserve_canopy.source_text
-        try:
-            self.recorder = BagRecorder(self.bag_dir / name, setup, attachments, f"parafoil_sim_ros {__version__}")
-            self.logger.info(f"recording run {run_index} to {self.recorder.bag_path}")
-        except OSError as error:
-            self.recorder = None
-            self.state = f"stopped: cannot start: {error.strerror or error}"
-            self.logger.error(f"recording disabled: {self.state}")
+        self.recorder = BagRecorder(self.bag_dir / name, setup, attachments, f"parafoil_sim_ros {__version__}",
+                                    on_stop=lambda reason: self.logger.error(f"recording {reason}"))
+        self.logger.info(f"recording run {run_index} to {self.recorder.bag_path}")
 
     def record(self, topic, msg_class, cdr, log_time_ns, qos):
         if self.recorder is not None:
@@ -81,12 +97,13 @@ class RunRecordings:
         self.retain()
 
     def retain(self):
-        """Delete the oldest finished bags in bag_dir while it holds more than max_mb. A bag still
-        being written or finished has no metadata.yaml yet and is never a candidate."""
-        if not self.max_mb or not self.bag_dir.is_dir():
+        """Delete the oldest finished bags of this project in the bag root while its bags hold more
+        than max_mb. A bag still being written or finished has no metadata.yaml yet and is never a
+        candidate; a directory without the marker, or with any file a bag does not have, never is."""
+        if not self.max_mb or not self.retention_root.is_dir():
             return
         with self._retention:
-            bags = [(path, _size_bytes(path)) for path in self.bag_dir.iterdir() if path.is_dir() and any(path.glob("*.mcap"))]
+            bags = [(path, _size_bytes(path)) for path in self.retention_root.iterdir() if is_own_bag(path)]
             total = sum(size for _, size in bags)
             finished = sorted(((path, size) for path, size in bags if (path / METADATA_FILE).exists()),
                               key=lambda bag: (_finished_at(bag[0]), bag[0].name))
@@ -125,6 +142,15 @@ class RunRecordings:
                 "recorded_messages": r.written if r else 0, "recorder_dropped": r.dropped if r else 0}
 
 
+def is_own_bag(path):
+    """A directory the recorder wrote: its marker, its NAME.mcap, and only a bag's files beside them."""
+    if not path.is_dir() or path.is_symlink() or not (path / BAG_MARKER).is_file():
+        return False
+    allowed = {BAG_MARKER, f"{path.name}.mcap", METADATA_FILE, METADATA_FILE + ".tmp",
+               f"{path.name}.mcap.recovering", f"{path.name}.mcap.damaged"}
+    return all(entry.name in allowed and entry.is_file() and not entry.is_symlink() for entry in path.iterdir())
+
+
 def _size_bytes(path):
     return sum(f.stat().st_size for f in path.rglob("*") if f.is_file())
 
@@ -133,3 +159,41 @@ def _finished_at(path):
     """When a bag was finished: its metadata.yaml is written last."""
     metadata = path / METADATA_FILE
     return (metadata if metadata.exists() else path).stat().st_mtime
+
+
+class StepInputCap:
+    """Which input messages of one topic go into the bag: at most ``per_step`` in one sim step, so a
+    flood cannot grow the bag without bound, and always the step's last valid one, which alone
+    decides the command (commands.ToggleCommands: the latest valid message holds, stamped with the
+    step's clock), so re-simulation stays exact. A valid message beyond the cap waits as the step's
+    last; ``due(clock_ns)`` hands it over once the clock has moved on. ``cut`` counts those left out."""
+
+    def __init__(self, per_step):
+        self.per_step = per_step
+        self.cut = 0
+        self._clock_ns = None
+        self._taken = 0
+        self._waiting = None         # (clock_ns, item): the step's last valid message beyond the cap
+
+    def offer(self, clock_ns, item, valid):
+        """The messages to record now for an input received at clock_ns (a list of (clock_ns, item))."""
+        out = self.due(clock_ns)
+        if clock_ns != self._clock_ns:
+            self._clock_ns, self._taken = clock_ns, 0
+        if self._taken < self.per_step:
+            self._taken += 1
+            out.append((clock_ns, item))
+        elif valid:
+            if self._waiting is not None:
+                self.cut += 1
+            self._waiting = (clock_ns, item)
+        else:
+            self.cut += 1
+        return out
+
+    def due(self, clock_ns=None):
+        """The waiting message, once its step is over (clock_ns later than its own; None: now)."""
+        if self._waiting is not None and (clock_ns is None or clock_ns != self._waiting[0]):
+            waiting, self._waiting = self._waiting, None
+            return [waiting]
+        return []

@@ -44,9 +44,10 @@ def main():
         shutil.rmtree(TARGET, ignore_errors=True)
         TARGET.mkdir(parents=True)
         shutil.copy(mcap_file(bag), TARGET / f"{TARGET.name}.mcap")
-    kept, complete = recover(TARGET)  # rewritten under its new name, indexed, with metadata.yaml
-    assert complete
-    print(f"{TARGET}: {kept} messages, {(TARGET / f'{TARGET.name}.mcap').stat().st_size / 1e3:.0f} kB")
+    recovery = recover(TARGET)  # rewritten under its new name, indexed, with metadata.yaml
+    assert recovery.complete and not recovery.lost_chunks
+    recovery.original.unlink()  # the copy recover keeps: here the same messages
+    print(f"{TARGET}: {recovery.kept} messages, {(TARGET / f'{TARGET.name}.mcap').stat().st_size / 1e3:.0f} kB")
     visualiser.close()
     rclpy.shutdown()
 

@@ -2,18 +2,6 @@
 // test serves at /layout.json (the file a user imports) and nothing that reaches beyond this host.
 "use strict";
 
-// Studio 1.24 offers the subprotocol foxglove.websocket.v1; the node's server (foxglove-sdk) accepts
-// only its successor foxglove.sdk.v1, the same protocol under a new name. The client's offer is
-// renamed here; nothing else about the connection changes.
-const NativeWebSocket = window.WebSocket;
-const OLD_NAME = "foxglove.websocket.v1", NEW_NAME = "foxglove.sdk.v1";
-window.WebSocket = class extends NativeWebSocket {
-  constructor(url, protocols) {
-    super(url, [].concat(protocols ?? []).map((p) => (p === OLD_NAME ? NEW_NAME : p)));
-  }
-  get protocol() { return super.protocol === NEW_NAME ? OLD_NAME : super.protocol; }
-};
-
 class MemoryLayoutStorage {
   constructor(layouts) { this.layouts = new Map(layouts.map((l) => [l.id, l])); }
   async list() { return [...this.layouts.values()]; }
