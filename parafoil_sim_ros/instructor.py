@@ -198,12 +198,18 @@ class Instructor:
             paused = " (paused)" if s.get("paused") == "True" else ""
             altitude = number(s, "altitude_m", "8.1f")
             toggles = f"{number(s, 'toggle_left', '.2f')}/{number(s, 'toggle_right', '.2f')}"
-            out.append(f"{mark} {trainee.namespace:<14}{s.get('phase', '?') + paused:<19}{altitude}  {toggles:<12}"
-                       f"{wind:<17}{str(c.get('turbulence', '?')):<11}{str(c.get('malfunction', '?')):<20}"
-                       + landing_text(trainee.landing))
+            out.append(f"{mark} {fit(trainee.namespace, 14)}{fit(s.get('phase', '?') + paused, 19)}{altitude}  "
+                       f"{fit(toggles, 12)}{fit(wind, 17)}{fit(c.get('turbulence', '?'), 11)}"
+                       f"{fit(c.get('malfunction', '?'), 20)}" + landing_text(trainee.landing))
         out += ["", self.answer, "",
                 "up/down 1-9 select  a all  w wind  t turbulence  m malfunction  p pause  r reset  q quit"]
         return out
+
+
+def fit(value, width):
+    """value as text in a column of width characters (cut short with '~' if longer)."""
+    text = str(value)
+    return f"{text:<{width}}" if len(text) < width else text[:width - 2] + "~ "
 
 
 def wind_text(wind):
@@ -237,7 +243,7 @@ def parse_landing(text):
         return UNREADABLE_LANDING
 
 
-UNREADABLE_LANDING = "unreadable landing report"
+UNREADABLE_LANDING = "unreadable"  # shown as (unreadable) in the landing column
 
 
 def landing_text(landing):

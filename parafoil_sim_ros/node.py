@@ -409,6 +409,7 @@ class ParafoilSimNode(Node):
                 self.recordings.finish()
             elif not self.recordings.active and not self.session.run_complete:
                 self._start_recording(self.session.frame)
+        self._record_toggles(self.toggles_recorded.due())  # toggles taken under the old settings come first
         event = ParameterEvent(node=self.get_fully_qualified_name(),
                                changed_parameters=[p.to_parameter_msg() for p in parameters if p.name in changed])
         event.stamp = stamp(self.session.clock_ns)

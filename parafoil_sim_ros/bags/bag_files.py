@@ -61,7 +61,12 @@ class TopicCount:
     @classmethod
     def of_channel(cls, schema_name, channel_metadata):
         """From a recorded channel (its QoS string parsed; the type hash looked up if absent)."""
-        profiles = yaml.safe_load(channel_metadata.get("offered_qos_profiles") or "[]") or []
+        try:
+            profiles = yaml.safe_load(channel_metadata.get("offered_qos_profiles") or "[]") or []
+        except yaml.YAMLError:
+            profiles = []  # a damaged QoS string: rosbag2 then uses its defaults
+        if not isinstance(profiles, list):
+            profiles = []
         return cls(schema_name, profiles, channel_metadata.get("topic_type_hash") or type_hash(schema_name))
 
 
@@ -226,10 +231,25 @@ def recover(bag, library="parafoil-bag-recover"):
     NAME.mcap.damaged; nothing is overwritten without that copy."""
     path = mcap_file(bag)
     scan = read_records(path)
-    records = scan.records
+    tmp = path.with_suffix(".mcap.recovering")
+    try:
+        kept, summary = _rewrite(scan.records, tmp, library, path.name)
+    except BaseException:
+        tmp.unlink(missing_ok=True)  # nothing half-written is left behind
+        raise
+    original = path.with_suffix(".mcap.damaged")
+    os.replace(path, original)
+    os.replace(tmp, path)
+    if Path(bag).is_dir():
+        write_metadata_yaml(bag, bag_metadata(path.name, summary))
+    return Recovery(kept, scan.complete, scan.lost_chunks, scan.lost_bytes, original)
+
+
+def _rewrite(records, tmp, library, mcap_name):
+    """Write records' messages (with their schemas and channels), metadata and attachments to tmp,
+    indexed; (messages written, their BagSummary)."""
     schemas = {r.id: r for r in records if isinstance(r, Schema)}
     channels = {r.id: r for r in records if isinstance(r, Channel)}
-    tmp = path.with_suffix(".mcap.recovering")
     stream, writer = open_writer(tmp, library)
     schema_ids, channel_ids = {}, {}
     summary = BagSummary()
@@ -254,16 +274,10 @@ def recover(bag, library="parafoil-bag-recover"):
             writer.add_metadata(record.name, record.metadata)
         elif isinstance(record, Attachment):
             writer.add_attachment(record.create_time, record.log_time, record.name, record.media_type, record.data)
-    metadata = bag_metadata(path.name, summary)
-    add_rosbag2_metadata(writer, metadata)
+    add_rosbag2_metadata(writer, bag_metadata(mcap_name, summary))
     writer.finish()
     stream.close()
-    original = path.with_suffix(".mcap.damaged")
-    os.replace(path, original)
-    os.replace(tmp, path)
-    if Path(bag).is_dir():
-        write_metadata_yaml(bag, metadata)
-    return Recovery(kept, scan.complete, scan.lost_chunks, scan.lost_bytes, original)
+    return kept, summary
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,302 @@
+"""The node and its stations under abuse (issue 22): a hostile peer on the DDS domain, allowed
+parameter values at their limits, damaged and foreign files in bag_dir. Each test is one finding
+of the issue, against the real node in its own process where ROS is involved."""
+import io
+import math
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from mcap.reader import make_reader
+from mcap.records import Message
+from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.writer import Writer
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import ParameterType
+from rcl_interfaces.srv import DescribeParameters, GetParameters, ListParameters, SetParameters
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Joy
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+import ros_harness as rh
+from conftest import REPO
+from parafoil_sim_ros.bags.bag_files import mcap_file, messages_of, recover
+from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
+from parafoil_sim_ros.bags.resim import resimulate
+from parafoil_sim_ros.bags.runs import StepInputCap
+from parafoil_sim_ros.log_limits import CauseLog
+from terminal import Terminal
+
+SAMPLE = REPO / "bags" / "sample_toggles"
+FLOOD = REPO / "test" / "helpers" / "flood_toggles.py"
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+# -- refused input costs little and logs little (finding 3) ---------------------------------------
+def test_cause_log_writes_one_line_a_period_per_cause_and_says_how_many_it_held_back():
+    lines, now = [], [0.0]
+    log = CauseLog(lines.append, period_s=1.0, clock=lambda: now[0])
+    made = []
+    for i in range(1000):  # a thousand refused messages in half a second, two causes
+        now[0] = i * 0.0005
+        log("rejected", lambda: made.append(1) or "rejected toggle message")
+        log("clamped", "clamped")
+    assert lines == ["rejected toggle message", "clamped"] and len(made) == 1  # text made only when written
+    now[0] = 1.0
+    log("rejected", "rejected toggle message")
+    assert lines[-1] == "rejected toggle message (999 more like it in the last 1 s)"
+
+
+def test_step_input_cap_records_a_few_a_step_and_always_the_steps_last_valid_one():
+    cap = StepInputCap(per_step=4)
+    recorded = []
+    for i in range(100):  # one 10 ms step of a 10,000 message/s flood; valid every fourth
+        recorded += cap.offer(10, i, valid=i % 4 == 3)
+    recorded += cap.offer(20, "next step", valid=True)
+    assert recorded == [(10, 0), (10, 1), (10, 2), (10, 3), (10, 99), (20, "next step")]
+    assert cap.cut == 100 - 5
+    assert cap.due() == [] and cap.offer(20, "bad", valid=False) == [(20, "bad")]
+
+
+# -- a flood of toggles (findings 3 and 4) -------------------------------------------------------
+def test_a_flood_of_refused_and_valid_toggles_keeps_the_node_stepping_steering_and_its_bag_bounded_and_exact(
+        tmp_path, visualiser):
+    """2,000 messages a second for 6 s, three refused or clamped for each valid one: the node keeps
+    stepping (sim time at least half of wall time; it fell to a few Hz before), the valid toggles
+    steer, the bag records at most four toggles a step plus the step's last valid one, diagnostics
+    count the rest, and the bag re-simulates bit for bit."""
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    visualiser.subscribe(Joy, "/toggles/applied")
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    with rh.running_node(params={"record": "true", "bag_dir": tmp_path}):
+        visualiser.wait_for("/clock", 10)
+        flood = subprocess.run([sys.executable, str(FLOOD), "/toggles", "2000", "6", "0.8"], cwd=REPO,
+                               env={**os.environ, **rh.ROS_ENV}, capture_output=True, text=True, timeout=120)
+        assert flood.returncode == 0, flood.stderr
+        time.sleep(1.5)  # a diagnostics message after the flood
+    sent = int(flood.stdout.split()[-1])
+    assert sent > 10_000
+    clock = [(t, m.clock.sec + m.clock.nanosec * 1e-9) for t, m in visualiser.get("/clock")]
+    assert (clock[-1][1] - clock[0][1]) > 0.5 * (clock[-1][0] - clock[0][0])
+    assert max(m.axes[1] for _, m in visualiser.get("/toggles/applied")) > 0.75  # the valid ones steer
+    values = {kv.key: kv.value for kv in visualiser.get("/diagnostics")[-1][1].status[0].values}
+    assert int(values["toggles_not_recorded"]) > 0
+    (bag,) = [p for p in tmp_path.iterdir() if p.is_dir()]
+    toggles = [m.log_time_ns for m in messages_of(bag, topics=["/toggles"])]
+    per_step = {t: toggles.count(t) for t in set(toggles)}
+    assert max(per_step.values()) <= 5 and len(toggles) + int(values["toggles_not_recorded"]) <= sent
+    steps, diverged_at, detail = resimulate(bag)
+    assert diverged_at is None and steps > 300, detail
+
+
+# -- allowed values that locked the node (finding 2) ---------------------------------------------
+def test_at_real_time_factor_1000_with_max_catch_up_1000_the_node_answers_within_a_second_and_ends_on_ctrl_c(
+        visualiser):
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    node = rh.start_node(params={"real_time_factor": 1000.0, "max_catch_up_steps": 1000})
+    try:
+        visualiser.wait_for("/clock", 30)
+        time.sleep(1.0)
+        answers_s = []
+        for _ in range(5):
+            start = time.monotonic()
+            visualiser.call(GetParameters, "/parafoil_sim/get_parameters", GetParameters.Request(names=["rate_hz"]))
+            answers_s.append(time.monotonic() - start)
+        assert max(answers_s) < 1.0, answers_s  # before: minutes, and SIGINT ignored
+        clock = visualiser.get("/clock")
+        assert clock[-1][1].clock.sec > 10  # and it runs far faster than real time
+    finally:
+        start = time.monotonic()
+        code, output = rh.stop(node)
+    assert code == 0 and time.monotonic() - start < 5.0, output[-2000:]
+
+
+def parameter_limits(visualiser):
+    """{name: (low, high, type)} of every ranged parameter, as the node describes them."""
+    names = visualiser.call(ListParameters, "/parafoil_sim/list_parameters", ListParameters.Request()).result.names
+    described = visualiser.call(DescribeParameters, "/parafoil_sim/describe_parameters",
+                                DescribeParameters.Request(names=names)).descriptors
+    return {d.name: (r.from_value, r.to_value, d.type)
+            for d in described for r in list(d.floating_point_range) + list(d.integer_range)}
+
+
+def test_every_ranged_parameter_at_its_limits_and_beyond_is_applied_or_refused_and_the_node_keeps_answering(
+        visualiser):
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    with rh.running_node():
+        visualiser.wait_for("/clock", 30)
+        limits = parameter_limits(visualiser)
+        assert {"rate_hz", "real_time_factor", "max_catch_up_steps", "command_timeout_s"} <= limits.keys()
+        for name, (low, high, kind) in sorted(limits.items()):
+            integer = kind == ParameterType.PARAMETER_INTEGER
+            beyond = [low - 1, high + 1] + ([] if integer else [math.nan, math.inf])
+            for value, allowed in [(low, True), (high, True)] + [(v, False) for v in beyond]:
+                value = int(value) if integer else float(value)
+                start = time.monotonic()
+                result = visualiser.call(SetParameters, "/parafoil_sim/set_parameters", SetParameters.Request(
+                    parameters=[Parameter(name, value=value).to_parameter_msg()])).results[0]
+                assert time.monotonic() - start < 2.0, (name, value)
+                if not allowed:
+                    assert not result.successful and result.reason, (name, value)
+                elif not result.successful:  # a fixed parameter, or a rule beyond the range: says why
+                    assert result.reason, (name, value)
+            visualiser.clear()
+            assert visualiser.wait_for("/clock", 5, timeout_s=10), name  # still stepping
+
+
+# -- bag_dir: foreign and damaged files, recovery (findings 5 and 6) -----------------------------
+def chunk_message_counts(path):
+    """[(offset, length, messages)] of each chunk of an intact MCAP file: its chunk index, and each
+    chunk opened with the mcap package's own reader."""
+    with open(path, "rb") as stream:
+        summary = make_reader(stream).get_summary()
+    data = path.read_bytes()
+    counts = []
+    for index in summary.chunk_indexes:
+        raw = data[index.chunk_start_offset:index.chunk_start_offset + index.chunk_length]
+        chunk = next(StreamReader(io.BytesIO(raw), skip_magic=True, emit_chunks=True).records)
+        counts.append((index.chunk_start_offset, index.chunk_length,
+                       sum(isinstance(r, Message) for r in breakup_chunk(chunk, validate_crc=True))))
+    return counts
+
+
+def test_recovery_keeps_every_intact_chunk_after_a_damaged_one_keeps_the_original_and_says_what_it_lost(tmp_path):
+    original = mcap_file(SAMPLE)
+    chunks = chunk_message_counts(original)
+    total = sum(n for _, _, n in chunks)
+    assert len(chunks) >= 2  # damage to the first must not lose the second
+    for k, (offset, length, lost) in enumerate(chunks):
+        bag = tmp_path / f"flip{k}"
+        bag.mkdir()
+        data = bytearray(original.read_bytes())
+        data[offset + length // 2] ^= 0x01  # one bit inside chunk k's compressed records
+        (bag / f"flip{k}.mcap").write_bytes(data)
+        recovery = recover(bag)
+        assert recovery.kept == total - lost and recovery.lost_chunks == 1, (k, recovery)
+        assert recovery.original.read_bytes() == bytes(data)  # never overwritten without a copy
+        assert "1 damaged chunk" in recovery.summary()
+        assert sum(1 for _ in messages_of(bag)) == total - lost  # the rewritten bag reads
+
+
+def foreign_unfinished_bag(path):
+    """An MCAP from another program, never finished: a schemaless channel and no metadata.yaml."""
+    path.mkdir()
+    with open(path / "other.mcap", "wb") as stream:
+        writer = Writer(stream, use_chunking=False)
+        writer.start()
+        channel = writer.register_channel("/raw", "json", 0)
+        writer.add_message(channel, 1, b"{}", 1)  # the file closes here: the writer never finished
+    return path
+
+
+def test_the_node_starts_beside_foreign_damaged_and_half_written_bags_and_leaves_them_as_they_are(tmp_path, visualiser):
+    foreign = foreign_unfinished_bag(tmp_path / "other_program")
+    garbage = tmp_path / "garbage"
+    garbage.mkdir()
+    (garbage / BAG_MARKER).write_text(BAG_MARKER_TEXT)
+    (garbage / "garbage.mcap").write_bytes(b"not an mcap file at all" * 100)
+    bad_qos = tmp_path / "bad_qos"  # ours, unfinished, with a QoS string that is not YAML
+    bad_qos.mkdir()
+    (bad_qos / BAG_MARKER).write_text(BAG_MARKER_TEXT)
+    with open(bad_qos / "bad_qos.mcap", "wb") as stream:
+        writer = Writer(stream)
+        writer.start(profile="ros2")
+        schema = writer.register_schema("std_msgs/msg/String", "ros2msg", b"string data")
+        channel = writer.register_channel("/phase", "cdr", schema, {"offered_qos_profiles": "- [unclosed"})
+        writer.add_message(channel, 5, b"\x00\x01\x00\x00\x03\x00\x00\x00ok\x00", 5)
+        writer.finish()
+    before = {p: p.read_bytes() for p in (foreign / "other.mcap", garbage / "garbage.mcap")}
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    with rh.running_node(params={"record": "true", "bag_dir": tmp_path}) as node:
+        assert visualiser.wait_for("/clock", 5, timeout_s=30)  # started and stepping
+    code, output = rh.stop(node)
+    assert code == 0 and "Traceback" not in output
+    assert all(p.read_bytes() == data for p, data in before.items())  # left exactly as they were
+    assert not list(tmp_path.rglob("*.recovering"))
+    assert "did not write; left as it is" in output and "cannot recover" in output
+    assert [m.topic for m in messages_of(bad_qos)] == ["/phase"]  # ours, recovered despite its QoS string
+
+
+# -- record and reset (findings 7 and 8) ---------------------------------------------------------
+def test_record_off_and_on_twice_within_a_second_gives_distinct_finished_bags_and_goes_on_recording(
+        tmp_path, visualiser):
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    with rh.running_node(params={"record": "true", "bag_dir": tmp_path}):
+        visualiser.wait_for("/diagnostics", 1, timeout_s=30)
+        for value in (False, True, False, True):
+            assert visualiser.call(SetParameters, "/parafoil_sim/set_parameters", SetParameters.Request(
+                parameters=[Parameter("record", value=value).to_parameter_msg()])).results[0].successful
+        visualiser.clear()
+        time.sleep(2.5)
+        values = {kv.key: kv.value for kv in visualiser.get("/diagnostics")[-1][1].status[0].values}
+        assert values["recorder"] == "recording" and int(values["recorded_messages"]) > 100
+    bags = sorted(p for p in tmp_path.iterdir() if p.is_dir())
+    assert len(bags) == 3 and len({b.name for b in bags}) == 3
+    assert all((b / "metadata.yaml").exists() for b in bags)
+
+
+# -- stations (finding 9) ------------------------------------------------------------------------
+def test_the_console_shows_bad_applied_toggles_and_odometry_as_such_and_keeps_running(ros):
+    node = rclpy_node("hostile_sim")
+    applied = node.create_publisher(Joy, "/toggles/applied", 10)
+    odom = node.create_publisher(Odometry, "/odom", 10)
+    terminal = Terminal(rh.command("parafoil-console"), "--ros-args", "-r", "__node:=station")
+    try:
+        terminal.wait_for_text("toggles", timeout_s=30)
+        bad = Odometry()
+        bad.pose.pose.position.z = math.nan
+        bad.pose.pose.orientation.w = math.nan
+        for axes in ([], [math.nan], [math.nan, math.inf], [-5.0, 7.0]):
+            for _ in range(10):
+                applied.publish(Joy(axes=axes))
+                odom.publish(bad)
+                time.sleep(0.02)
+        terminal.wait_for_text("??????????", timeout_s=10)
+        time.sleep(0.5)
+        assert terminal.process.poll() is None  # still running
+        terminal.type("q")
+        assert terminal.process.wait(10) == 0
+    finally:
+        if terminal.process.poll() is None:
+            terminal.process.kill()
+        node.destroy_node()
+
+
+def rclpy_node(name, namespace=None):
+    import rclpy
+    return rclpy.create_node(name, namespace=namespace)
+
+
+def test_the_instructor_shows_a_bad_landing_report_and_bad_diagnostics_as_such_and_keeps_running(ros):
+    """A peer posing as a simulator (a node named parafoil_sim) with a latched landing message that
+    is not a report and text where the diagnostics carry numbers."""
+    impostor = rclpy_node("parafoil_sim", namespace="/mallory")
+    landing = impostor.create_publisher(String, "/mallory/landing", LATCHED)
+    diagnostics = impostor.create_publisher(DiagnosticArray, "/diagnostics", 10)
+    landing.publish(String(data='{"run": "one", "score": [1, 2'))
+    status = DiagnosticStatus(name="/mallory/parafoil_sim: simulator", values=[
+        KeyValue(key="altitude_m", value="high"), KeyValue(key="toggle_left", value="nan?"),
+        KeyValue(key="toggle_right", value=""), KeyValue(key="phase", value="x" * 500)])
+    terminal = Terminal(rh.command("parafoil-instructor"), "--ros-args", "-r", "__node:=station")
+    try:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and b"/mallory" not in terminal.screen:
+            diagnostics.publish(DiagnosticArray(status=[status]))
+            time.sleep(0.2)
+        for _ in range(10):
+            diagnostics.publish(DiagnosticArray(status=[status]))
+            time.sleep(0.1)
+        terminal.wait_for_text("(unreadable)", timeout_s=15)
+        assert terminal.process.poll() is None  # still running
+        terminal.type("q")
+        assert terminal.process.wait(10) == 0
+    finally:
+        if terminal.process.poll() is None:
+            terminal.process.kill()
+        impostor.destroy_node()
