@@ -4,7 +4,7 @@ time as the server's time (docs/ros.md, "Foxglove").
 
 A browser sees the simulation but never steers it unless ``foxglove_client_publish`` is true: only
 then is the ClientPublish capability offered, and only ``sensor_msgs/msg/Joy`` on the node's
-toggles topic is taken. The server's callbacks run on its own thread; toggles received there wait in
+toggles topic is taken. Only pages from an allowed Origin connect (origin_gate.py). The server's callbacks run on its own thread; toggles received there wait in
 a queue that the node drains on its own thread, so the run core is only ever touched by one thread.
 """
 import collections
@@ -18,6 +18,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Joy
 
 from .bags.schema import schema_text, type_name
+from .origin_gate import OriginGate
 
 SCHEMA_ENCODING = "ros2msg"
 MESSAGE_ENCODING = "cdr"
@@ -34,7 +35,8 @@ class LiveViewError(RuntimeError):
 class LiveView:
     """Foxglove WebSocket server for one node; ``offer`` each topic once, ``publish`` each message."""
 
-    def __init__(self, address, port, toggles_topic, client_publish=False, name="parafoil_sim", max_rate_hz=0.0):
+    def __init__(self, address, port, toggles_topic, client_publish=False, name="parafoil_sim", max_rate_hz=0.0,
+                 allowed_origins=()):
         capabilities = [Capability.Time] + ([Capability.ClientPublish] if client_publish else [])
         self._toggles_topic = toggles_topic
         self._client_publish = client_publish
@@ -62,15 +64,21 @@ class LiveView:
         # wakes the server's sending thread, which costs the caller about 60 us on this project's
         # machine, and every message after it in the same burst about 1 us (docs/ros.md, "Foxglove").
         self._outbox = []              # (channel, payload, log time)
+        # The server listens on a loopback port of its own; viewers reach it through the Origin gate
+        # on the view's address and port (origin_gate.py).
         try:
-            self.server = foxglove.start_server(name=name, host=address, port=port, capabilities=capabilities,
+            self.gate = None
+            self.server = foxglove.start_server(name=name, host="127.0.0.1", port=0, capabilities=capabilities,
                                                 supported_encodings=[MESSAGE_ENCODING], server_listener=self)
-        except Exception as error:  # the SDK raises its own RuntimeError subclasses
+            self.gate = OriginGate(address, port, self.server.port, allowed_origins)
+        except Exception as error:  # the SDK raises its own RuntimeError subclasses; the gate OSError
+            if getattr(self, "server", None) is not None:
+                self.server.stop()
             raise LiveViewError(f"Foxglove server on {address}:{port} could not start: {error}") from None
 
     @property
     def port(self):
-        return self.server.port
+        return self.gate.port
 
     def offer(self, topic, msg_class, latched=False):
         """Advertise a topic: its ROS type as a ros2msg schema, CDR messages."""
@@ -125,6 +133,7 @@ class LiveView:
         self._frame_sends = False
 
     def close(self):
+        self.gate.close()
         self.server.stop()
 
     # -- ServerListener (the server's thread) ----------------------------------------------------

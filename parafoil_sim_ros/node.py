@@ -182,7 +182,7 @@ class ParafoilSimNode(Node):
         try:
             view = LiveView(p["foxglove_address"], p["foxglove_port"], self.sub_toggles.topic_name,
                             p["foxglove_client_publish"], name=self.get_fully_qualified_name(),
-                            max_rate_hz=p["foxglove_max_rate_hz"])
+                            max_rate_hz=p["foxglove_max_rate_hz"], allowed_origins=p["foxglove_allowed_origins"])
         except LiveViewError as error:
             self.get_logger().warning(f"{error}; running without the live view")
             return None

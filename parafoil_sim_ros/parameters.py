@@ -66,6 +66,11 @@ PARAMETERS = [
     Parameter("foxglove_max_rate_hz", 30.0,
               "most messages a second per live-view channel (wall time; the bags keep every step); 0 = every step",
               _float_range(0, 1000), fixed_because="the server is opened when the node starts"),
+    Parameter("foxglove_allowed_origins", ["https://app.foxglove.dev", "http://localhost", "http://127.0.0.1",
+                                           "file://"],
+              "web pages (scheme://host, any port) whose viewers may connect to the live view; a browser sends its "
+              "page's Origin, and any other page is refused (HTTP 403); clients that send none (scripts) connect",
+              fixed_because="the server is opened when the node starts"),
     Parameter("foxglove_client_publish", False, "let a Foxglove viewer publish toggles (sensor_msgs/Joy)",
               fixed_because="the server's capabilities are announced when it opens"),
     Parameter("wind_enu_mps", None, "the mean wind [east, north, up] m/s at the reference height (default the "

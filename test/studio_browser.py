@@ -2,8 +2,9 @@
 
 `serve_viewer(layout, bag)` serves test/viewer/ (the page and the npm-installed Studio bundle), the
 layout at /layout.json and a bag at /bag.mcap (with HTTP ranges, which Studio's remote-file reader
-uses) on 127.0.0.1. `Browser` runs Chromium with every host name but 127.0.0.1 unresolvable, so
-the page can reach nothing else, and records console errors and uncaught exceptions.
+uses) on 127.0.0.1. `Browser` runs Chromium with every host name but 127.0.0.1 (and the names
+host_map sends there) unresolvable, so the page can reach nothing else, and records console errors
+and uncaught exceptions.
 """
 import asyncio
 import base64
@@ -101,8 +102,10 @@ def _console_text(argument):
 class Browser:
     """Headless Chromium with one page, over the DevTools protocol (asyncio)."""
 
-    def __init__(self, width=1600, height=1000):
+    def __init__(self, width=1600, height=1000, host_map=()):
         self.size = (width, height)
+        self.host_rules = ", ".join([f"MAP {name} 127.0.0.1" for name in host_map]
+                                    + ["MAP * ~NOTFOUND", "EXCLUDE 127.0.0.1"])
         self.errors = []      # console errors and uncaught exceptions, as text
         self._next_id = 0
         self._pending = {}
@@ -115,7 +118,7 @@ class Browser:
              f"--remote-debugging-port={port}", f"--user-data-dir={self._profile}",
              f"--window-size={self.size[0]},{self.size[1]}", "--use-angle=swiftshader",
              "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update",
-             "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1", "about:blank"],
+             f"--host-resolver-rules={self.host_rules}", "about:blank"],
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.monotonic() + 30
         while True:

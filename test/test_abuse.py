@@ -300,3 +300,41 @@ def test_the_instructor_shows_a_bad_landing_report_and_bad_diagnostics_as_such_a
         if terminal.process.poll() is None:
             terminal.process.kill()
         impostor.destroy_node()
+
+
+def test_a_flood_of_toggles_through_the_live_view_keeps_the_node_stepping_and_the_valid_ones_steer(visualiser):
+    """A viewer allowed to publish sends 2,000 Joy messages a second for 5 s, most of them refused."""
+    import asyncio
+    import json
+    import struct
+    from rclpy.serialization import serialize_message
+    from websockets.asyncio.client import connect
+    from parafoil_sim_ros.bags.schema import schema_text
+    from studio_browser import free_port
+    port = free_port()
+    mix = [serialize_message(Joy(axes=axes)) for axes in ([math.nan, 0.0], [], [5.0, 0.8], [0.0, 0.8])]
+
+    async def flood():
+        async with connect(f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"]) as websocket:
+            await websocket.send(json.dumps({"op": "advertise", "channels": [
+                {"id": 7, "topic": "/toggles", "encoding": "cdr", "schemaName": "sensor_msgs/msg/Joy",
+                 "schema": schema_text("sensor_msgs/msg/Joy"), "schemaEncoding": "ros2msg"}]}))
+            loop = asyncio.get_running_loop()
+            start, sent = loop.time(), 0
+            while (now := loop.time()) < start + 5.0:
+                while sent < int((now - start) * 2000):
+                    await websocket.send(struct.pack("<BI", 0x01, 7) + mix[sent % len(mix)])
+                    sent += 1
+                await asyncio.sleep(0.001)
+            return sent
+
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    visualiser.subscribe(Joy, "/toggles/applied")
+    with rh.running_node(params={"foxglove_port": port, "foxglove_client_publish": "true"}):
+        visualiser.wait_for("/clock", 10)
+        time.sleep(1.0)
+        sent = asyncio.run(flood())
+    assert sent > 9_000
+    clock = [(t, m.clock.sec + m.clock.nanosec * 1e-9) for t, m in visualiser.get("/clock")]
+    assert (clock[-1][1] - clock[0][1]) > 0.5 * (clock[-1][0] - clock[0][0])
+    assert max(m.axes[1] for _, m in visualiser.get("/toggles/applied")) > 0.75

@@ -281,3 +281,51 @@ def test_the_shipped_layout_is_the_classic_format_and_every_series_plots_by_head
     frames = {(t.header.frame_id, t.child_frame_id) for _, m in decoded["/tf"] for t in m.transforms}
     assert ("map", scene["followTf"]) in frames
     assert {marker.header.frame_id for _, m in decoded["/markers"] for marker in m.markers} == {"map"}
+
+
+PROBE_PAGE = """<!doctype html><script>
+const ws = new WebSocket("ws://127.0.0.1:%d", ["foxglove.sdk.v1"]);
+ws.onmessage = (e) => { if (typeof e.data === "string" && e.data.includes("serverInfo")) window.result = "serverInfo"; };
+ws.onerror = () => { window.result = window.result || "refused"; };
+</script>"""
+
+
+def test_only_pages_from_allowed_origins_reach_the_live_view_in_a_real_browser(tmp_path):
+    """A page this machine serves (http://127.0.0.1) gets the server's info; the same page served
+    as another site (http://evil.test, resolved to this machine by Chromium's host rules) is refused,
+    and a client sending that Origin gets HTTP 403; a client that sends none is not a page, and connects."""
+    import http.server
+    import threading
+    import studio_browser
+    from websockets.asyncio.client import connect
+    from websockets.exceptions import InvalidStatus
+    port = free_port()
+    (tmp_path / "probe.html").write_text(PROBE_PAGE % port)
+    handler = lambda *a, **k: http.server.SimpleHTTPRequestHandler(*a, directory=str(tmp_path), **k)  # noqa: E731
+    pages = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=pages.serve_forever, daemon=True).start()
+    page_port = pages.server_address[1]
+
+    async def probe(site):
+        async with studio_browser.Browser(host_map=["evil.test"]) as browser:
+            await browser.open(f"http://{site}:{page_port}/probe.html")
+            return await browser.wait_for("window.result", 15)
+
+    async def client(origin):
+        try:
+            async with connect(f"ws://127.0.0.1:{port}", subprotocols=[SUBPROTOCOL], origin=origin) as websocket:
+                return json.loads(await asyncio.wait_for(websocket.recv(), 10))["op"]
+        except InvalidStatus as error:
+            return error.response.status_code
+
+    try:
+        with rh.running_node(params={"foxglove_port": port}):
+            asyncio.run(view(port, lambda client: asyncio.sleep(0)))  # the view is up
+            assert asyncio.run(probe("127.0.0.1")) == "serverInfo"
+            assert asyncio.run(probe("evil.test")) == "refused"
+            assert asyncio.run(client("http://evil.test")) == 403
+            assert asyncio.run(client("null")) == 403
+            assert asyncio.run(client("http://localhost:5173")) == "serverInfo"
+            assert asyncio.run(client(None)) == "serverInfo"
+    finally:
+        pages.shutdown()
