@@ -36,7 +36,7 @@ from .commands import BadToggleMessage, CommandSettings
 from .conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
 from .diagnostics import simulator_status
 from .frames import enu_state
-from .log_limits import CauseLog
+from .log_limits import CauseLog, QuickLog
 from .model.canopy import CanopyFileError
 from .model.jump import ACTIONS as JUMP_ACTIONS
 from .model.scenario import ScenarioFileError, load_scenario
@@ -78,6 +78,7 @@ class StartupError(RuntimeError):
 class ParafoilSimNode(Node):
     def __init__(self, **node_kwargs):
         super().__init__("parafoil_sim", **node_kwargs)
+        self.log = QuickLog(self.get_logger())  # what the node logs while it runs costs microseconds
         p = self.params = self._declare_parameters([q for q in PARAMETERS if q.default is not None])
         if self.get_parameter("use_sim_time").value:
             raise StartupError(SIM_TIME_REFUSAL)
@@ -121,7 +122,7 @@ class ParafoilSimNode(Node):
         self.pub_clock = self._publisher(Clock, "/clock", STATE_QOS) if p["publish_clock"] else None
         self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", STATE_QOS)
         self.pub_tf = self._publisher(TFMessage, "/tf", TF_QOS)
-        self._log_input = CauseLog(self.get_logger().warning)  # refused input: one line a second per cause
+        self._log_input = CauseLog(self.log.warning)  # refused input: one line a second per cause
         self.toggles_recorded = StepInputCap(MAX_RECORDED_INPUTS_PER_STEP)
         self.sub_toggles = self.create_subscription(Joy, "toggles", self._on_toggles, COMMAND_QOS)
         self.live_view = self._open_live_view()
@@ -136,7 +137,7 @@ class ParafoilSimNode(Node):
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
 
-        self.recordings = RunRecordings(p["bag_dir"], self.get_namespace(), self.get_logger(), p["bag_dir_max_mb"])
+        self.recordings = RunRecordings(p["bag_dir"], self.get_namespace(), self.log, p["bag_dir_max_mb"])
         if p["record"]:
             self.recordings.recover_unfinished()
             self.recordings.retain()
@@ -144,7 +145,7 @@ class ParafoilSimNode(Node):
         if p["record"]:
             self._start_recording(frame)
         self._output(frame)
-        self.get_logger().info(
+        self.log.info(
             f"parafoil_sim {__version__}: {scenario.path} ({scenario.canopy.name}, "
             f"{scenario.payload_mass_kg:g} kg, {scenario.altitude_m:g} m), step {scenario.dt_s} s, "
             f"rate {p['rate_hz']:g} Hz, real-time factor {p['real_time_factor']:g}")
@@ -177,19 +178,19 @@ class ParafoilSimNode(Node):
         try:
             from .live_view import LiveView, LiveViewError
         except ImportError as error:  # foxglove-sdk is a PyPI package with no rosdep key
-            self.get_logger().warning(f"Foxglove live view unavailable ({error}); pip install foxglove-sdk")
+            self.log.warning(f"Foxglove live view unavailable ({error}); pip install foxglove-sdk")
             return None
         try:
             view = LiveView(p["foxglove_address"], p["foxglove_port"], self.sub_toggles.topic_name,
                             p["foxglove_client_publish"], name=self.get_fully_qualified_name(),
                             max_rate_hz=p["foxglove_max_rate_hz"], allowed_origins=p["foxglove_allowed_origins"])
         except LiveViewError as error:
-            self.get_logger().warning(f"{error}; running without the live view")
+            self.log.warning(f"{error}; running without the live view")
             return None
         for publisher, (topic, _) in self._offered.items():
             view.offer(topic, publisher.msg_type,
                        latched=publisher in (self.pub_phase, self.pub_canopy, self.pub_malfunction, self.pub_landing))
-        self.get_logger().info(f"Foxglove live view: ws://{p['foxglove_address']}:{view.port}"
+        self.log.info(f"Foxglove live view: ws://{p['foxglove_address']}:{view.port}"
                                + (" (viewers may publish toggles)" if p["foxglove_client_publish"] else ""))
         return view
 
@@ -200,9 +201,9 @@ class ParafoilSimNode(Node):
         """Like `chrt -f`: the timer's wake-ups stop queueing behind other work (docs/ros.md)."""
         try:
             os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-            self.get_logger().info(f"running SCHED_FIFO at priority {priority}")
+            self.log.info(f"running SCHED_FIFO at priority {priority}")
         except (PermissionError, OSError) as error:
-            self.get_logger().warning(f"realtime_priority {priority} not granted ({error}); running normally")
+            self.log.warning(f"realtime_priority {priority} not granted ({error}); running normally")
 
     # -- the loop -------------------------------------------------------------------------------
     def _on_tick(self):
@@ -262,11 +263,11 @@ class ParafoilSimNode(Node):
             self.live_view.flush()
         for event in frame.events:
             if event.kind in ("touchdown", "jump_action", "aad_fired", "malfunction", "brake_released"):
-                self.get_logger().info(event.detail)
+                self.log.info(event.detail)
             elif event.kind == "jump_action_refused":
                 self._log_input("jump_action_refused", event.detail)
             elif event.kind == "diverged":
-                self.get_logger().error(f"{event.detail}; holding the last state until reset")
+                self.log.error(f"{event.detail}; holding the last state until reset")
             elif event.kind == "run_complete":
                 self.recordings.finish()  # the run, start to touchdown and one second after, is on record
 
@@ -334,7 +335,7 @@ class ParafoilSimNode(Node):
         if self.params["record"]:
             self._start_recording(frame)
         self._output(frame)
-        self.get_logger().info(f"run {frame.run_index} started from the scenario's initial state")
+        self.log.info(f"run {frame.run_index} started from the scenario's initial state")
         return frame
 
     def step_once(self):
@@ -415,7 +416,7 @@ class ParafoilSimNode(Node):
         event.stamp = stamp(self.session.clock_ns)
         self.recordings.record(PARAMETER_EVENTS_TOPIC, ParameterEvent, to_cdr(event), self.session.clock_ns,
                                OFFERED[id(PARAMETER_EVENTS_QOS)])
-        self.get_logger().info("parameters changed: " + ", ".join(f"{k} = {v}" for k, v in changed.items()))
+        self.log.info("parameters changed: " + ", ".join(f"{k} = {v}" for k, v in changed.items()))
 
     # -- diagnostics ----------------------------------------------------------------------------
     def _publish_diagnostics(self):

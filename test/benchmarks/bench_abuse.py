@@ -1,0 +1,107 @@
+"""The node under abuse (issue 22), this code beside an earlier release run the same way in turn:
+a flood of toggles over DDS (three refused or clamped for each valid one, test/helpers/flood_toggles.py)
+at 0, 2,000 and 10,000 messages a second, and a storm of resets (5 a second) with recording on.
+For each: the achieved step rate (sim time over wall time, from /clock), the tick period p99 and the
+tick's own cost p99 (the node's diagnostics), the node's CPU, the bag's growth.
+
+Run: ./dev bench abuse [--duration 10] [--against CHECKOUT]   (CHECKOUT: git worktree add /tmp/wt_old COMMIT)
+Figures to test/benchmarks/results/abuse.json. Goals: 100 Hz held through floods of 2,000 and
+10,000 a second; a reset or record change delays a tick by at most 1 ms at p99.
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent))
+from common import write_results  # noqa: E402
+import ros_harness as rh  # noqa: E402
+
+import numpy as np  # noqa: E402
+import rclpy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
+
+from bench_node import cpu_seconds  # noqa: E402
+
+FLOOD = HERE.parent / "helpers" / "flood_toggles.py"
+
+
+def bag_bytes(bag_dir):
+    return sum(f.stat().st_size for f in Path(bag_dir).rglob("*") if f.is_file())
+
+
+def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0):
+    """One node (this code, or the checkout's) for duration_s under the given abuse."""
+    visualiser = rh.Visualiser("bench_abuse")
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    with tempfile.TemporaryDirectory() as bag_dir:
+        env = {"PYTHONPATH": str(checkout)} if checkout else None
+        with rh.running_node(params={"record": "true", "bag_dir": bag_dir}, env=env) as node:
+            visualiser.wait_for("/clock", 10, timeout_s=120)
+            time.sleep(2.0)
+            flood = (subprocess.Popen([sys.executable, str(FLOOD), "/toggles", str(flood_rate), str(duration_s), "0.5"],
+                                      env={**os.environ, **rh.ROS_ENV}, stdout=subprocess.PIPE, text=True)
+                     if flood_rate else None)
+            time.sleep(0.5 if flood else 0.0)  # the flood's discovery
+            visualiser.clear()
+            bytes0, cpu0, wall0 = bag_bytes(bag_dir), cpu_seconds(node.pid), time.monotonic()
+            answers_ms = []  # how long each reset takes to answer: what it holds the node's thread for
+            while time.monotonic() - wall0 < duration_s:
+                if resets_per_s:
+                    asked = time.monotonic()
+                    visualiser.call(Trigger, "/reset", Trigger.Request())
+                    answers_ms.append(1e3 * (time.monotonic() - asked))
+                    time.sleep(1.0 / resets_per_s)
+                else:
+                    time.sleep(0.1)
+            cpu1, wall1 = cpu_seconds(node.pid), time.monotonic()
+            sent = int(flood.communicate(timeout=60)[0].split()[-1]) if flood else 0
+            time.sleep(1.2)
+            diagnostics = visualiser.get("/diagnostics")
+            grown = bag_bytes(bag_dir) - bytes0
+    clock = visualiser.get("/clock")
+    visualiser.close()
+    window = [(t, m.clock.sec + m.clock.nanosec * 1e-9) for t, m in clock if wall0 <= t <= wall1]
+    # a reset starts the clock again: add up the sim time of each stretch between resets
+    sim_s = sum(max(0.0, b[1] - a[1]) for a, b in zip(window, window[1:]))
+    values = {kv.key: kv.value for kv in diagnostics[-1][1].status[0].values} if diagnostics else {}
+    return {"step_rate_hz": sim_s / (wall1 - wall0) / 0.01, "cpu_core": (cpu1 - cpu0) / (wall1 - wall0),
+            "period_p99_ms": float(values.get("period_p99_ms", "nan")),
+            "tick_cost_p99_ms": float(values.get("tick_cost_p99_ms", "nan")),
+            "flood_sent_per_s": sent / duration_s, "bag_growth_mb_per_s": grown / 1e6 / duration_s,
+            **({"resets": len(answers_ms), "reset_answer_ms_p50": float(np.percentile(answers_ms, 50)),
+                "reset_answer_ms_p99": float(np.percentile(answers_ms, 99))} if answers_ms else {})}
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--duration", type=float, default=10.0)
+    parser.add_argument("--against", metavar="CHECKOUT", help="an earlier release's checkout, run the same way in turn")
+    parser.add_argument("--cases", nargs="*", help="only these cases (by name)")
+    args = parser.parse_args()
+    rclpy.init()
+    releases = {"this": None, **({"earlier": Path(args.against).resolve()} if args.against else {})}
+    cases = {"no flood": {}, "flood 2000/s": {"flood_rate": 2000}, "flood 10000/s": {"flood_rate": 10000},
+             "resets 5/s": {"resets_per_s": 5.0}}
+    figures = {}
+    cases = {case: abuse for case, abuse in cases.items() if not args.cases or case in args.cases}
+    for case, abuse in cases.items():  # the releases in turn within each case: drifting load falls on both
+        figures[case] = {which: one_run(args.duration, checkout, **abuse) for which, checkout in releases.items()}
+    if args.against:
+        figures["against"] = subprocess.run(["git", "-C", args.against, "describe", "--always", "--tags"],
+                                            capture_output=True, text=True).stdout.strip()
+    figures["goals"] = "100 Hz through floods of 2,000 and 10,000 a second; tick cost p99 under 1 ms through resets"
+    rclpy.shutdown()
+    write_results("abuse" if not args.cases else "abuse_" + "_".join(c.split()[0] for c in args.cases), figures)
+
+
+if __name__ == "__main__":
+    main()
