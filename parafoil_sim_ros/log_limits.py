@@ -30,39 +30,3 @@ class CauseLog:
         self._write(line + (f" ({held} more like it in the last {self._period_s:g} s)" if held else ""))
         return True
 
-
-class QuickLog:
-    """A ROS logger's lines without rclpy's caller lookup, which reads the caller's source on every
-    call (0.6-1 ms a line measured, more with a deep stack: the two lines of a reset held it tens of
-    milliseconds). Lines go through rcutils as rclpy's own do, so they reach the console and
-    /rosout alike, under the logger's name and level; where rclpy's binding is not found (another
-    rclpy), the logger itself is used."""
-
-    def __init__(self, logger):
-        from rclpy.logging import LoggingSeverity
-        self._logger = logger
-        self._name = logger.name
-        self._severity = {"info": LoggingSeverity.INFO, "warning": LoggingSeverity.WARN,
-                          "error": LoggingSeverity.ERROR}
-        try:
-            from rclpy.impl.implementation_singleton import rclpy_implementation as binding
-            self._write, self._enabled = binding.rclpy_logging_rcutils_log, binding.rclpy_logging_logger_is_enabled_for
-        except (ImportError, AttributeError):
-            self._write = None
-
-    def _line(self, level, text):
-        if self._write is None:
-            getattr(self._logger, level)(text)
-            return
-        severity = self._severity[level]
-        if self._enabled(self._name, severity):
-            self._write(severity, self._name, text, "", __file__, 0)
-
-    def info(self, text):
-        self._line("info", text)
-
-    def warning(self, text):
-        self._line("warning", text)
-
-    def error(self, text):
-        self._line("error", text)

@@ -36,7 +36,7 @@ from .commands import BadToggleMessage, CommandSettings
 from .conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
 from .diagnostics import simulator_status
 from .frames import enu_state
-from .log_limits import CauseLog, QuickLog
+from .log_limits import CauseLog
 from .model.canopy import CanopyFileError
 from .model.jump import ACTIONS as JUMP_ACTIONS
 from .model.scenario import ScenarioFileError, load_scenario
@@ -78,7 +78,7 @@ class StartupError(RuntimeError):
 class ParafoilSimNode(Node):
     def __init__(self, **node_kwargs):
         super().__init__("parafoil_sim", **node_kwargs)
-        self.log = QuickLog(self.get_logger())  # what the node logs while it runs costs microseconds
+        self.log = self.get_logger()
         p = self.params = self._declare_parameters([q for q in PARAMETERS if q.default is not None])
         if self.get_parameter("use_sim_time").value:
             raise StartupError(SIM_TIME_REFUSAL)

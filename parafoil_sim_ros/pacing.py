@@ -8,7 +8,7 @@ time and scales with r above 1: a tick may make up max_catch_up_steps * dt of wa
 default) at any speed, so at r = 10 and 100 Hz, where every tick already owes 10 steps, a late tick
 still catches up. real_time_factor 0 means as fast
 as possible: each tick runs steps for up to ``unpaced_budget_s`` of wall time. A paced tick stops
-at ``paced_budget_share`` of the tick period whatever it owes (real_time_factor 1000 with
+at ``paced_budget_share`` of the tick period (at least MIN_PACED_BUDGET_S) whatever it owes (real_time_factor 1000 with
 max_catch_up_steps 1000 owes a million steps, some 40 minutes of work: the node answered nothing
 and ignored Ctrl-C, issue 22); a tick cut short counts an overrun and re-anchors, so the
 simulation runs as fast as the machine allows and the executor is free between ticks.
@@ -19,6 +19,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 TICK_HISTORY = 6000  # 60 s at 100 Hz
+# A paced tick may always step this long: an ordinary catch-up after a late tick (a few steps of
+# 1-3 ms each) must not be cut short, only one that owes far more than a tick can do.
+MIN_PACED_BUDGET_S = 0.05
 
 
 @dataclass
@@ -92,7 +95,7 @@ class Pacer:
     def budget_left(self, tick_start_wall_s, now_wall_s):
         """Whether a tick that started at tick_start_wall_s may run another step now."""
         budget_s = (self.unpaced_budget_s if self.real_time_factor == 0
-                    else self.paced_budget_share * self.tick_period_s)
+                    else max(self.paced_budget_share * self.tick_period_s, MIN_PACED_BUDGET_S))
         return now_wall_s - tick_start_wall_s < budget_s
 
     def done(self, steps, tick_start_wall_s, tick_end_wall_s, owed=None):

@@ -1,6 +1,7 @@
 """The node and its stations under abuse (issue 22): a hostile peer on the DDS domain, allowed
 parameter values at their limits, damaged and foreign files in bag_dir. Each test is one finding
 of the issue, against the real node in its own process where ROS is involved."""
+import contextlib
 import io
 import math
 import os
@@ -8,7 +9,7 @@ import subprocess
 import sys
 import time
 
-import pytest
+import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from mcap.reader import make_reader
 from mcap.records import Message
@@ -22,7 +23,6 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Joy
 from std_msgs.msg import String
-from std_srvs.srv import Trigger
 
 import ros_harness as rh
 from conftest import REPO
@@ -243,11 +243,10 @@ def test_record_off_and_on_twice_within_a_second_gives_distinct_finished_bags_an
 
 # -- stations (finding 9) ------------------------------------------------------------------------
 def test_the_console_shows_bad_applied_toggles_and_odometry_as_such_and_keeps_running(ros):
-    node = rclpy_node("hostile_sim")
+    node = rclpy.create_node("hostile_sim")
     applied = node.create_publisher(Joy, "/toggles/applied", 10)
     odom = node.create_publisher(Odometry, "/odom", 10)
-    terminal = Terminal(rh.command("parafoil-console"), "--ros-args", "-r", "__node:=station")
-    try:
+    with station("parafoil-console") as terminal:
         terminal.wait_for_text("toggles", timeout_s=30)
         bad = Odometry()
         bad.pose.pose.position.z = math.nan
@@ -259,32 +258,34 @@ def test_the_console_shows_bad_applied_toggles_and_odometry_as_such_and_keeps_ru
                 time.sleep(0.02)
         terminal.wait_for_text("??????????", timeout_s=10)
         time.sleep(0.5)
+    node.destroy_node()
+
+
+@contextlib.contextmanager
+def station(name):
+    """A station in a pseudo-terminal; at the end it must still be running and quit cleanly on q."""
+    terminal = Terminal(rh.command(name), "--ros-args", "-r", "__node:=station")
+    try:
+        yield terminal
         assert terminal.process.poll() is None  # still running
         terminal.type("q")
         assert terminal.process.wait(10) == 0
     finally:
         if terminal.process.poll() is None:
             terminal.process.kill()
-        node.destroy_node()
-
-
-def rclpy_node(name, namespace=None):
-    import rclpy
-    return rclpy.create_node(name, namespace=namespace)
 
 
 def test_the_instructor_shows_a_bad_landing_report_and_bad_diagnostics_as_such_and_keeps_running(ros):
     """A peer posing as a simulator (a node named parafoil_sim) with a latched landing message that
     is not a report and text where the diagnostics carry numbers."""
-    impostor = rclpy_node("parafoil_sim", namespace="/mallory")
+    impostor = rclpy.create_node("parafoil_sim", namespace="/mallory")
     landing = impostor.create_publisher(String, "/mallory/landing", LATCHED)
     diagnostics = impostor.create_publisher(DiagnosticArray, "/diagnostics", 10)
     landing.publish(String(data='{"run": "one", "score": [1, 2'))
     status = DiagnosticStatus(name="/mallory/parafoil_sim: simulator", values=[
         KeyValue(key="altitude_m", value="high"), KeyValue(key="toggle_left", value="nan?"),
         KeyValue(key="toggle_right", value=""), KeyValue(key="phase", value="x" * 500)])
-    terminal = Terminal(rh.command("parafoil-instructor"), "--ros-args", "-r", "__node:=station")
-    try:
+    with station("parafoil-instructor") as terminal:
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline and b"/mallory" not in terminal.screen:
             diagnostics.publish(DiagnosticArray(status=[status]))
@@ -293,13 +294,7 @@ def test_the_instructor_shows_a_bad_landing_report_and_bad_diagnostics_as_such_a
             diagnostics.publish(DiagnosticArray(status=[status]))
             time.sleep(0.1)
         terminal.wait_for_text("(unreadable)", timeout_s=15)
-        assert terminal.process.poll() is None  # still running
-        terminal.type("q")
-        assert terminal.process.wait(10) == 0
-    finally:
-        if terminal.process.poll() is None:
-            terminal.process.kill()
-        impostor.destroy_node()
+    impostor.destroy_node()
 
 
 def test_a_flood_of_toggles_through_the_live_view_keeps_the_node_stepping_and_the_valid_ones_steer(visualiser):
@@ -338,3 +333,24 @@ def test_a_flood_of_toggles_through_the_live_view_keeps_the_node_stepping_and_th
     clock = [(t, m.clock.sec + m.clock.nanosec * 1e-9) for t, m in visualiser.get("/clock")]
     assert (clock[-1][1] - clock[0][1]) > 0.5 * (clock[-1][0] - clock[0][0])
     assert max(m.axes[1] for _, m in visualiser.get("/toggles/applied")) > 0.75
+
+
+def test_a_storm_of_service_calls_keeps_the_node_stepping_and_every_runs_bag_finished(tmp_path, visualiser):
+    """Resets, refused jump actions (the default scenario has no jump) and pauses, back to back."""
+    from std_srvs.srv import SetBool, Trigger
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    with rh.running_node(params={"record": "true", "bag_dir": tmp_path}) as node:
+        visualiser.wait_for("/clock", 10, timeout_s=30)
+        for i in range(30):
+            assert visualiser.call(Trigger, "/reset", Trigger.Request()).success
+            assert not visualiser.call(Trigger, "/deploy", Trigger.Request()).success
+            visualiser.call(SetBool, "/pause", SetBool.Request(data=i % 3 == 0))
+        visualiser.call(SetBool, "/pause", SetBool.Request(data=False))
+        visualiser.clear()
+        assert visualiser.wait_for("/clock", 20, timeout_s=10)  # stepping again
+    code, output = rh.stop(node)
+    assert code == 0 and "Traceback" not in output
+    bags = [p for p in tmp_path.iterdir() if p.is_dir()]
+    assert len(bags) == 31 and all((b / "metadata.yaml").exists() for b in bags)  # each run's bag, finished
+    refusals = output.count("it has no jump section")  # 30 refused, logged at most once a second
+    assert 1 <= refusals <= 8 and "more like it" in output, refusals

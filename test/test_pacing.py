@@ -60,9 +60,12 @@ def test_a_paced_tick_stops_at_its_wall_budget_counts_an_overrun_and_does_not_ca
     pacer.done(0, 0.0, 0.0)
     owed = pacer.steps_due(0.01)
     assert owed == 1000  # 0.01 s at r = 1000
-    assert pacer.budget_left(0.01, 0.0179) and not pacer.budget_left(0.01, 0.0181)  # 0.8 of the 10 ms period
-    pacer.done(37, 0.01, 0.018, owed=owed)  # what fitted in the budget
-    assert pacer.stats.overruns == 1 and pacer.stats.steps == 37
-    assert pacer.steps_due(0.02) == 200  # owed from the tick's end only: 2 ms at r = 1000, no backlog
-    pacer.done(200, 0.02, 0.021, owed=200)
+    # at least MIN_PACED_BUDGET_S (0.05 s) at 100 Hz, 0.8 of the period at 1 Hz
+    assert pacer.budget_left(0.01, 0.0599) and not pacer.budget_left(0.01, 0.0601)
+    pacer.done(237, 0.01, 0.06, owed=owed)  # what fitted in the budget
+    assert pacer.stats.overruns == 1 and pacer.stats.steps == 237
+    assert pacer.steps_due(0.07) == 1000  # owed from the tick's end only: 10 ms at r = 1000, no backlog
+    pacer.done(1000, 0.07, 0.075, owed=1000)
     assert pacer.stats.overruns == 1
+    pacer.tick_period_s = 1.0
+    assert pacer.budget_left(0.0, 0.79) and not pacer.budget_left(0.0, 0.81)

@@ -30,9 +30,10 @@ class BagRecorder:
     """Records one run to BAG_DIR/NAME/NAME.mcap plus metadata.yaml, with the marker file that lets
     retention (bags/runs.py) tell the node's own bags from anything else.
 
-    The thread also opens the bag (a directory, the set-up, an fsync: up to 0.3 s on a busy disk),
-    so a reset or a ``record`` change never holds the node's tick; messages queue meanwhile.
-    ``on_stop(reason)`` is called from the thread when recording stops on an error."""
+    The caller's thread opens the file and writes the set-up (a few milliseconds of Python, between
+    two ticks); the first flush and its fsync, which can take a busy disk a few hundred
+    milliseconds, are the recorder thread's, as is finishing the file. ``on_stop(reason)`` is
+    called when recording stops on an error (from that thread)."""
 
     def __init__(self, bag_path, setup, attachments, library, on_stop=None):
         self.bag_path = Path(bag_path)
@@ -42,18 +43,18 @@ class BagRecorder:
         self.dropped = 0
         self._queue = queue.SimpleQueue()
         self._disk_ok = True  # False after a write error: nothing more is written to the file
-        self._opened = False
         self._summary = BagSummary()
         self._channels = {}
         self._schemas = {}
         self._on_stop = on_stop
-        self._thread = threading.Thread(target=self._run, args=(setup, attachments, library), name="bag-recorder",
-                                        daemon=True)
+        self._open(setup, attachments, library)
+        self.state = "recording"
+        self._thread = threading.Thread(target=self._run, name="bag-recorder", daemon=True)
         self._thread.start()
 
     def record(self, topic, msg_class, cdr, log_time_ns, qos):
         """Queue one message's CDR bytes (qos: (reliability, durability, depth) as offered). Never blocks."""
-        if self.state not in ("starting", "recording"):
+        if self.state != "recording":
             self.dropped += 1
             return
         if self._queue.qsize() > MAX_QUEUED:
@@ -78,21 +79,16 @@ class BagRecorder:
         self.bag_path.mkdir(parents=True, exist_ok=False)
         (self.bag_path / BAG_MARKER).write_text(BAG_MARKER_TEXT)
         self._stream, self._writer = open_writer(self.mcap_path, library)
-        self._opened = True
         self._writer.add_metadata(SETUP_METADATA, setup)
         now_ns = time.time_ns()
         for name, text in attachments.items():
             self._writer.add_attachment(now_ns, 0, name, "application/yaml", text.encode())
-        self._flush()
 
-    def _run(self, setup, attachments, library):
+    def _run(self):
         try:
-            self._open(setup, attachments, library)
+            self._flush()  # the set-up on disk before anything else
         except OSError as error:
-            self._stop(f"stopped: cannot start: {error.strerror or error}", disk_ok=False)
-        else:
-            if self.state == "starting":
-                self.state = "recording"
+            self._stop(f"stopped: {error.strerror or error}", disk_ok=False)
         next_flush = time.monotonic() + FLUSH_PERIOD_S
         while True:
             try:
@@ -131,7 +127,7 @@ class BagRecorder:
         os.fsync(self._stream.fileno())
 
     def _stop(self, reason, disk_ok=True):
-        if self.state in ("starting", "recording"):
+        if self.state == "recording":
             self.state = reason
             if self._on_stop is not None:
                 self._on_stop(reason)
@@ -150,8 +146,6 @@ class BagRecorder:
                 return
             except OSError as error:
                 self._stop(f"stopped: {error.strerror or error}", disk_ok=False)
-        if not self._opened:
-            return
         try:  # a failed disk: keep what was flushed; the next start-up recovers the bag
             self._stream.close()
         except OSError:

@@ -75,9 +75,14 @@ class RunRecordings:
         attachments = {"scenario.yaml": scenario.source_text, "canopy.yaml": scenario.canopy.source_text}
         if scenario.reserve_canopy is not None:
             setup["reserve_canopy_yaml"] = attachments["reserve_canopy.yaml"] = scenario.reserve_canopy.source_text
-        self.recorder = BagRecorder(self.bag_dir / name, setup, attachments, f"parafoil_sim_ros {__version__}",
-                                    on_stop=lambda reason: self.logger.error(f"recording {reason}"))
-        self.logger.info(f"recording run {run_index} to {self.recorder.bag_path}")
+        try:
+            self.recorder = BagRecorder(self.bag_dir / name, setup, attachments, f"parafoil_sim_ros {__version__}",
+                                        on_stop=lambda reason: self.logger.error(f"recording {reason}"))
+            self.logger.info(f"recording run {run_index} to {self.recorder.bag_path}")
+        except OSError as error:
+            self.recorder = None
+            self.state = f"stopped: cannot start: {error.strerror or error}"
+            self.logger.error(f"recording disabled: {self.state}")
 
     def record(self, topic, msg_class, cdr, log_time_ns, qos):
         if self.recorder is not None:
