@@ -1,6 +1,7 @@
 """The node under abuse (issue 22), this code beside an earlier release run the same way in turn:
 a flood of toggles over DDS (three refused or clamped for each valid one, test/helpers/flood_toggles.py)
-at 0, 2,000 and 10,000 messages a second, and a storm of resets (5 a second) with recording on.
+at 0, 2,000 and 10,000 messages a second, the same through the live view (a viewer allowed to publish,
+test/helpers/flood_view.py), and a storm of resets (5 a second) with recording on.
 For each: the achieved step rate (sim time over wall time, from /clock), the tick period p99 and the
 tick's own cost p99 (the node's diagnostics), the node's CPU, the bag's growth.
 
@@ -28,26 +29,31 @@ from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from bench_node import cpu_seconds  # noqa: E402
+from bench_node import cpu_seconds, free_port  # noqa: E402
 
 FLOOD = HERE.parent / "helpers" / "flood_toggles.py"
+FLOOD_VIEW = HERE.parent / "helpers" / "flood_view.py"
 
 
 def bag_bytes(bag_dir):
     return sum(f.stat().st_size for f in Path(bag_dir).rglob("*") if f.is_file())
 
 
-def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0):
-    """One node (this code, or the checkout's) for duration_s under the given abuse."""
+def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=False):
+    """One node (this code, or the checkout's) for duration_s under the given abuse (through_view:
+    the flood comes from a live-view client allowed to publish, test/helpers/flood_view.py)."""
     visualiser = rh.Visualiser("bench_abuse")
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     with tempfile.TemporaryDirectory() as bag_dir:
         env = {"PYTHONPATH": str(checkout)} if checkout else None
-        with rh.running_node(params={"record": "true", "bag_dir": bag_dir}, env=env) as node:
+        port = free_port()
+        view = {"foxglove_port": port, "foxglove_client_publish": "true"} if through_view else {}
+        with rh.running_node(params={"record": "true", "bag_dir": bag_dir, **view}, env=env) as node:
             visualiser.wait_for("/clock", 10, timeout_s=120)
             time.sleep(2.0)
-            flood = (subprocess.Popen([sys.executable, str(FLOOD), "/toggles", str(flood_rate), str(duration_s), "0.5"],
+            flooder = [str(FLOOD_VIEW), str(port)] if through_view else [str(FLOOD), "/toggles"]
+            flood = (subprocess.Popen([sys.executable, *flooder, str(flood_rate), str(duration_s), "0.5"],
                                       env={**os.environ, **rh.ROS_ENV}, stdout=subprocess.PIPE, text=True)
                      if flood_rate else None)
             time.sleep(0.5 if flood else 0.0)  # the flood's discovery
@@ -90,7 +96,9 @@ def main():
     rclpy.init()
     releases = {"this": None, **({"earlier": Path(args.against).resolve()} if args.against else {})}
     cases = {"no flood": {}, "flood 2000/s": {"flood_rate": 2000}, "flood 10000/s": {"flood_rate": 10000},
-             "resets 5/s": {"resets_per_s": 5.0}}
+             "resets 5/s": {"resets_per_s": 5.0},
+             "view flood 2000/s": {"flood_rate": 2000, "through_view": True},
+             "view flood 10000/s": {"flood_rate": 10000, "through_view": True}}
     figures = {}
     cases = {case: abuse for case, abuse in cases.items() if not args.cases or case in args.cases}
     for case, abuse in cases.items():  # the releases in turn within each case: drifting load falls on both
@@ -100,7 +108,8 @@ def main():
                                             capture_output=True, text=True).stdout.strip()
     figures["goals"] = "100 Hz through floods of 2,000 and 10,000 a second; tick cost p99 under 1 ms through resets"
     rclpy.shutdown()
-    write_results("abuse" if not args.cases else "abuse_" + "_".join(c.split()[0] for c in args.cases), figures)
+    write_results("abuse" if not args.cases else "abuse_" + "_".join(c.replace(" ", "_").replace("/", "")
+                                                                     for c in args.cases), figures)
 
 
 if __name__ == "__main__":
