@@ -4,8 +4,9 @@ time as the server's time (docs/ros.md, "Foxglove").
 
 A browser sees the simulation but never steers it unless ``foxglove_client_publish`` is true: only
 then is the ClientPublish capability offered, and only ``sensor_msgs/msg/Joy`` on the node's
-toggles topic is taken. Only pages from an allowed Origin connect (origin_gate.py). The server's callbacks run on its own thread; toggles received there wait in
-a queue that the node drains on its own thread, so the run core is only ever touched by one thread.
+toggles topic is taken. Only pages from an allowed Origin connect (origin_gate.py). The server's
+callbacks run on its own thread; toggles received there wait in a queue that the node drains on
+its own thread, so the run core is only ever touched by one thread.
 """
 import collections
 import math
@@ -66,15 +67,16 @@ class LiveView:
         self._outbox = []              # (channel, payload, log time)
         # The server listens on a loopback port of its own; viewers reach it through the Origin gate
         # on the view's address and port (origin_gate.py).
+        server = None
         try:
-            self.gate = None
-            self.server = foxglove.start_server(name=name, host="127.0.0.1", port=0, capabilities=capabilities,
-                                                supported_encodings=[MESSAGE_ENCODING], server_listener=self)
-            self.gate = OriginGate(address, port, self.server.port, allowed_origins)
+            server = foxglove.start_server(name=name, host="127.0.0.1", port=0, capabilities=capabilities,
+                                           supported_encodings=[MESSAGE_ENCODING], server_listener=self)
+            self.gate = OriginGate(address, port, server.port, allowed_origins)
         except Exception as error:  # the SDK raises its own RuntimeError subclasses; the gate OSError
-            if getattr(self, "server", None) is not None:
-                self.server.stop()
+            if server is not None:
+                server.stop()
             raise LiveViewError(f"Foxglove server on {address}:{port} could not start: {error}") from None
+        self.server = server
 
     @property
     def port(self):

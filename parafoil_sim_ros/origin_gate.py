@@ -42,9 +42,8 @@ class OriginGate:
 
     def __init__(self, address, port, upstream_port, allowed_origins):
         self.allowed = {key for key in map(origin_key, allowed_origins) if key is not None}
-        self.refused = 0  # upgrades refused for their Origin
         self._upstream_port = upstream_port
-        self._socket = socket.create_server((address, port), reuse_port=False)  # OSError if taken
+        self._socket = socket.create_server((address, port))  # OSError if taken
         self.port = self._socket.getsockname()[1]
         self._loop = asyncio.new_event_loop()
         self._server = None
@@ -78,7 +77,6 @@ class OriginGate:
             return
         origin = origin_header(head)
         if not self.allows(origin):
-            self.refused += 1
             body = f"origin {origin} is not allowed (parameter foxglove_allowed_origins)\n".encode()
             writer.write(b"HTTP/1.1 403 Forbidden\r\nContent-Type: text/plain\r\nConnection: close\r\n"
                          + f"Content-Length: {len(body)}\r\n\r\n".encode() + body)

@@ -1,4 +1,5 @@
-"""Shared fixtures: repository paths and the shipped canopies."""
+"""Shared fixtures: repository paths, the shipped canopies, a free local port."""
+import socket
 from pathlib import Path
 
 import pytest
@@ -7,6 +8,13 @@ from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_ca
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config"
+
+
+def free_port():
+    """A TCP port on 127.0.0.1 that nothing listens on now (for a server a test starts)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
 
 
 def assert_edit_refused_naming_the_key(canopy_file, change, replacement):

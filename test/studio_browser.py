@@ -13,7 +13,6 @@ import http.server
 import json
 import os
 import shutil
-import socket
 import subprocess
 import tempfile
 import threading
@@ -23,14 +22,10 @@ from pathlib import Path
 
 from websockets.asyncio.client import connect
 
+from conftest import free_port
+
 VIEWER = Path(__file__).resolve().parent / "viewer"
 STUDIO_BUNDLE = VIEWER / "node_modules" / "@foxglove" / "studio-base" / "assets" / "index.js"
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @contextlib.contextmanager

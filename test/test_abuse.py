@@ -25,7 +25,7 @@ from sensor_msgs.msg import Joy
 from std_msgs.msg import String
 
 import ros_harness as rh
-from conftest import REPO
+from conftest import REPO, free_port
 from parafoil_sim_ros.bags.bag_files import mcap_file, messages_of, recover
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
@@ -35,6 +35,7 @@ from terminal import Terminal
 
 SAMPLE = REPO / "bags" / "sample_toggles"
 FLOOD = REPO / "test" / "helpers" / "flood_toggles.py"
+FLOOD_VIEW = REPO / "test" / "helpers" / "flood_view.py"
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
@@ -298,37 +299,18 @@ def test_the_instructor_shows_a_bad_landing_report_and_bad_diagnostics_as_such_a
 
 
 def test_a_flood_of_toggles_through_the_live_view_keeps_the_node_stepping_and_the_valid_ones_steer(visualiser):
-    """A viewer allowed to publish sends 2,000 Joy messages a second for 5 s, most of them refused."""
-    import asyncio
-    import json
-    import struct
-    from rclpy.serialization import serialize_message
-    from websockets.asyncio.client import connect
-    from parafoil_sim_ros.bags.schema import schema_text
-    from studio_browser import free_port
+    """A viewer allowed to publish sends 2,000 Joy messages a second for 5 s, most of them refused
+    (test/helpers/flood_view.py, the benchmark's hostile viewer)."""
     port = free_port()
-    mix = [serialize_message(Joy(axes=axes)) for axes in ([math.nan, 0.0], [], [5.0, 0.8], [0.0, 0.8])]
-
-    async def flood():
-        async with connect(f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"]) as websocket:
-            await websocket.send(json.dumps({"op": "advertise", "channels": [
-                {"id": 7, "topic": "/toggles", "encoding": "cdr", "schemaName": "sensor_msgs/msg/Joy",
-                 "schema": schema_text("sensor_msgs/msg/Joy"), "schemaEncoding": "ros2msg"}]}))
-            loop = asyncio.get_running_loop()
-            start, sent = loop.time(), 0
-            while (now := loop.time()) < start + 5.0:
-                while sent < int((now - start) * 2000):
-                    await websocket.send(struct.pack("<BI", 0x01, 7) + mix[sent % len(mix)])
-                    sent += 1
-                await asyncio.sleep(0.001)
-            return sent
-
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     visualiser.subscribe(Joy, "/toggles/applied")
     with rh.running_node(params={"foxglove_port": port, "foxglove_client_publish": "true"}):
         visualiser.wait_for("/clock", 10)
         time.sleep(1.0)
-        sent = asyncio.run(flood())
+        flood = subprocess.run([sys.executable, str(FLOOD_VIEW), str(port), "2000", "5", "0.8"], cwd=REPO,
+                               capture_output=True, text=True, timeout=60)
+    assert flood.returncode == 0, flood.stderr
+    sent = int(flood.stdout.split()[-1])
     assert sent > 9_000
     clock = [(t, m.clock.sec + m.clock.nanosec * 1e-9) for t, m in visualiser.get("/clock")]
     assert (clock[-1][1] - clock[0][1]) > 0.5 * (clock[-1][0] - clock[0][0])

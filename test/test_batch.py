@@ -2,7 +2,6 @@
 import csv
 import json
 import os
-import socket
 import subprocess
 import sys
 import time
@@ -11,7 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from conftest import CONFIG, REPO
+from conftest import CONFIG, REPO, free_port
 
 BIN = Path(sys.executable).parent
 
@@ -93,12 +92,6 @@ def test_in_calm_air_an_offset_exit_lands_offset_by_the_same_amount_on_any_numbe
     summary = json.loads((tmp_path / "out1" / "summary.json").read_text())
     assert summary["touchdown_speed_percentiles"]["vertical_speed_mps"]["p50"] == pytest.approx(
         float(one[0]["vertical_speed_mps"]), abs=1e-9)  # the same touchdown everywhere
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def test_the_same_sweep_on_a_dask_scheduler_with_two_workers_gives_identical_rows(tmp_path):

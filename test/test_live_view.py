@@ -3,7 +3,6 @@ Foxglove protocol to the node's server, next to a DDS visualiser (docs/ros.md, "
 import asyncio
 import json
 import runpy
-import socket
 import struct
 
 import pytest
@@ -14,18 +13,13 @@ from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
 import ros_harness as rh
+from conftest import free_port
 from parafoil_sim_ros.bags.schema import message_class, schema_text
 from parafoil_sim_ros.model.observation import FLYING
 
 SUBPROTOCOL = "foxglove.sdk.v1"
 MESSAGE_DATA, TIME = 0x01, 0x02          # server binary opcodes
 CLIENT_MESSAGE_DATA = 0x01              # client binary opcode
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class FoxgloveClient:

@@ -133,6 +133,8 @@ def mcap_file(bag):
     return files[0]
 
 
+# Beside a bag's NAME.mcap while recovery rewrites it, and the original it keeps afterwards.
+RECOVERING_SUFFIX, DAMAGED_SUFFIX = ".mcap.recovering", ".mcap.damaged"
 MAGIC = b"\x89MCAP0\r\n"
 OPCODES = range(0x01, 0x10)  # Header .. DataEnd (the MCAP specification's record types)
 CHUNK_OPCODE = 0x06
@@ -231,13 +233,13 @@ def recover(bag, library="parafoil-bag-recover"):
     NAME.mcap.damaged; nothing is overwritten without that copy."""
     path = mcap_file(bag)
     scan = read_records(path)
-    tmp = path.with_suffix(".mcap.recovering")
+    tmp = path.with_suffix(RECOVERING_SUFFIX)
     try:
         kept, summary = _rewrite(scan.records, tmp, library, path.name)
     except BaseException:
         tmp.unlink(missing_ok=True)  # nothing half-written is left behind
         raise
-    original = path.with_suffix(".mcap.damaged")
+    original = path.with_suffix(DAMAGED_SUFFIX)
     os.replace(path, original)
     os.replace(tmp, path)
     if Path(bag).is_dir():

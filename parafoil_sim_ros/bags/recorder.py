@@ -38,7 +38,6 @@ class BagRecorder:
     def __init__(self, bag_path, setup, attachments, library, on_stop=None):
         self.bag_path = Path(bag_path)
         self.mcap_path = self.bag_path / f"{self.bag_path.name}.mcap"
-        self.state = "starting"
         self.written = 0
         self.dropped = 0
         self._queue = queue.SimpleQueue()

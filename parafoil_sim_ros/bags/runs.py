@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 from .. import __version__
-from .bag_files import METADATA_FILE, is_unfinished, recover
+from .bag_files import DAMAGED_SUFFIX, METADATA_FILE, RECOVERING_SUFFIX, is_unfinished, recover
 from .recorder import BAG_MARKER, BagRecorder
 
 
@@ -148,11 +148,12 @@ class RunRecordings:
 
 
 def is_own_bag(path):
-    """A directory the recorder wrote: its marker, its NAME.mcap, and only a bag's files beside them."""
+    """A directory the recorder wrote: its marker, and beside it only a bag's files (NAME.mcap,
+    metadata.yaml, recovery's)."""
     if not path.is_dir() or path.is_symlink() or not (path / BAG_MARKER).is_file():
         return False
     allowed = {BAG_MARKER, f"{path.name}.mcap", METADATA_FILE, METADATA_FILE + ".tmp",
-               f"{path.name}.mcap.recovering", f"{path.name}.mcap.damaged"}
+               path.name + RECOVERING_SUFFIX, path.name + DAMAGED_SUFFIX}
     return all(entry.name in allowed and entry.is_file() and not entry.is_symlink() for entry in path.iterdir())
 
 

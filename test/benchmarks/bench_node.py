@@ -11,7 +11,6 @@ import contextlib
 import json
 import os
 import signal
-import socket
 import statistics
 import subprocess
 import sys
@@ -24,6 +23,7 @@ sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent))
 from common import write_results  # noqa: E402
 import ros_harness as rh  # noqa: E402  (sets the loopback-only domain before rclpy starts)
+from conftest import free_port  # noqa: E402
 
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
@@ -46,12 +46,6 @@ def cpu_seconds(pid):
 def diagnostics(visualiser):
     msg = visualiser.wait_for("/diagnostics")[-1]
     return {kv.key: kv.value for kv in msg.status[0].values}
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def steady_run(duration_s, bag_dir, extra, viewer=False):

@@ -15,6 +15,11 @@ from sensor_msgs.msg import Joy
 MIX = ([float("nan"), 0.0], [], [5.0, None], [0.0, None])  # None: the right toggle's VALUE
 
 
+def flood_messages(value):
+    """The mix's Joy messages, the right toggle at value."""
+    return [Joy(axes=[value if a is None else a for a in axes]) for axes in MIX]
+
+
 def main():
     topic, rate, seconds, value = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
     rclpy.init()
@@ -24,7 +29,7 @@ def main():
     while publisher.get_subscription_count() == 0 and time.monotonic() < deadline:
         time.sleep(0.02)
     time.sleep(0.2)
-    messages = [Joy(axes=[value if a is None else a for a in axes]) for axes in MIX]
+    messages = flood_messages(value)
     start = time.monotonic()
     sent = 0
     while (now := time.monotonic()) < start + seconds:

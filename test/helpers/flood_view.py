@@ -6,21 +6,20 @@ usage: flood_view.py PORT RATE SECONDS VALUE
 """
 import asyncio
 import json
-import math
 import struct
 import sys
 
 from rclpy.serialization import serialize_message
-from sensor_msgs.msg import Joy
 from websockets.asyncio.client import connect
 
+from flood_toggles import flood_messages  # the DDS flood's mix (this script's directory is on the path)
 from parafoil_sim_ros.bags.schema import schema_text
 
 CLIENT_MESSAGE_DATA = 0x01
 
 
 async def flood(port, rate, seconds, value):
-    mix = [serialize_message(Joy(axes=axes)) for axes in ([math.nan, 0.0], [], [5.0, value], [0.0, value])]
+    mix = [serialize_message(message) for message in flood_messages(value)]
     async with connect(f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"], max_size=None) as websocket:
         await websocket.send(json.dumps({"op": "advertise", "channels": [
             {"id": 7, "topic": "/toggles", "encoding": "cdr", "schemaName": "sensor_msgs/msg/Joy",
