@@ -405,7 +405,7 @@ def main(argv=None):
         else:
             estimate, described = identify_in_flight(canopy, args.payload_mass_kg, read_flight(args.source),
                                                      args.source)
-    except (CanopyFileError, IdentifyError, RuntimeError, ValueError) as error:
+    except (CanopyFileError, IdentifyError, RuntimeError, ValueError, OSError) as error:
         print(f"parafoil-identify: {error}", file=sys.stderr)
         return 2
     try:

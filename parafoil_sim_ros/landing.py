@@ -24,15 +24,16 @@ An impact is not a landing: a touchdown with no canopy flying overhead (in freef
 pilot chute or a canopy still opening) or faster than IMPACT_VERTICAL_MPS is reported in its own
 band, ``impact``, with score 0 and grade F, whatever its horizontal speed and accuracy.
 """
-import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import MISSING, asdict, dataclass, fields
 from typing import Optional
 
 import numpy as np
 
+from .input_limits import load_json
 from .model.observation import DEPLOYING
 from .model.state import POSITION
+from .plain_data import json_text
 
 FLARE_TOGGLE = 0.5            # both toggles at least this far down: the jumper is flaring
 SOFT_VERTICAL_MPS = 2.1       # Whitting et al. 2007, the lowest trial speed: full touchdown marks
@@ -79,7 +80,36 @@ class LandingReport:
     frame_id: str = "world ENU"
 
     def to_json(self):
-        return json.dumps({"landed": True, **asdict(self)})
+        return json_text({"landed": True, **asdict(self)})
+
+    @classmethod
+    def from_json(cls, text):
+        """The report of to_json's text (a bag's landing message); ValueError naming the first
+        field that is missing or not of its kind."""
+        data = load_json(text)
+        if not isinstance(data, dict):
+            raise ValueError("a landing report is a JSON object")
+        values = {}
+        for spec in fields(cls):
+            if spec.name not in data:
+                if spec.default is MISSING:
+                    raise ValueError(f"a landing report without {spec.name}")
+                continue
+            values[spec.name] = _of_kind(spec.name, spec.type, data[spec.name])
+        return cls(**values)
+
+
+def _of_kind(name, kind, value):
+    """value if it is of the field's kind (Optional[float] allows None; a bool is no number)."""
+    optional = kind == Optional[float]
+    base = float if optional else kind
+    fits = (value is None and optional) or (
+        isinstance(value, bool) if base is bool else
+        isinstance(value, (int, float)) and not isinstance(value, bool) if base is float else
+        isinstance(value, int) and not isinstance(value, bool) if base is int else isinstance(value, base))
+    if not fits:
+        raise ValueError(f"a landing report whose {name} is {value!r:.40}, not a {base.__name__}")
+    return float(value) if base is float and value is not None else value
 
 
 class LandingJudge:

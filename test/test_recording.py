@@ -26,7 +26,7 @@ from visualization_msgs.msg import MarkerArray
 import ros_harness as rh
 from conftest import REPO
 from parafoil_sim_ros.ros_messages import stamp_ns
-from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, read_records
+from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, read_records, sealed_setup
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
 
@@ -226,7 +226,7 @@ def test_resimulation_reports_the_first_diverging_step(tmp_path):
             elif isinstance(record, Metadata) and record.name == SETUP_METADATA:
                 metadata = dict(record.metadata)
                 metadata["canopy_yaml"] = metadata["canopy_yaml"].replace("CD0: 0.125", "CD0: 0.126")
-                writer.add_metadata(record.name, metadata)
+                writer.add_metadata(record.name, sealed_setup(metadata))  # changed on purpose, not damaged
         writer.finish()
     steps, diverged_at, detail = resimulate(copy)
     assert diverged_at == 0, detail  # the trimmed initial glide already differs

@@ -18,7 +18,6 @@ def bag_columns(bag, recorded=None):
     recorded: the bag's messages_of, if already read."""
     from geometry_msgs.msg import Vector3Stamped
     from nav_msgs.msg import Odometry
-    from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import Joy
     from std_msgs.msg import String
 
@@ -27,16 +26,16 @@ def bag_columns(bag, recorded=None):
 
     recorded = messages_of(bag) if recorded is None else recorded
 
-    def on(name):
-        """(log_time, data) of the topic NAME under whatever namespace the node ran in."""
-        return [(m.log_time_ns, m.data) for m in recorded if m.topic.endswith("/" + name)]
-    odoms = [deserialize_message(d, Odometry) for _, d in on("odom")]
+    def on(name, msg_class):
+        """(log_time, message) of the topic NAME under whatever namespace the node ran in."""
+        return [(m.log_time_ns, m.decode(msg_class)) for m in recorded if m.topic.endswith("/" + name)]
+    odoms = [odom for _, odom in on("odom", Odometry)]
     if not odoms:
         raise ValueError(f"{bag}: no odom messages")
     stamps = np.array([stamp_ns(m.header.stamp) for m in odoms])
-    air = {t: deserialize_message(d, Vector3Stamped).vector for t, d in on("air_data/velocity")}
-    applied = {t: deserialize_message(d, Joy).axes for t, d in on("toggles/applied")}
-    words = {name: [(t, deserialize_message(d, String).data) for t, d in on(name)]
+    air = {t: m.vector for t, m in on("air_data/velocity", Vector3Stamped)}
+    applied = {t: m.axes for t, m in on("toggles/applied", Joy) if len(m.axes) == 2}
+    words = {name: [(t, m.data) for t, m in on(name, String)]
              for name in ("phase", "canopy", "malfunction")}  # latched, published on changes
     landed_ns = min([t for t, phase in words["phase"] if phase == "landed"], default=None)
     cols = {"t_s": (stamps - stamps[0]) / 1e9}
@@ -47,7 +46,7 @@ def bag_columns(bag, recorded=None):
     cols["vel_east_mps"], cols["vel_north_mps"], cols["vel_up_mps"] = np.array([ground_velocity_enu(m) for m in odoms]).T
     cols["p_radps"], cols["q_radps"], cols["r_radps"] = np.array(
         [[m.twist.twist.angular.x, m.twist.twist.angular.y, m.twist.twist.angular.z] for m in odoms]).T
-    wind = {t: deserialize_message(d, Vector3Stamped).vector for t, d in on("air_data/wind")}
+    wind = {t: m.vector for t, m in on("air_data/wind", Vector3Stamped)}
     cols["wind_east_mps"], cols["wind_north_mps"], cols["wind_up_mps"] = np.array(
         [[v.x, v.y, v.z] if (v := wind.get(t)) else [math.nan] * 3 for t in stamps]).T
     setup = setup_of(bag)

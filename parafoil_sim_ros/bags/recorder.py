@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from .bag_files import (SETUP_METADATA, BagSummary, TopicCount, add_rosbag2_metadata, bag_metadata, open_writer,
-                        qos_profiles, qos_yaml, write_metadata_yaml)
+                        qos_profiles, qos_yaml, sealed_setup, write_metadata_yaml)
 from .schema import schema_text, type_hash, type_name
 
 FLUSH_PERIOD_S = 1.0
@@ -78,7 +78,7 @@ class BagRecorder:
         self.bag_path.mkdir(parents=True, exist_ok=False)
         (self.bag_path / BAG_MARKER).write_text(BAG_MARKER_TEXT)
         self._stream, self._writer = open_writer(self.mcap_path, library)
-        self._writer.add_metadata(SETUP_METADATA, setup)
+        self._writer.add_metadata(SETUP_METADATA, sealed_setup(setup))
         now_ns = time.time_ns()
         for name, text in attachments.items():
             self._writer.add_attachment(now_ns, 0, name, "application/yaml", text.encode())

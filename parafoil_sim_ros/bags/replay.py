@@ -13,17 +13,27 @@ import time
 
 import yaml
 
+from ..input_limits import load_yaml
 from .bag_files import messages_of
+from .schema import message_class
 
-SPIN_WAIT_S = 0.002  # the last moments before a message are busy-waited for sub-millisecond timing
+SPIN_WAIT_S = 0.002
+MAX_QOS_DEPTH = 10_000  # a recorded depth beyond it is damage (rmw allocates the history up front)  # the last moments before a message are busy-waited for sub-millisecond timing
 
 
 def qos_of(offered_yaml):
-    """The rclpy QoS of a recorded offered_qos_profiles string (first profile; defaults as rosbag2)."""
+    """The rclpy QoS of a recorded offered_qos_profiles string (its first profile; rosbag2's
+    defaults where the string is missing or damaged: unreadable, not a list of mappings, or a
+    depth that is not a count)."""
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-    profile = (yaml.safe_load(offered_yaml) or [{}])[0] if offered_yaml else {}
+    try:
+        profiles = load_yaml(offered_yaml) if offered_yaml else None
+    except (yaml.YAMLError, ValueError):
+        profiles = None
+    profile = profiles[0] if isinstance(profiles, list) and profiles and isinstance(profiles[0], dict) else {}
+    depth = profile.get("depth")
     return QoSProfile(
-        depth=int(profile.get("depth", 10)),
+        depth=depth if isinstance(depth, int) and not isinstance(depth, bool) and 0 < depth <= MAX_QOS_DEPTH else 10,
         reliability=ReliabilityPolicy.BEST_EFFORT if profile.get("reliability") == "best_effort"
         else ReliabilityPolicy.RELIABLE,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if profile.get("durability") == "transient_local"
@@ -72,7 +82,6 @@ def main(argv=None):
 
     from ..cli import StopRequest, init_rclpy, split_ros_args
     from ..ros_messages import stamp
-    from .schema import message_class
 
     own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
     cli = parser()
@@ -86,6 +95,8 @@ def main(argv=None):
             cli.error(f"--remap {rule}: expected FROM:=TO")
     try:
         messages = messages_of(args.bag, set(args.topics) if args.topics else None)
+        classes = {m.topic: message_class(m.type_name) for m in messages}
+        profiles = {m.topic: qos_of(m.qos) for m in messages}
     except (OSError, ValueError) as error:
         print(f"parafoil-replay: {error}", file=sys.stderr)
         return 2
@@ -95,10 +106,7 @@ def main(argv=None):
 
     init_rclpy(ros_args + [a for rule in args.remap for a in ("-r", rule)])
     node = rclpy.create_node("parafoil_replay")
-    publishers = {}
-    for m in messages:
-        if m.topic not in publishers:
-            publishers[m.topic] = node.create_publisher(message_class(m.type_name), m.topic, qos_of(m.qos))
+    publishers = {topic: node.create_publisher(msg_class, topic, profiles[topic]) for topic, msg_class in classes.items()}
     clock = None if "/clock" in publishers else node.create_publisher(Clock, "/clock", 10)
     first_ns = messages[0].log_time_ns + int(args.start_offset * 1e9)
 

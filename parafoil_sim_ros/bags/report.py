@@ -9,14 +9,15 @@ import argparse
 import base64
 import html
 import io
-import json
 import sys
+from dataclasses import asdict
 
 import numpy as np
 
 from ..cli import parse_own_args
 from ..flight_log import stages
-from .bag_files import PARAMETER_EVENTS_TOPIC, messages_of, setup_of
+from ..landing import LandingReport
+from .bag_files import PARAMETER_EVENTS_TOPIC, BagDamaged, messages_of, setup_of
 from .plot import bag_columns
 from .resim import recorded_scenario
 
@@ -38,7 +39,6 @@ LANDING_FIELDS = [("score", "score (0-100)", "{:.0f}"), ("grade", "grade", "{}")
 
 def timeline(recorded, cols, t0_ns):
     """[(t_s, what)] in time order: stages, toggle changes, jump actions, parameter changes."""
-    from rclpy.serialization import deserialize_message
     from rclpy.parameter import parameter_value_to_python
     from rcl_interfaces.msg import ParameterEvent
     from std_msgs.msg import String
@@ -47,9 +47,9 @@ def timeline(recorded, cols, t0_ns):
     for m in recorded:
         t_s = (m.log_time_ns - t0_ns) / 1e9
         if m.topic.endswith("/jump_actions"):
-            events.append((t_s, f"jump action: {deserialize_message(m.data, String).data}"))
+            events.append((t_s, f"jump action: {m.decode(String).data}"))
         elif m.topic == PARAMETER_EVENTS_TOPIC:
-            for p in deserialize_message(m.data, ParameterEvent).changed_parameters:
+            for p in m.decode(ParameterEvent).changed_parameters:
                 events.append((t_s, f"parameter: {p.name} = {parameter_value_to_python(p.value)}"))
     return sorted(events, key=lambda event: event[0])
 
@@ -125,10 +125,14 @@ def figures(cols, target):
 
 def landing_of(recorded):
     """The last landing report the node published in this bag, or None."""
-    from rclpy.serialization import deserialize_message
     from std_msgs.msg import String
     found = [m for m in recorded if m.topic.endswith("/landing")]
-    return json.loads(deserialize_message(found[-1].data, String).data) if found else None
+    if not found:
+        return None
+    try:
+        return asdict(LandingReport.from_json(found[-1].decode(String).data))
+    except ValueError as error:
+        raise BagDamaged(f"{found[-1].topic}: {error}") from None
 
 
 def page(title, setup, landing, pictures, events):

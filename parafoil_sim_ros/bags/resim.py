@@ -6,7 +6,6 @@ recorded input (toggles as received, jump actions, parameter changes: the instru
 among them) is applied at the sim time it was received, between the same two steps. Every recorded pose and twist must then match bit for bit.
 """
 import argparse
-import json
 import sys
 
 from .. import __version__
@@ -15,7 +14,9 @@ from ..commands import BadToggleMessage, CommandSettings
 from ..conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
 from ..model.canopy import parse_canopy
 from ..model.scenario import parse_scenario
-from .bag_files import PARAMETER_EVENTS_TOPIC, messages_of, setup_of
+from ..input_limits import load_json
+from ..landing import LandingReport
+from .bag_files import PARAMETER_EVENTS_TOPIC, BagDamaged, messages_of, setup_of
 
 
 def recorded_scenario(setup):
@@ -31,9 +32,25 @@ def recorded_session(setup):
     from ..session import Session
     scenario = recorded_scenario(setup)
     # the conditions' parameters default to the scenario's own (bags of nodes that had none)
-    params = {**scenario_conditions(scenario), **json.loads(setup["parameters_json"])}
-    return (Session(scenario, CommandSettings.from_parameters(params), conditions=Conditions.from_parameters(params)),
-            params)
+    try:
+        recorded_params = load_json(setup["parameters_json"])
+    except ValueError as error:
+        raise BagDamaged(f"the recorded set-up's parameters_json: {error}") from None
+    if not isinstance(recorded_params, dict):
+        raise BagDamaged("the recorded set-up's parameters_json is not a mapping")
+    params = {**scenario_conditions(scenario), **recorded_params}
+    try:
+        return (Session(scenario, CommandSettings.from_parameters(params),
+                        conditions=Conditions.from_parameters(params)), params)
+    except (KeyError, TypeError, ValueError) as error:  # values the node refuses: not its recording
+        raise BagDamaged(f"the recorded set-up's parameters: {_why(error)}") from None
+
+
+def _why(error):
+    """What a parameter error means to a user: a value's kind, a missing name, or the rule's own words."""
+    if isinstance(error, KeyError):
+        return f"no {error.args[0]}"
+    return "a value of the wrong kind" if isinstance(error, TypeError) else str(error)
 
 
 def cannot_resimulate(setup):
@@ -52,7 +69,6 @@ def resimulate(bag):
     from geometry_msgs.msg import PoseStamped, TwistStamped
     from rcl_interfaces.msg import ParameterEvent
     from rclpy.parameter import parameter_value_to_python
-    from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import Joy
     from std_msgs.msg import String
 
@@ -70,19 +86,22 @@ def resimulate(bag):
     landing = None  # the landing report the node published, if the run landed
     for m in recorded:
         if m.topic.endswith("/pose"):
-            pose = deserialize_message(m.data, PoseStamped)
+            pose = m.decode(PoseStamped)
             poses[stamp_ns(pose.header.stamp)] = pose
         elif m.topic.endswith("/twist"):
-            twist = deserialize_message(m.data, TwistStamped)
+            twist = m.decode(TwistStamped)
             twists[stamp_ns(twist.header.stamp)] = twist
         elif m.topic.endswith("/toggles"):
-            inputs.append((m.log_time_ns, "toggles", deserialize_message(m.data, Joy)))
+            inputs.append((m.log_time_ns, "toggles", m.decode(Joy)))
         elif m.topic.endswith("/landing"):
-            landing = json.loads(deserialize_message(m.data, String).data)
+            try:
+                landing = LandingReport.from_json(m.decode(String).data)
+            except ValueError as error:
+                raise BagDamaged(f"{m.topic}: {error}") from None
         elif m.topic.endswith("/jump_actions"):
-            inputs.append((m.log_time_ns, "jump_action", deserialize_message(m.data, String)))
+            inputs.append((m.log_time_ns, "jump_action", m.decode(String)))
         elif m.topic == PARAMETER_EVENTS_TOPIC:
-            event = deserialize_message(m.data, ParameterEvent)
+            event = m.decode(ParameterEvent)
             if event.node == setup["node"]:
                 inputs.append((m.log_time_ns, "parameters", event))
     if not poses:
@@ -115,9 +134,13 @@ def resimulate(bag):
             names = {changed.name for changed in msg.changed_parameters}
             for changed in msg.changed_parameters:
                 params[changed.name] = parameter_value_to_python(changed.value)
-            session.configure(CommandSettings.from_parameters(params))
-            if names & set(CONDITION_PARAMETERS):
-                session.set_conditions(Conditions.from_parameters(params))
+            try:
+                session.configure(CommandSettings.from_parameters(params))
+                if names & set(CONDITION_PARAMETERS):
+                    session.set_conditions(Conditions.from_parameters(params))
+            except (KeyError, TypeError, ValueError) as error:  # the node refused such values: not its recording
+                raise BagDamaged(f"a recorded parameter change ({', '.join(sorted(names))}) the node would "
+                                 f"have refused: {_why(error)}") from None
 
     step, next_input = 0, 0
     while True:
@@ -127,7 +150,7 @@ def resimulate(bag):
         if (detail := compare(frame)) is not None:
             return step, step, f"step {step} ({detail})"
         if session.clock_ns >= stamps[-1]:
-            if landing is not None and (session.landing is None or json.loads(session.landing.to_json()) != landing):
+            if landing is not None and session.landing != landing:
                 return step, step, f"the landing report: recorded {landing}, re-simulated {session.landing}"
             return len(stamps), None, "identical"
         frame = session.step()
@@ -140,7 +163,7 @@ def main(argv=None):
     args = parse_own_args(parser, argv)
     try:
         steps, diverged_at, detail = resimulate(args.bag)
-    except (OSError, ValueError, KeyError) as error:
+    except (OSError, ValueError) as error:
         print(f"parafoil-resim: {error}", file=sys.stderr)
         return 2
     if diverged_at is None:

@@ -18,10 +18,23 @@ def type_name(msg_class):
     return f"{package}/msg/{msg_class.__name__}"
 
 
+MESSAGE_TYPE = re.compile(r"^([a-z][a-z0-9_]*)/msg/([A-Z][A-Za-z0-9]*)$")  # REP-144 package, CamelCase type
+
+
 def message_class(name):
-    """The generated class of 'pkg/msg/Type' (or 'pkg/Type')."""
-    package, *_, type_ = name.split("/")
-    return getattr(importlib.import_module(f"{package}.msg"), type_)
+    """The generated class of the ROS message type 'pkg/msg/Type'. Only a type whose interface
+    definition is installed (share/pkg/msg/Type.msg) is imported: a bag's schema names what to import,
+    and a name such as 'this/msg/Zen' must not run an arbitrary module. ValueError otherwise."""
+    match = MESSAGE_TYPE.match(name)
+    if match is None:
+        raise ValueError(f"{name[:80]!r} is not a ROS message type (pkg/msg/Type)")
+    package, type_ = match.groups()
+    if not (_share_dir(package) / "msg" / f"{type_}.msg").is_file():
+        raise ValueError(f"{name}: no such message type is installed (no {package}/msg/{type_}.msg)")
+    try:
+        return getattr(importlib.import_module(f"{package}.msg"), type_)
+    except (ImportError, AttributeError):
+        raise ValueError(f"{name}: its definition is installed but not its Python module") from None
 
 
 def _share_dir(package):

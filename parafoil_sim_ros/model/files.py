@@ -6,11 +6,12 @@ Every section is a ``FileSection``: unknown keys are refused (a unit typo such a
 the dotted key. Each caller passes its own error class, so a canopy problem is a CanopyFileError
 and a scenario problem a ScenarioFileError, with one wording for both.
 """
-from pathlib import Path
 from typing import Annotated
 
 import yaml
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, ValidationError
+
+from .. import input_limits
 
 # A finite real number: ints are accepted, strings and booleans are not.
 Number = Annotated[float, Strict()]
@@ -38,21 +39,25 @@ class FileSection(BaseModel):
 
 
 def read_text(path, what, error_cls):
-    """The text of file `path`, or error_cls("PATH: cannot read WHAT: reason")."""
+    """The text of file `path` (within input_limits), or error_cls("PATH: cannot read WHAT: reason")."""
     try:
-        return Path(path).read_text()
+        return input_limits.read_text(path)
     except OSError as error:
         raise error_cls(f"{path}: cannot read {what}: {error.strerror}") from None
+    except input_limits.InputTooLarge as error:
+        raise error_cls(f"{path}: cannot read {what}: {error}") from None
     except UnicodeDecodeError:
         raise error_cls(f"{path}: cannot read {what}: not a text file") from None
 
 
 def yaml_mapping(text, path, error_cls):
-    """The top-level mapping of YAML text, or error_cls naming what is wrong."""
+    """The top-level mapping of YAML text (within input_limits), or error_cls naming what is wrong."""
     try:
-        raw = yaml.safe_load(text)
+        raw = input_limits.load_yaml(text)
     except yaml.YAMLError as error:
         raise error_cls(f"{path}: not valid YAML: {error}") from None
+    except input_limits.InputTooLarge as error:
+        raise error_cls(f"{path}: {error}") from None
     if not isinstance(raw, dict):
         raise error_cls(f"{path}: top level must be a mapping")
     return raw
@@ -78,7 +83,7 @@ def describe(path, error):
             lines.append(f"{path}: unknown key {key}")
         else:
             message = problem["msg"].removeprefix("Value error, ")
-            lines.append(f"{path}: {key}: {message}, got {problem['input']!r}" if key else f"{path}: {message}")
+            lines.append(f"{path}: {key}: {message}, got {input_limits.excerpt(problem['input'])}" if key else f"{path}: {message}")
     return "\n".join(lines)
 
 

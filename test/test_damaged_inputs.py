@@ -1,0 +1,157 @@
+"""Files and tools under any input (issue 23): damaged and hostile bags through every bag tool, hostile
+YAML through every file reader, replay that imports only ROS message types.
+
+The bag fuzz runs the tools' own main() on mutated copies of the shipped sample (its first seconds),
+in one process of its own (test/helpers/fuzz_bag_tools.py); the file readers are the model's loaders
+and the command-line runner, as a user calls them.
+"""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import ros_harness as rh
+from conftest import CONFIG, REPO
+from parafoil_sim_ros import input_limits
+from parafoil_sim_ros.bags.schema import message_class
+from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy
+from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
+
+SAMPLE = REPO / "bags" / "sample_toggles"
+FUZZ = REPO / "test" / "helpers" / "fuzz_bag_tools.py"
+BIT_FLIPS, CUTS = 12, 4
+TOOLS_READING_POSES = ("parafoil-report", "parafoil-plot", "parafoil-resim")
+
+
+@pytest.fixture(scope="module")
+def fuzz_results(tmp_path_factory):
+    work = tmp_path_factory.mktemp("fuzz")
+    run = subprocess.run([sys.executable, str(FUZZ), str(SAMPLE), str(work), "23", str(BIT_FLIPS), str(CUTS)],
+                         cwd=REPO, env={**os.environ, **rh.ROS_ENV}, capture_output=True, text=True, timeout=900)
+    assert run.returncode == 0, run.stderr[-3000:]
+    rows = [json.loads(line) for line in run.stdout.splitlines()]
+    return {(row["case"], row["tool"]): row for row in rows}
+
+
+def test_no_bag_tool_ends_in_a_traceback_or_leaves_a_half_written_file(fuzz_results):
+    assert len(fuzz_results) >= 6 * (16 + BIT_FLIPS + CUTS)
+    for (case, tool), row in fuzz_results.items():
+        assert not row["traceback"], f"{tool} on {case}:\n{row['traceback']}"
+        assert row["rc"] in (0, 1, 2), (case, tool, row)
+        if row["rc"] == 2:
+            lines = row["stderr"].strip().splitlines()
+            assert len(lines) == 1 and lines[0].startswith(f"{tool}: "), (case, tool, row["stderr"])
+            assert len(lines[0]) < 400, lines[0]
+        assert not (row["output_left"] and row["rc"] != 0), (case, tool)
+
+
+def test_the_intact_bag_passes_every_tool_so_the_refusals_are_the_damages(fuzz_results):
+    for tool in TOOLS_READING_POSES + ("parafoil-replay", "parafoil-bag-recover"):
+        assert fuzz_results[("intact", tool)]["rc"] == 0, fuzz_results[("intact", tool)]
+
+
+def test_a_bit_flipped_inside_a_chunk_is_caught_by_its_crc_in_every_tool(fuzz_results):
+    flips = [case for case, tool in fuzz_results if case.startswith("chunk_flip") and tool == "parafoil-report"]
+    assert len(flips) == BIT_FLIPS // 2
+    for case in flips:
+        for tool in TOOLS_READING_POSES + ("parafoil-replay",):
+            row = fuzz_results[(case, tool)]
+            assert row["rc"] == 2 and "damaged" in row["stderr"], (case, tool, row)
+        assert fuzz_results[(case, "parafoil-bag-recover")]["rc"] == 0  # and recovery keeps the rest
+
+
+def test_an_altered_set_up_fails_its_crc_and_hostile_set_ups_are_refused_by_name(fuzz_results):
+    for tool in TOOLS_READING_POSES + ("parafoil-identify",):
+        assert "set-up fails its CRC" in fuzz_results[("setup_altered", tool)]["stderr"], tool
+        assert "no canopy_yaml" in fuzz_results[("setup_missing_key", tool)]["stderr"], tool
+        assert "expands to more than" in fuzz_results[("setup_alias_bomb", tool)]["stderr"], tool
+    assert "nested deeper" in fuzz_results[("setup_deep_json", "parafoil-resim")]["stderr"]
+    assert "wrong kind" in fuzz_results[("setup_params_wrong", "parafoil-resim")]["stderr"]
+
+
+def test_foreign_channels_are_passed_over_and_wrong_types_on_our_topics_refused(fuzz_results):
+    for case in ("schemaless_channel", "json_channel", "qos_bomb"):
+        for tool in TOOLS_READING_POSES + ("parafoil-replay",):
+            assert fuzz_results[(case, tool)]["rc"] == 0, (case, tool, fuzz_results[(case, tool)])
+    assert "recorded as this/msg/Zen" in fuzz_results[("module_in_schema", "parafoil-report")]["stderr"]
+    assert "do not decode as nav_msgs/msg/Odometry" in fuzz_results[("odom_not_odometry", "parafoil-plot")]["stderr"]
+    for case in ("landing_forged", "landing_deep"):
+        for tool in ("parafoil-report", "parafoil-resim"):
+            assert "/landing" in fuzz_results[(case, tool)]["stderr"], (case, tool)
+
+
+def test_replay_never_imports_a_module_a_schema_names(fuzz_results):
+    row = fuzz_results[("module_in_schema", "parafoil-replay")]
+    assert row["rc"] == 2 and "no such message type is installed" in row["stderr"]
+    assert "Beautiful is better than ugly" not in row["stderr"]
+    for name in ("this/msg/Zen", "os/msg/System", "geometry_msgs/msg/../../os", "std_msgs/String", "x" * 500):
+        with pytest.raises(ValueError):
+            message_class(name)
+    assert "this" not in sys.modules
+    assert message_class("std_msgs/msg/String").__name__ == "String"
+
+
+# -- file readers ------------------------------------------------------------------------------
+
+ALIAS_BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join([f'*{chr(97 + i)}'] * 9)}]\n" for i in range(8))
+HOSTILE_YAML = {
+    "alias_bomb": (ALIAS_BOMB, "expands to more than"),
+    "self_alias": ("a: &a [*a]\n", "expands to more than"),
+    "deep": ("[" * 10_000 + "]" * 10_000, "nested deeper than"),
+    "huge": ("a: " + "1" * (input_limits.MAX_FILE_BYTES + 10), "larger than"),
+    "binary": ("\x00\x01\x02\x89PNG", "not valid YAML"),
+    "not_a_mapping": ("- 1\n- 2\n", "top level must be a mapping"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(HOSTILE_YAML))
+def test_hostile_yaml_is_refused_with_a_short_message_naming_the_file(case, tmp_path):
+    text, expected = HOSTILE_YAML[case]
+    path = tmp_path / f"{case}.yaml"
+    path.write_text(text)
+    for load, error_cls in ((load_scenario, ScenarioFileError), (load_canopy, CanopyFileError)):
+        with pytest.raises(error_cls) as error:
+            load(path)
+        assert expected in str(error.value) and str(path) in str(error.value)
+        assert len(str(error.value)) < 500
+
+
+def test_a_long_bad_value_is_quoted_as_an_excerpt():
+    text = (CONFIG / "scenarios" / "default.yaml").read_text().replace("payload_mass_kg: 80",
+                                                                       f"payload_mass_kg: '{'9' * 100_000}'")
+    with pytest.raises(ScenarioFileError) as error:
+        parse_scenario(text, "long.yaml", base_dir=CONFIG / "scenarios")
+    message = str(error.value)
+    assert "payload_mass_kg" in message and "(100002 characters)" in message and len(message) < 300
+
+
+def test_devices_pipes_and_directories_are_refused_before_reading(tmp_path):
+    fifo = tmp_path / "fifo.yaml"
+    os.mkfifo(fifo)  # open() of a FIFO for reading would wait for a writer for ever
+    for path, why in (("/dev/zero", "not a regular file"), (fifo, "not a regular file"), (tmp_path, "Is a directory")):
+        with pytest.raises(ScenarioFileError, match=why):
+            load_scenario(path)
+    scenario = tmp_path / "zero_canopy.yaml"
+    scenario.write_text((CONFIG / "scenarios" / "default.yaml").read_text().replace(
+        "canopy: ../canopies/ra1.yaml", "canopy: /dev/zero"))
+    with pytest.raises(ScenarioFileError, match="canopy: /dev/zero: cannot read canopy file: not a regular file"):
+        load_scenario(scenario)
+
+
+def test_the_runner_ends_a_hostile_scenario_with_one_line(tmp_path):
+    path = tmp_path / "bomb.yaml"
+    path.write_text(ALIAS_BOMB)
+    run = subprocess.run([rh.command("parafoil-sim-run"), str(path), "--out", str(tmp_path / "x.csv")],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2 and run.stderr.count("\n") == 1 and "expands to more than" in run.stderr
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_every_shipped_file_is_within_the_limits():
+    for path in sorted(CONFIG.rglob("*.yaml")):
+        assert path.stat().st_size < input_limits.MAX_FILE_BYTES / 100, path
+        input_limits.load_yaml(input_limits.read_text(path))
