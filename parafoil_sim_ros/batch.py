@@ -28,7 +28,6 @@ count), or a dask.distributed cluster's (--scheduler), which must run this same 
 import argparse
 import copy
 import csv
-import json
 import math
 import os
 import sys
@@ -43,15 +42,21 @@ from pydantic import Field
 
 from .cli import parse_own_args
 from .model.files import FileSection, Integer, Number, read_text, validate, yaml_mapping
+from .plain_data import csv_cell, json_text
 
 RUN_COLUMNS = ["run", "landed", "touchdown_east_m", "touchdown_north_m", "vertical_speed_mps",
                "horizontal_speed_mps", "flight_time_s", "steps"]
 TARGET_COLUMN = "distance_to_target_m"
 SPEED_PERCENTILES = (50, 90, 99)
+SCHEDULER_WAIT_S = 30.0  # default wait for the scheduler to answer, and then for its first worker
 
 
 class SweepFileError(ValueError):
     """A sweep file that cannot be used; the message names the file and the key."""
+
+
+class SchedulerError(RuntimeError):
+    """A Dask scheduler that cannot run the sweep (none answers, or it has no workers)."""
 
 
 class Normal(FileSection):
@@ -130,7 +135,7 @@ class Sweep:
             assign(keys, key, value)
         if self.turbulence_seed == "per_run" and isinstance(keys.get("turbulence"), dict):
             keys["turbulence"]["seed"] = int(rng.integers(0, 2**31 - 1))
-        header = f"# run {run} of sweep {self.path} (seed {self.seed}): {json.dumps(values)}\n"
+        header = f"# run {run} of sweep {self.path} (seed {self.seed}): {json_text(values)}\n"
         return header + yaml.safe_dump(keys, sort_keys=False), values
 
 
@@ -182,19 +187,24 @@ def chunks(items, size):
     return [items[i:i + size] for i in range(0, len(items), size)]
 
 
-def execute(jobs, workers, scheduler, progress):
+def execute(jobs, workers, scheduler, progress, scheduler_wait_s=SCHEDULER_WAIT_S):
     """Rows of every chunk of (run, text), flown by local processes or a Dask cluster."""
     work = chunks(jobs, max(1, min(20, len(jobs) // (4 * workers))))  # about four chunks a worker, for balance
     rows = []
     if scheduler:
         from distributed import Client, as_completed as dask_completed
-        with Client(scheduler, timeout="30s") as client:
+        with Client(scheduler, timeout=f"{scheduler_wait_s}s") as client:
+            try:
+                client.wait_for_workers(1, timeout=scheduler_wait_s)
+            except TimeoutError:
+                raise SchedulerError(f"the scheduler {scheduler} has no workers (waited {scheduler_wait_s:g} s): "
+                                     f"start some with: dask worker {scheduler}") from None
             futures = client.map(fly_runs, work, pure=False)
             for future in dask_completed(futures):
                 rows += future.result()
                 progress(len(rows))
         return rows
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with ProcessPoolExecutor(max_workers=min(workers, len(work))) as pool:
         for future in as_completed([pool.submit(fly_runs, chunk) for chunk in work]):
             rows += future.result()
             progress(len(rows))
@@ -265,8 +275,8 @@ def write_rows(sweep, rows, varied, path):
         writer = csv.DictWriter(stream, columns, restval="", extrasaction="ignore")
         writer.writeheader()
         for row in sorted(rows, key=lambda r: r["run"]):
-            values = {key: json.dumps(value) for key, value in varied[row["run"]].items()}
-            writer.writerow({**{k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()}, **values})
+            values = {key: json_text(value) for key, value in varied[row["run"]].items()}
+            writer.writerow({**{k: csv_cell(v) for k, v in row.items()}, **values})
 
 
 def progress_bar(total, stream=sys.stderr):
@@ -286,25 +296,45 @@ def progress_bar(total, stream=sys.stderr):
     return draw
 
 
-def run_sweep(sweep_path, out_dir, workers=None, scheduler=None, progress=True):
-    sweep = Sweep(sweep_path)
-    out = Path(out_dir)
-    (out / "scenarios").mkdir(parents=True, exist_ok=True)
+def drawn_scenarios(sweep):
+    """[(run, resolved scenario text)] and [varied values] of every run, each validated as the runner
+    will read it (the canopies read once): a draw that makes any run invalid is named before anything
+    is written or flown."""
+    from .model.scenario import ScenarioFileError, parse_scenario
     jobs, varied = [], []
+    canopies = {}
     for run in range(sweep.runs):
         text, values = sweep.scenario_text(run)
-        (out / "scenarios" / f"run_{run:05d}.yaml").write_text(text)
+        try:
+            scenario = parse_scenario(text, f"run {run}", **canopies)
+        except ScenarioFileError as error:
+            raise SweepFileError(f"{sweep.path}: run {run} (values {json_text(values)}): {error}") from None
+        canopies = {"canopy": scenario.canopy, "reserve_canopy": scenario.reserve_canopy}
         jobs.append((run, text))
         varied.append(values)
-    from .model.scenario import parse_scenario
-    parse_scenario(jobs[0][1], "run 0")  # a scenario the variations made invalid is named before any work starts
-    workers = workers or os.cpu_count() or 1
+    return jobs, varied
+
+
+def machine_workers():
+    """The CPUs this process may run on (its affinity, as a container or taskset allows)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def run_sweep(sweep_path, out_dir, workers=None, scheduler=None, progress=True, scheduler_wait_s=SCHEDULER_WAIT_S):
+    sweep = Sweep(sweep_path)
+    jobs, varied = drawn_scenarios(sweep)
+    out = Path(out_dir)
+    (out / "scenarios").mkdir(parents=True, exist_ok=True)
+    for run, text in jobs:
+        (out / "scenarios" / f"run_{run:05d}.yaml").write_text(text)
+    workers = workers or machine_workers()
     start = time.perf_counter()
-    rows = execute(jobs, workers, scheduler, progress_bar(sweep.runs) if progress else (lambda done: None))
+    rows = execute(jobs, workers, scheduler, progress_bar(sweep.runs) if progress else (lambda done: None),
+                   scheduler_wait_s)
     wall_s = time.perf_counter() - start
     summary = summarize(sweep, rows, wall_s, workers, scheduler)
     write_rows(sweep, rows, varied, out / "runs.csv")
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    (out / "summary.json").write_text(json_text(summary, indent=2) + "\n")
     plot_dispersion(sweep, rows, summary, out / "dispersion.png")
     return summary
 
@@ -316,15 +346,22 @@ def main(argv=None):
     parser.add_argument("--out", required=True, help="directory for runs.csv, summary.json, dispersion.png, scenarios/")
     parser.add_argument("--workers", type=int, help="worker processes on this machine (default: the CPU count)")
     parser.add_argument("--scheduler", help="a dask.distributed scheduler, tcp://HOST:PORT, instead of local processes")
+    parser.add_argument("--scheduler-wait", type=float, default=SCHEDULER_WAIT_S, metavar="S",
+                        help=f"seconds to wait for the scheduler and its first worker ({SCHEDULER_WAIT_S:g})")
     args = parse_own_args(parser, argv)
-    if args.workers is not None and args.workers < 1:
-        print("parafoil-sim-batch: --workers must be at least 1", file=sys.stderr)
+    if args.workers is not None and not 1 <= args.workers <= machine_workers():
+        print(f"parafoil-sim-batch: --workers must be from 1 to {machine_workers()} (the CPUs this machine gives "
+              f"it; more processes only share them), got {args.workers}", file=sys.stderr)
+        return 2
+    if not (math.isfinite(args.scheduler_wait) and args.scheduler_wait > 0):
+        print(f"parafoil-sim-batch: --scheduler-wait must be a finite number of seconds > 0, got {args.scheduler_wait}",
+              file=sys.stderr)
         return 2
     from .model.canopy import CanopyFileError
     from .model.scenario import ScenarioFileError
     try:
-        summary = run_sweep(args.sweep, args.out, args.workers, args.scheduler)
-    except (SweepFileError, ScenarioFileError, CanopyFileError) as error:
+        summary = run_sweep(args.sweep, args.out, args.workers, args.scheduler, scheduler_wait_s=args.scheduler_wait)
+    except (SweepFileError, ScenarioFileError, CanopyFileError, SchedulerError) as error:
         print(f"parafoil-sim-batch: {error}", file=sys.stderr)
         return 2
     except OSError as error:

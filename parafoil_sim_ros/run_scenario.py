@@ -1,10 +1,8 @@
 """``parafoil-sim-run SCENARIO.yaml --out RUN.csv [--plot RUN.png] [--report REPORT.json]``: fly a
 scenario headless; the report is the landing's (landing.py), as the node publishes on ``landing``."""
 import argparse
-import json
 import sys
 import time
-
 
 from .cli import parse_own_args
 from .flight_log import columns, plot_flight, write_csv
@@ -12,6 +10,7 @@ from .model.canopy import CanopyFileError
 from .model.scenario import ScenarioFileError, load_scenario
 from .session import landing_summary, run_scenario
 from .model.simulator import SimulationDiverged
+from .plain_data import json_text
 
 
 def summary(scenario, flight, wall_s):
@@ -49,7 +48,7 @@ def main(argv=None):
                         f"{scenario.payload_mass_kg:g} kg)")
         if args.report:
             with open(args.report, "w") as report:
-                report.write((landing.to_json() if landing is not None else json.dumps(
+                report.write((landing.to_json() if landing is not None else json_text(
                     {"landed": False, "height_m": flight[-1].height_m})) + "\n")
     except OSError as error:
         print(f"parafoil-sim-run: cannot write {error.filename}: {error.strerror}", file=sys.stderr)

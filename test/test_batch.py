@@ -145,3 +145,38 @@ def test_a_shipped_sweep_resolves_to_a_valid_scenario_for_its_runs(name):
     plan = Sweep(CONFIG / "sweeps" / name)
     for run in (0, plan.runs - 1):
         assert parse_scenario(plan.scenario_text(run)[0]).canopy is not None
+
+
+def test_a_draw_that_makes_one_run_invalid_is_named_before_anything_is_written(tmp_path):
+    plan = sweep(tmp_path, scenario(tmp_path), runs=40, vary={"initial.altitude_m": {"normal": {"mean": 60, "std": 40}}})
+    result = batch(plan, "--out", tmp_path / "out")
+    assert result.returncode == 2 and "initial.altitude_m" in result.stderr and "run " in result.stderr
+    assert result.stderr.count("\n") <= 2 and "Traceback" not in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_workers_beyond_the_machine_are_refused(tmp_path):
+    plan = sweep(tmp_path, scenario(tmp_path), runs=2)
+    result = batch(plan, "--out", tmp_path / "out", "--workers", "256")
+    assert result.returncode == 2 and "--workers must be from 1 to" in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_scheduler_with_no_workers_is_reported_within_the_wait(tmp_path):
+    plan = sweep(tmp_path, scenario(tmp_path), runs=2)
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    log = open(tmp_path / "dask.log", "w")
+    scheduler = subprocess.Popen([str(BIN / "dask"), "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                  "--no-dashboard"], stdout=log, stderr=subprocess.STDOUT, cwd=tmp_path)
+    try:
+        time.sleep(2.0)
+        start = time.monotonic()
+        result = batch(plan, "--out", tmp_path / "out", "--scheduler", address, "--scheduler-wait", "3")
+        waited_s = time.monotonic() - start
+    finally:
+        scheduler.terminate()
+        scheduler.wait(20)
+        log.close()
+    assert result.returncode == 2 and "has no workers" in result.stderr, result.stderr
+    assert "Traceback" not in result.stderr and waited_s < 60

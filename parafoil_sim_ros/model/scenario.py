@@ -40,6 +40,12 @@ from .simulator import DEFAULT_STEP_S, ParafoilSimulator
 from .wind import W20_KT, DrydenTurbulence, WindField, WindShear
 
 
+# A run keeps every step (observation.Flight, about 0.6 kB a step), so a scenario that never lands
+# is bounded here: an hour at the 100 Hz step (about 200 MB), longer than any descent in the
+# sources (a canopy opened at 10 km sinks at 4-5 m/s: 40 minutes).
+MAX_STEPS = 360_000
+
+
 class ScenarioFileError(ValueError):
     """A scenario file that cannot be used; the message names the file and the key."""
 
@@ -178,6 +184,14 @@ class ScenarioFile(FileSection):
     toggles: Annotated[list[tuple[bounded(ge=0.0), TOGGLE, TOGGLE]], Field(min_length=1)]  # [t_s, left, right]
     jump: Optional[Jump] = None
     events: list[tuple[bounded(ge=0.0), Literal[ACTIONS]]] = []
+
+    @model_validator(mode="after")
+    def _steps_within_memory(self):
+        steps = round(self.duration_s / self.dt_s)
+        if steps > MAX_STEPS:
+            raise ValueError(f"duration_s / dt_s is {steps} steps, more than {MAX_STEPS} (a run keeps every step in "
+                             f"memory): shorten duration_s or lengthen dt_s")
+        return self
 
     @model_validator(mode="after")
     def _events_need_a_jump_and_come_in_order(self):
