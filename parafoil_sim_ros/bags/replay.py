@@ -77,11 +77,7 @@ def parser():
 
 
 def main(argv=None):
-    import rclpy
-    from rosgraph_msgs.msg import Clock
-
-    from ..cli import StopRequest, init_rclpy, split_ros_args
-    from ..ros_messages import stamp
+    from ..cli import StopRequest, split_ros_args
 
     own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
     cli = parser()
@@ -93,17 +89,31 @@ def main(argv=None):
     for rule in args.remap:
         if ":=" not in rule:
             cli.error(f"--remap {rule}: expected FROM:=TO")
-    try:
-        messages = messages_of(args.bag, set(args.topics) if args.topics else None)
-        classes = {m.topic: message_class(m.type_name) for m in messages}
-        profiles = {m.topic: qos_of(m.qos) for m in messages}
-    except (OSError, ValueError) as error:
-        print(f"parafoil-replay: {error}", file=sys.stderr)
-        return 2
-    if not messages:
-        print(f"parafoil-replay: {args.bag}: no messages to replay", file=sys.stderr)
-        return 2
+    with StopRequest() as stop:  # from here a Ctrl-C ends the replay cleanly, reading included
+        try:
+            messages = messages_of(args.bag, set(args.topics) if args.topics else None)
+            first_of_topic = {m.topic: m for m in reversed(messages)}  # its type and QoS, read once a topic
+            classes = {topic: message_class(m.type_name) for topic, m in first_of_topic.items()}
+            profiles = {topic: qos_of(m.qos) for topic, m in first_of_topic.items()}
+        except (OSError, ValueError) as error:
+            print(f"parafoil-replay: {error}", file=sys.stderr)
+            return 2
+        if not messages:
+            print(f"parafoil-replay: {args.bag}: no messages to replay", file=sys.stderr)
+            return 2
+        return play(args, ros_args, messages, classes, profiles, stop)
 
+
+def play(args, ros_args, messages, classes, profiles, stop):
+    """Publish the messages as recorded (module docstring) until the end, or Ctrl-C."""
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+
+    from ..cli import init_rclpy
+    from ..ros_messages import stamp
+
+    if stop.requested:
+        return 0
     init_rclpy(ros_args + [a for rule in args.remap for a in ("-r", rule)])
     node = rclpy.create_node("parafoil_replay")
     publishers = {topic: node.create_publisher(msg_class, topic, profiles[topic]) for topic, msg_class in classes.items()}
@@ -125,13 +135,12 @@ def main(argv=None):
                 clock.publish(Clock(clock=stamp(m.log_time_ns)))
 
     try:
-        with StopRequest() as stop:
-            wait_for_subscribers(node, publishers, args.wait, args.wait_for)
+        wait_for_subscribers(node, publishers, args.wait, args.wait_for)
+        play_once(stop)
+        while args.loop and not stop.requested:
             play_once(stop)
-            while args.loop and not stop.requested:
-                play_once(stop)
-            if not stop.requested:
-                time.sleep(0.5)  # reliable publishers deliver their last messages
+        if not stop.requested:
+            time.sleep(0.5)  # reliable publishers deliver their last messages
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
