@@ -18,9 +18,10 @@ and the data y are
 - with --from, a flight: the recorded states, differentiated in time, give each sample's
   acceleration a, and the canopy's generalized load is what the equations of motion need beyond
   every other load: M a - rhs_0, with rhs_0 the model's right-hand side with the canopy's coefficients
-  at zero (gravity, payload drag, fluid and wind terms). Attached-flow samples only, away from toggle
-  changes (where the recorded step boundaries break the differencing), in air without gusts
-  (turbulence's rotational gusts are not recorded).
+  at zero (gravity, payload drag, fluid and wind terms). Attached-flow samples only, with the toggles
+  held (HELD_TOGGLE_RATE_PER_S), in air without gusts (turbulence's rotational gusts are not
+  recorded). Each value is then checked against the flight's two halves fitted alone
+  (checked_by_halves): one the halves do not reproduce is reported as not determined.
 Rows are scaled to coefficients (forces by q S, moments by q S L). Columns the data never excite,
 and groups the data cannot tell apart (a null direction of X), are reported as not identifiable, with
 the combination that is, instead of a guess.
@@ -64,6 +65,18 @@ LEAK = 0.05
 # member: pivoting on it would mix the other directions (seen with one LAPACK's 1e-8 entries).
 PIVOT_FLOOR = 1e-3
 STALL_MARGIN_RAD = math.radians(1.0)
+# Toggles moving slower than this (full travel a second) count as held: an actuator with a lag
+# (controls.toggle_lag_s) approaches a new setting exponentially and never stops exactly, and its
+# tail falls below this within about seven lags. Moving toggles are left out, and not for the
+# differencing alone: flights whose toggles ramp slowly between settings (0.02-0.2 of travel a
+# second) give consistently biased estimates (Cm_q 15 % low, Cm_delta_s 8 % high, with both halves
+# agreeing), a model-data mismatch this regression does not explain yet.
+HELD_TOGGLE_RATE_PER_S = 0.001
+LOAD_ROWS = 6  # rows of the design matrix a sample: [force; moment]
+# A value is reported only if the flight's halves, fitted alone, give it within this fraction of each
+# other (a choice of this project: on held-toggle flights the well-determined coefficients agree to
+# about 1 %, the ones a quasi-steady glide does not fix differ by tens of percent or in sign).
+HALVES_AGREE = 0.05
 
 
 class IdentifyError(ValueError):
@@ -129,6 +142,7 @@ class Estimate:
     not_identifiable: dict  # NAME -> why
     residual_rms: float
     rows: int
+    theta: dict             # NAME -> the fit's value of every excited coefficient, grouped ones included
 
 
 def reduced_row_echelon(rows):
@@ -193,7 +207,39 @@ def least_squares(x, y, names):
                                                      "undetermined (see the others not identifiable)")
     values = {names[k]: float(theta[j]) for j, k in enumerate(keep) if j not in grouped}
     errors = {names[k]: float(math.sqrt(max(covariance[j, j], 0.0))) for j, k in enumerate(keep) if j not in grouped}
-    return Estimate(values, errors, combinations, not_identifiable, math.sqrt(sigma2), len(y))
+    return Estimate(values, errors, combinations, not_identifiable, math.sqrt(sigma2), len(y),
+                    {names[k]: float(theta[j]) for j, k in enumerate(keep)})
+
+
+def checked_by_halves(x, y, names, estimate):
+    """The estimate with each value that the flight's two halves, fitted on their own, do not
+    reproduce moved to not_identifiable as not determined. The standard errors assume independent
+    residuals, but a flight's are correlated (differencing, a quasi-steady glide that hardly moves
+    some regressors), so a coefficient fixed only by them gets a confident, wrong value; an
+    independent estimate from each half exposes it."""
+    half = (len(y) // LOAD_ROWS // 2) * LOAD_ROWS
+    halves = [least_squares(x[:half], y[:half], names), least_squares(x[half:], y[half:], names)]
+
+    def disagreement(weights):
+        """None if both halves give the value of sum(w * coefficient) within HALVES_AGREE of each
+        other, else the two values."""
+        found = [sum(w * fit.theta[name] for name, w in weights.items()) if weights.keys() <= fit.theta.keys()
+                 else math.nan for fit in halves]
+        if all(math.isfinite(v) for v in found) and abs(found[0] - found[1]) <= HALVES_AGREE * max(map(abs, found)):
+            return None
+        return found
+
+    for name in list(estimate.values):
+        if (found := disagreement({name: 1.0})) is not None:
+            del estimate.values[name], estimate.standard_errors[name]
+            estimate.not_identifiable[name] = (f"not determined: the flight's two halves give {found[0]:.4g} and "
+                                               f"{found[1]:.4g} (a value these data do not fix)")
+    for expression, (_, _, weights) in list(estimate.combinations.items()):
+        if (found := disagreement(weights)) is not None:
+            del estimate.combinations[expression]
+            estimate.not_identifiable[expression] = (f"not determined: the flight's two halves give {found[0]:.4g} "
+                                                     f"and {found[1]:.4g}")
+    return estimate
 
 
 # -- the virtual wind tunnel ---------------------------------------------------------------------
@@ -273,6 +319,7 @@ def flight_samples(canopy, payload_mass_kg, cols):
     wind_rate = five_point_derivative(wind_ned, dt)
     toggles = np.column_stack([cols["toggle_left"], cols["toggle_right"]])
     stall, phase = cols.get("stall_fraction"), cols.get("phase")
+    held_step = HELD_TOGGLE_RATE_PER_S * dt
     samples, loads, skipped = [], [], {"stalled": 0, "toggles moving": 0, "landed": 0, "not under canopy": 0}
     zero = aero._replace(**{name: 0.0 for name in coefficient_names(canopy)})
     for j in range(len(accel)):
@@ -283,7 +330,7 @@ def flight_samples(canopy, payload_mass_kg, cols):
         if phase is not None and any(p != "flying" for p in phase[i - 2:i + 3]):  # freefall, opening (jump.py)
             skipped["not under canopy"] += 1
             continue
-        if i < 3 or i + 4 > len(toggles) or np.ptp(toggles[i - 3:i + 4], axis=0).max() > 0.0:
+        if i < 3 or i + 4 > len(toggles) or np.abs(np.diff(toggles[i - 3:i + 4], axis=0)).max() > held_step:
             skipped["toggles moving"] += 1
             continue
         left, right = toggles[i]
@@ -338,8 +385,9 @@ def identify_in_flight(canopy, payload_mass_kg, cols, source):
     x, scales = design_matrix(aero, names, samples)
     y = np.concatenate([load * w for load, w in zip(loads, scales)])
     described = (f"flight {source}: {len(samples)} samples of attached flow with the toggles held "
-                 f"(skipped {', '.join(f'{n} {k}' for k, n in skipped.items())})")
-    return least_squares(x, y, names), described
+                 f"(skipped {', '.join(f'{n} {k}' for k, n in skipped.items())}), each value checked against "
+                 "the two halves' own")
+    return checked_by_halves(x, y, names, least_squares(x, y, names)), described
 
 
 def read_flight(source):

@@ -4,6 +4,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -73,6 +74,43 @@ def test_a_runner_flight_with_varied_toggles_recovers_ra1(tmp_path):
     # a glide at a few degrees of alpha cannot split the drag polar: it says so, and gives the sum
     assert {"CD0", "CD_alpha", "CD_alpha2"} <= set(found["not_identifiable"])
     assert any(key.startswith("CD0 +") for key in found["combinations"])
+
+
+def test_a_flight_with_toggles_changed_every_10_to_40_s_recovers_ra1_checked_by_its_halves(tmp_path):
+    """A trainee's flight: a setting held 10-40 s, then a 1 s stroke to the next (issue 23: at 0.7, such
+    a flight used 13 % of its rows and reported combinations 10-40 times off with tiny standard errors).
+    Every reported value within 5 % of the file's, and the halves' check leaves the well-excited ones."""
+    flight, out = tmp_path / "flight.csv", tmp_path / "ra1.yaml"
+    assert run_scenario(REPO / "test" / "data" / "ra1_held_toggles.yaml", "--out", flight).returncode == 0
+    result = identify(CONFIG / "canopies" / "ra1.yaml", "--payload-mass-kg", 80, "--out", out, "--from", flight)
+    assert result.returncode == 0, result.stderr
+    found = estimates(out)
+    assert found["rows"] >= 6 * 25_000  # most of the 30,000 states: held toggles are the flight
+    assert len(found["derivatives"]) >= 15
+    for name, entry in [*found["derivatives"].items(), *found["combinations"].items()]:
+        assert abs(entry["value"] - entry["canopy_file_value"]) <= 0.05 * abs(entry["canopy_file_value"]), name
+    assert "checked against the two halves" in found["data"]
+
+
+def test_a_flight_whose_toggles_only_ramp_is_refused_not_fitted(tmp_path):
+    flight, out = tmp_path / "flight.csv", tmp_path / "ra1.yaml"
+    assert run_scenario(REPO / "test" / "data" / "ra1_ramped_toggles.yaml", "--out", flight).returncode == 0
+    result = identify(CONFIG / "canopies" / "ra1.yaml", "--payload-mass-kg", 80, "--out", out, "--from", flight)
+    assert result.returncode == 2 and "usable samples" in result.stderr and "toggles moving" in result.stderr
+    assert not out.exists()
+
+
+def test_the_halves_check_moves_a_value_the_halves_disagree_on_to_not_determined():
+    from parafoil_sim_ros.identify import checked_by_halves, least_squares
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(size=(2, 600))
+    x = np.column_stack([a, b])
+    # y fixes the first coefficient (2) throughout; the second's effect changes sign half way, as a
+    # load the model lacks would make it: one fit of the whole is confident, the halves disagree
+    y = 2.0 * a + np.concatenate([0.5 * b[:300], -0.5 * b[300:]])
+    estimate = checked_by_halves(x, y, ["first", "second"], least_squares(x, y, ["first", "second"]))
+    assert estimate.values["first"] == pytest.approx(2.0, rel=1e-2)
+    assert "second" not in estimate.values and estimate.not_identifiable["second"].startswith("not determined")
 
 
 @pytest.mark.usefixtures("ros")
