@@ -3,9 +3,11 @@
 One table serves both the headless runner and the bag tools, so the columns are named once.
 """
 import csv
+import io
 
 import numpy as np
 
+from parafoil_sim_ros import input_limits
 from parafoil_sim_ros.frames import enu_states
 from parafoil_sim_ros.model.observation import (ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_RHO,
                                                 ROW_STALL_FRACTION, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT)
@@ -51,14 +53,42 @@ def write_csv(path, flight):
         stream.writelines(ROW_FORMAT % (*values, *texts) for values, texts in zip(numbers.tolist(), words.tolist()))
 
 
+# The CSV of the longest run a scenario allows (scenario.MAX_STEPS) is about 130 MB.
+MAX_CSV_BYTES = 1 << 30
+
+
 def read_csv(path):
-    """{column name: array} of a CSV written by write_csv: numbers as floats, TEXT_COLUMNS as str."""
-    with open(path, newline="") as stream:
-        reader = csv.reader(stream)
-        header = next(reader)
-        lines = list(reader)
-    return {name: np.array([line[i] for line in lines], dtype=str if name in TEXT_COLUMNS else float)
-            for i, name in enumerate(header)}
+    """{column name: array} of a CSV written by write_csv: numbers as floats, TEXT_COLUMNS as str.
+    Raises OSError, or ValueError naming the line and column of what is not such a CSV."""
+    try:
+        with io.TextIOWrapper(input_limits.open_regular(path, MAX_CSV_BYTES), newline="") as stream:
+            reader = csv.reader(stream)
+            header = next(reader, None)
+            lines = list(reader)
+    except (input_limits.InputTooLarge, UnicodeDecodeError, csv.Error) as error:
+        raise ValueError(f"{path}: not a flight CSV: {error}") from None
+    if not header:
+        raise ValueError(f"{path}: empty, no header line")
+    for number, line in enumerate(lines, start=2):
+        if len(line) != len(header):
+            raise ValueError(f"{path}: line {number} has {len(line)} values, the header {len(header)}")
+    out = {}
+    for i, name in enumerate(header):
+        values = [line[i] for line in lines]
+        try:
+            out[name] = np.array(values, dtype=str if name in TEXT_COLUMNS else float)
+        except ValueError:
+            number, bad = next((n, v) for n, v in enumerate(values, start=2) if not _is_number(v))
+            raise ValueError(f"{path}: line {number}, column {name}: {input_limits.excerpt(bad)} is not a number") from None
+    return out
+
+
+def _is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
 
 
 def stages(cols):

@@ -72,6 +72,10 @@ STALL_MARGIN_RAD = math.radians(1.0)
 # second) give consistently biased estimates (Cm_q 15 % low, Cm_delta_s 8 % high, with both halves
 # agreeing), a model-data mismatch this regression does not explain yet.
 HELD_TOGGLE_RATE_PER_S = 0.001
+# The flight_log columns a flight's samples are made of.
+FLIGHT_COLUMNS = ("north_m", "east_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad", "vel_east_mps", "vel_north_mps",
+                  "vel_up_mps", "p_radps", "q_radps", "r_radps", "wind_east_mps", "wind_north_mps", "wind_up_mps",
+                  "rho_kgpm3", "toggle_left", "toggle_right", "landed")
 LOAD_ROWS = 6  # rows of the design matrix a sample: [force; moment]
 # A value is reported only if the flight's halves, fitted alone, give it within this fraction of each
 # other (a choice of this project: on held-toggle flights the well-determined coefficients agree to
@@ -320,10 +324,15 @@ def flight_samples(canopy, payload_mass_kg, cols):
     toggles = np.column_stack([cols["toggle_left"], cols["toggle_right"]])
     stall, phase = cols.get("stall_fraction"), cols.get("phase")
     held_step = HELD_TOGGLE_RATE_PER_S * dt
-    samples, loads, skipped = [], [], {"stalled": 0, "toggles moving": 0, "landed": 0, "not under canopy": 0}
+    finite = np.all(np.isfinite(np.column_stack([cols[name] for name in FLIGHT_COLUMNS])), axis=1)
+    samples, loads, skipped = [], [], {"stalled": 0, "toggles moving": 0, "landed": 0, "not under canopy": 0,
+                                       "not finite": 0}
     zero = aero._replace(**{name: 0.0 for name in coefficient_names(canopy)})
     for j in range(len(accel)):
         i = j + 2
+        if not finite[max(i - 3, 0):i + 4].all():  # a damaged or hand-edited row: nothing to difference
+            skipped["not finite"] += 1
+            continue
         if cols["landed"][max(i - 2, 0):i + 3].max() > 0:
             skipped["landed"] += 1
             continue
@@ -409,10 +418,9 @@ def read_flight(source):
     from .flight_log import read_csv
     try:
         cols = read_csv(path)
-    except (OSError, ValueError, StopIteration) as error:
+    except (OSError, ValueError) as error:
         raise IdentifyError(f"{source}: cannot read the flight: {error}") from None
-    missing = [name for name in ("t_s", "roll_rad", "vel_north_mps", "p_radps", "wind_east_mps", "rho_kgpm3",
-                                 "toggle_left", "landed") if name not in cols]
+    missing = [name for name in ("t_s", *FLIGHT_COLUMNS) if name not in cols]
     if missing:
         raise IdentifyError(f"{source}: not a parafoil-sim-run CSV (no column {missing[0]})")
     return cols

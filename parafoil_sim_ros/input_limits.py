@@ -31,16 +31,25 @@ def excerpt(value, limit=EXCERPT_CHARS):
     return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
 
 
+def open_regular(path, max_bytes):
+    """A binary stream of a regular file of at most max_bytes, for a reader that streams it. Raises
+    OSError (as open does) or InputTooLarge, a device or pipe refused before it is read."""
+    stream = open(path, "rb", opener=lambda name, flags: os.open(name, flags | os.O_NONBLOCK))
+    info = os.fstat(stream.fileno())
+    if not stat.S_ISREG(info.st_mode) or info.st_size > max_bytes:
+        stream.close()
+        raise InputTooLarge("not a regular file" if not stat.S_ISREG(info.st_mode)
+                            else f"larger than {max_bytes} bytes")
+    return stream
+
+
 def read_text(path):
     """The UTF-8 text of a regular file of at most MAX_FILE_BYTES. Raises OSError (as open does),
     InputTooLarge, or UnicodeDecodeError; a device or pipe (/dev/zero, a FIFO) is refused before it is
     read, since reading it may never end."""
-    with open(path, "rb", opener=lambda name, flags: os.open(name, flags | os.O_NONBLOCK)) as stream:
-        mode = os.fstat(stream.fileno()).st_mode
-        if not stat.S_ISREG(mode):
-            raise InputTooLarge("not a regular file")
+    with open_regular(path, MAX_FILE_BYTES) as stream:
         data = stream.read(MAX_FILE_BYTES + 1)
-    if len(data) > MAX_FILE_BYTES:
+    if len(data) > MAX_FILE_BYTES:  # it grew since
         raise InputTooLarge(f"larger than {MAX_FILE_BYTES} bytes")
     return data.decode("utf-8")
 
@@ -104,6 +113,16 @@ def load_yaml(text):
         return loader.construct_document(node)
     finally:
         loader.dispose()
+
+
+def yaml_error_text(error):
+    """A YAMLError as one line: what is wrong and where (PyYAML's own text adds the line's snippet
+    over several lines)."""
+    if isinstance(error, yaml.MarkedYAMLError):
+        where = error.problem_mark or error.context_mark
+        what = "; ".join(part for part in (error.context, error.problem) if part)
+        return f"{what} (line {where.line + 1}, column {where.column + 1})" if where else what
+    return " ".join(str(error).split())
 
 
 def load_json(text):

@@ -155,3 +155,67 @@ def test_every_shipped_file_is_within_the_limits():
     for path in sorted(CONFIG.rglob("*.yaml")):
         assert path.stat().st_size < input_limits.MAX_FILE_BYTES / 100, path
         input_limits.load_yaml(input_limits.read_text(path))
+
+
+def run_main(main, argv, capsys):
+    """(exit code, stderr) of a tool's main() in this process; anything escaping it fails the test."""
+    try:
+        rc = main([str(a) for a in argv])
+    except SystemExit as exit_:
+        rc = exit_.code
+    return rc, capsys.readouterr().err
+
+
+def test_identify_ends_every_damaged_flight_csv_with_one_line(tmp_path, capsys):
+    from parafoil_sim_ros import identify
+    from test_batch import scenario
+    flight = tmp_path / "flight.csv"
+    run = subprocess.run([rh.command("parafoil-sim-run"), str(scenario(tmp_path, turbulence=False)), "--out", flight],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    data = flight.read_bytes()
+    rng = __import__("random").Random(23)
+    lines = data.split(b"\r\n")
+    mutations = {
+        "intact": data,
+        "empty": b"",
+        "header_only": lines[0] + b"\r\n",
+        "ragged_row": b"\r\n".join(lines[:50] + [lines[50] + b",1.0"] + lines[51:]),
+        "word_for_a_number": b"\r\n".join(lines[:50] + [lines[50].replace(b",", b",abc,", 1)[: len(lines[50]) + 3]]
+                                          + lines[51:]),
+        "nan_row": b"\r\n".join(lines[:80] + [b",".join([b"nan"] * (lines[80].count(b",") + 1))] + lines[81:]),
+        "cut_mid_line": data[: len(data) // 2],
+        "binary": bytes(rng.randrange(256) for _ in range(4000)),
+        "not_a_flight": b"a,b,c\r\n1,2,3\r\n",
+    }
+    for i in range(8):
+        flipped = bytearray(data)
+        flipped[rng.randrange(len(data))] ^= 1 << rng.randrange(8)
+        mutations[f"flip_{i}"] = bytes(flipped)
+    for name, content in mutations.items():
+        path = tmp_path / f"{name}.csv"
+        path.write_bytes(content)
+        out = tmp_path / f"{name}.yaml"
+        rc, err = run_main(identify.main, [CONFIG / "canopies" / "ra1.yaml", "--payload-mass-kg", 80, "--out", out,
+                                           "--from", path], capsys)
+        assert rc in (0, 2), (name, rc, err)
+        if name == "intact":
+            assert rc == 0, err
+        elif rc == 2:
+            assert err.count("\n") == 1 and err.startswith("parafoil-identify: ") and len(err) < 400, (name, err)
+            assert not out.exists(), name
+    for path in ("/dev/zero", tmp_path):
+        rc, err = run_main(identify.main, [CONFIG / "canopies" / "ra1.yaml", "--payload-mass-kg", 80, "--out",
+                                           tmp_path / "x.yaml", "--from", path], capsys)
+        assert rc == 2 and err.count("\n") == 1, (path, err)
+
+
+@pytest.mark.parametrize("case", sorted(HOSTILE_YAML))
+def test_a_hostile_sweep_file_ends_the_batch_with_one_line_and_nothing_written(case, tmp_path, capsys):
+    from parafoil_sim_ros import batch
+    text, expected = HOSTILE_YAML[case]
+    path = tmp_path / "sweep.yaml"
+    path.write_text(text)
+    rc, err = run_main(batch.main, [path, "--out", tmp_path / "out"], capsys)
+    assert rc == 2 and expected in err and err.count("\n") == 1 and len(err) < 500, err
+    assert not (tmp_path / "out").exists()

@@ -55,7 +55,7 @@ def yaml_mapping(text, path, error_cls):
     try:
         raw = input_limits.load_yaml(text)
     except yaml.YAMLError as error:
-        raise error_cls(f"{path}: not valid YAML: {error}") from None
+        raise error_cls(f"{path}: not valid YAML: {input_limits.yaml_error_text(error)}") from None
     except input_limits.InputTooLarge as error:
         raise error_cls(f"{path}: {error}") from None
     if not isinstance(raw, dict):
