@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .model.compiled import compiled
 from .model.rotation import euler_angles, euler_from_quaternion, quaternion_multiply, quaternion_product
-from numba import njit  # noqa: E402,I001  (after the model package: it imports numba with Ctrl-C held)
 
 __all__ = ["EnuState", "enu_state", "enu_states", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
 
@@ -21,17 +21,17 @@ Q_NED_TO_ENU = np.array([0.0, SQRT_HALF, SQRT_HALF, 0.0])
 Q_FLU_TO_FRD = np.array([0.0, 1.0, 0.0, 0.0])
 
 
-@njit(cache=True)
+@compiled
 def _ned_to_enu(v_ned):
     return np.array([v_ned[1], v_ned[0], -v_ned[2]])
 
 
-@njit(cache=True)
+@compiled
 def _frd_to_flu(v_frd):
     return np.array([v_frd[0], -v_frd[1], -v_frd[2]])
 
 
-@njit(cache=True)
+@compiled
 def _q_flu_to_enu(q_b2n):
     q = quaternion_product(quaternion_product(Q_NED_TO_ENU, q_b2n), Q_FLU_TO_FRD)
     return q if q[0] >= 0.0 else -q  # one sign for the same rotation, so outputs compare
@@ -87,7 +87,7 @@ ENU_VELOCITY, ENU_VELOCITY_FLU, ENU_OMEGA, ENU_V_AIR, ENU_WIND = (slice(10, 13),
 ENU_WIDTH = 25
 
 
-@njit(cache=True)
+@compiled
 def enu_table(rows, origin_enu_m):
     """Steps' rows (model.observation ROW_*, shape (n, ROW_WIDTH)) in REP-103 frames, (n, ENU_WIDTH)."""
     table = np.empty((rows.shape[0], ENU_WIDTH))

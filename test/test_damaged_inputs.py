@@ -219,3 +219,36 @@ def test_a_hostile_sweep_file_ends_the_batch_with_one_line_and_nothing_written(c
     rc, err = run_main(batch.main, [path, "--out", tmp_path / "out"], capsys)
     assert rc == 2 and expected in err and err.count("\n") == 1 and len(err) < 500, err
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("canopy_file, mass_kg", [("ghoreyshi_closed_inlet.yaml", 80), ("ra1.yaml", 80),
+                                                  ("g12.yaml", 100)])
+def test_extreme_canopy_values_end_the_runner_with_one_line_never_a_traceback(canopy_file, mass_kg, tmp_path, capsys):
+    """Every number of a shipped canopy set, one at a time, to 0, its negative, a thousand times it or
+    +-1e6: refused by the file's rules, no steady glide, a diverged step, or a flight; never an
+    exception from inside a compiled step (ZeroDivisionError was, before numpy's error model)."""
+    import random
+    import yaml
+    from parafoil_sim_ros import run_scenario
+    text = (CONFIG / "canopies" / canopy_file).read_text()
+    keys = yaml.safe_load(text)
+    numbers = [(section, key) for section in ("aerodynamics", "geometry", "mass") for key, value in
+               (keys.get(section) or {}).items() if isinstance(value, (int, float)) and not isinstance(value, bool)]
+    rng = random.Random(canopy_file)
+    outcomes = set()
+    for section, key in rng.sample(numbers, min(12, len(numbers))):
+        value = keys[section][key]
+        for new in rng.sample([0.0, -value, value * 1e3, 1e6, -1e6], 2):
+            edited = yaml.safe_load(text)
+            edited[section][key] = new
+            canopy = tmp_path / "canopy.yaml"
+            canopy.write_text(yaml.safe_dump(edited))
+            scenario = tmp_path / "scenario.yaml"
+            scenario.write_text(yaml.safe_dump({"canopy": str(canopy), "payload_mass_kg": mass_kg,
+                                                "initial": {"altitude_m": 500}, "duration_s": 3,
+                                                "toggles": [[0, 0, 0], [1, 0.5, 0], [2, 1, 1]]}))
+            rc, err = run_main(run_scenario.main, [scenario, "--out", tmp_path / "flight.csv"], capsys)
+            assert rc in (0, 2), (key, new, rc, err)
+            assert rc == 0 or (err.count("\n") == 1 and len(err) < 600), (key, new, err)
+            outcomes.add(rc)
+    assert 0 in outcomes  # some edits still fly: the refusals are the edits'

@@ -50,7 +50,7 @@ from collections import namedtuple
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 from .canopy import Aerodynamics, RoundAerodynamics, StabilityDerivatives
 from .rotation import cross
@@ -108,13 +108,13 @@ def stall_law(stall):
             stall.separation_lag_chords, stall.reattachment_lag_chords)
 
 
-@njit(cache=True)
+@compiled
 def stall_angle(alpha_stall_rad, drop_full_brake_rad, delta_s):
     """alpha_stall(delta_s) [rad], the canopy angle where the attached flow separates (module docstring)."""
     return alpha_stall_rad - drop_full_brake_rad * delta_s
 
 
-@njit(cache=True)
+@compiled
 def stall_step(law, separated, fraction, alpha_c_rad, delta_s, airspeed_mps, chord_m, dt_s):
     """(separated, separated fraction) after dt_s at canopy angle of attack alpha_c_rad (module
     docstring), from (separated, fraction) now; law is stall_law's."""
@@ -136,7 +136,7 @@ def advance_stall(stall, state, alpha_c_rad, delta_s, airspeed_mps, chord_m, dt_
                                   airspeed_mps, chord_m, dt_s))
 
 
-@njit(cache=True)
+@compiled
 def air_angles(v_air_frd):
     """(airspeed [m/s], alpha [rad], beta [rad]) of an air-relative velocity in body axes."""
     u, v, w = v_air_frd[0], v_air_frd[1], v_air_frd[2]
@@ -146,13 +146,13 @@ def air_angles(v_air_frd):
     return airspeed, math.atan2(w, u), math.asin(max(-1.0, min(1.0, v / airspeed)))
 
 
-@njit(cache=True)
+@compiled
 def canopy_air_velocity(r_canopy_from_cg_m, v_air_cg_frd, omega_frd):
     """Air-relative velocity of the canopy's aerodynamic centre (its angles drive the polar and the stall)."""
     return v_air_cg_frd + cross(omega_frd, r_canopy_from_cg_m)
 
 
-@njit(cache=True)
+@compiled
 def separated_polar(cd_max, alpha_c, alpha_stall, cl_stall, cd_stall):
     """(CL, CD) of the separated flow at canopy angle alpha_c, Viterna & Corrigan (1982): the plate's
     normal force cd_max sin(alpha) plus the terms (A2, B2) that meet the attached polar's (cl_stall,
@@ -168,7 +168,7 @@ def separated_polar(cd_max, alpha_c, alpha_stall, cl_stall, cd_stall):
             cd_max * sin_a * sin_a + b2 * forward)
 
 
-@njit(cache=True)
+@compiled
 def separated_blend(aero, alpha_c, delta_s, sigma, attached, at_stall):
     """(CL, CD, Cm) of the attached polar blended by the separated fraction sigma into the separated
     flow's (module docstring). attached is the attached polar's (CL, CD, Cm) at alpha_c, at_stall
@@ -182,14 +182,14 @@ def separated_blend(aero, alpha_c, delta_s, sigma, attached, at_stall):
             (1.0 - sigma) * cm_attached + sigma * (aero.Cm_post_stall + aero.Cm_post_stall_delta_s * delta_s))
 
 
-@njit(cache=True)
+@compiled
 def lift_drag(aero, alpha_c, delta_s):
     """(CL, CD) of the attached Lingard polar (module docstring) at canopy angle alpha_c."""
     return (aero.CL0 + aero.CL_alpha * alpha_c + aero.CL_delta_s * delta_s,
             aero.CD0 + aero.CD_alpha * alpha_c + aero.CD_alpha2 * alpha_c ** 2 + aero.CD_delta_s * delta_s)
 
 
-@njit(cache=True)
+@compiled
 def lift_direction(v_canopy):
     """Unit lift direction, normal to the air velocity in the body x-z plane (zero when edge-on)."""
     u, w = v_canopy[0], v_canopy[2]
@@ -199,7 +199,7 @@ def lift_direction(v_canopy):
     return np.array([w / uw, 0.0, -u / uw])
 
 
-@njit(cache=True)
+@compiled
 def wind_axes_force(v_canopy, airspeed, q_s, cl, cd, cy):
     """Force [N], FRD: lift q_s CL normal to the air velocity in the body x-z plane, drag q_s CD
     opposite to it, side force q_s CY along body y."""
@@ -208,7 +208,7 @@ def wind_axes_force(v_canopy, airspeed, q_s, cl, cd, cy):
     return force
 
 
-@njit(cache=True)
+@compiled
 def canopy_axis_rates(rigging_angle_rad, omega_frd):
     """(p, q, r) [rad/s] in canopy axes, T(mu) omega."""
     cos_mu, sin_mu = math.cos(rigging_angle_rad), math.sin(rigging_angle_rad)
@@ -216,14 +216,14 @@ def canopy_axis_rates(rigging_angle_rad, omega_frd):
             sin_mu * omega_frd[0] + cos_mu * omega_frd[2])
 
 
-@njit(cache=True)
+@compiled
 def canopy_moment_to_body(rigging_angle_rad, roll, pitch, yaw):
     """T(mu)^T of a canopy-axis moment (roll, pitch, yaw) [N m]: its body components."""
     cos_mu, sin_mu = math.cos(rigging_angle_rad), math.sin(rigging_angle_rad)
     return np.array([cos_mu * roll + sin_mu * yaw, pitch, -sin_mu * roll + cos_mu * yaw])
 
 
-@njit(cache=True)
+@compiled
 def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, delta_s, delta_a, sigma):
     """Canopy force [N] and moment [N m] about the c.g., FRD.
 
@@ -257,7 +257,7 @@ def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, d
     return force, moment + cross(r_canopy_from_cg_m, force)
 
 
-@njit(cache=True)
+@compiled
 def payload_loads(aero, r_payload_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3):
     """Payload drag force [N] and its moment about the c.g. [N m], FRD; v_air_cg_frd is the c.g.
     velocity relative to the air at the payload."""

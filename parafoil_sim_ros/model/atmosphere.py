@@ -10,7 +10,7 @@ Two laws, chosen by name (scenario key ``atmosphere``):
 import math
 from dataclasses import dataclass
 
-from numba import njit
+from .compiled import compiled
 
 T0_K = 288.15
 P0_PA = 101325.0
@@ -35,7 +35,7 @@ class AirState:
     temperature_k: float
 
 
-@njit(cache=True)
+@compiled
 def geopotential_altitude_m(altitude_m):
     """H = r0 h / (r0 + h) (ISA 1976 eq. 18)."""
     return EARTH_RADIUS_M * altitude_m / (EARTH_RADIUS_M + altitude_m)
@@ -47,7 +47,7 @@ ISA, SEED_LINEAR, UNIFORM_SEA_LEVEL = 0, 1, 2
 LAWS = {"isa": ISA, "seed_linear": SEED_LINEAR, "uniform_sea_level": UNIFORM_SEA_LEVEL}
 
 
-@njit(cache=True)
+@compiled
 def air_values(law, altitude_m):
     """(rho [kg/m^3], pressure [Pa], temperature [K]) of a law at altitude_m.
 

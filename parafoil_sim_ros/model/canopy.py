@@ -44,6 +44,13 @@ class Geometry(FileSection):
     arc_height_m: NON_NEGATIVE
     rigging_angle_rad: RIGGING_ANGLE
 
+    @model_validator(mode="after")
+    def _a_wing_thinner_than_its_chord(self):
+        # Lissaman & Brown's apparent masses (mass_properties) hold for t/c < 1 (their 1 - (t/c)^2 terms)
+        if self.thickness_m >= self.chord_m:
+            raise ValueError(f"thickness_m ({self.thickness_m:g}) must be less than chord_m ({self.chord_m:g})")
+        return self
+
 
 class RoundGeometry(FileSection):
     """An axisymmetric canopy: its symmetry axis is body z, the apex up (-z)."""

@@ -46,7 +46,7 @@ heave from rest (docs/model.md section 2).
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 from .aerodynamics import DERIVATIVES, ROUND, air_angles, canopy_air_velocity, canopy_loads, payload_loads
 from .atmosphere import G0_MPS2
@@ -106,7 +106,7 @@ def step_inputs(mass_props, rho_kgpm3, wind, delta_s=0.0, delta_a=0.0, stall_fra
                       inverse, **verification)
 
 
-@njit(cache=True)
+@compiled
 def point_wind(x, c_b2n, v_ned, omega, r_from_cg_m, wind, tau_s):
     """(wind NED, its rate along the path) at the body point r_from_cg_m (FRD) of state x."""
     offset_ned = matvec(c_b2n, r_from_cg_m)
@@ -114,7 +114,7 @@ def point_wind(x, c_b2n, v_ned, omega, r_from_cg_m, wind, tau_s):
     return wind_at(wind, -(x[2] + offset_ned[2]), -point_velocity_ned[2], tau_s)
 
 
-@njit(cache=True)
+@compiled
 def air_data(x, mass_props, wind, tau_s):
     """What an observation reports of the air, in one compiled call: (wind at the canopy NED [m/s],
     c.g. velocity relative to it FRD [m/s], (airspeed, alpha, beta) there, and the canopy's own
@@ -128,7 +128,7 @@ def air_data(x, mass_props, wind, tau_s):
     return wind_canopy, v_air, air_angles(v_air), (canopy_airspeed, canopy_alpha)
 
 
-@njit(cache=True)
+@compiled
 def canopy_generalized_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction):
     """Any canopy type's (force [N], moment [N m]) about the c.g., FRD, and a derivative canopy's
     angle-rate terms (g_alpha, g_beta, n_alpha, n_beta, r_ref; empty arrays for the other types)."""
@@ -142,7 +142,7 @@ def canopy_generalized_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, d
     return force, moment, none, none, none, none, none
 
 
-@njit(cache=True)
+@compiled
 def state_derivative(x, tau_s, mass_props, aero, inputs):
     """dx/dt, shape (13,), of the module docstring, tau_s into the step; pure: no caches, no
     mutation of x. The slices are state.py's layout, written out because compiled code takes

@@ -8,7 +8,7 @@ section II.1 (classic RK4: Table 1.2, left).
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 from .equations_of_motion import state_derivative
 
@@ -30,7 +30,7 @@ CLASSIC_RK4 = ButcherTable(
 )
 
 
-@njit(cache=True)
+@compiled
 def propagate(x, h, table, mass_props, aero, inputs):
     """Advance the state x, shape (13,), by one step h [s] of the explicit Runge-Kutta method
     of a ButcherTable; the quaternion is renormalised after the step.

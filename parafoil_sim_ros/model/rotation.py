@@ -11,10 +11,10 @@ eqs. 1.8-13 (DCM from quaternion) and 1.8-15 (quaternion kinematics).
 import math
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 
-@njit(cache=True)
+@compiled
 def dcm_body_to_ned(q_b2n):
     """Direction-cosine matrix C_b2n, shape (3, 3), from a unit quaternion, shape (4,)."""
     w, x, y, z = q_b2n
@@ -25,7 +25,7 @@ def dcm_body_to_ned(q_b2n):
     ])
 
 
-@njit(cache=True)
+@compiled
 def quaternion_rate(q_b2n, omega_b2n_frd):
     """dq/dt = 0.5 * q (x) [0, omega], shape (4,) [1/s] (Stevens & Lewis eq. 1.8-15)."""
     w, x, y, z = q_b2n
@@ -51,7 +51,7 @@ def quaternion_from_euler(roll_rad, pitch_rad, yaw_rad):
     ])
 
 
-@njit(cache=True)
+@compiled
 def euler_angles(q_b2n):
     """(roll, pitch, yaw) [rad] of the 3-2-1 sequence of a unit quaternion (4,); pitch is clipped at
     +-pi/2, never NaN."""
@@ -66,7 +66,7 @@ def euler_from_quaternion(q_b2n):
     return euler_angles(np.asarray(q_b2n, dtype=float))
 
 
-@njit(cache=True)
+@compiled
 def heading_of(q_b2n):
     """NED yaw [rad] of a unit quaternion, shape (4,) (the Euler yaw, without forming the other two)."""
     w, x, y, z = q_b2n[0], q_b2n[1], q_b2n[2], q_b2n[3]
@@ -78,7 +78,7 @@ def heading_rad(q_b2n):
     return heading_of(np.asarray(q_b2n, dtype=float))
 
 
-@njit(cache=True)
+@compiled
 def point_down_m(x, r_from_cg_m):
     """NED down coordinate [m] of the body point r_from_cg_m (FRD) of state x (row 3 of C_b2n)."""
     w, qx, qy, qz = x[3], x[4], x[5], x[6]
@@ -86,7 +86,7 @@ def point_down_m(x, r_from_cg_m):
             + (1.0 - 2.0 * (qx * qx + qy * qy)) * r_from_cg_m[2])
 
 
-@njit(cache=True)
+@compiled
 def quaternion_product(a, b):
     """Hamilton product a (x) b of two quaternions, shape (4,)."""
     aw, ax, ay, az = a[0], a[1], a[2], a[3]
@@ -104,19 +104,19 @@ def quaternion_multiply(a, b):
     return quaternion_product(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
 
 
-@njit(cache=True)
+@compiled
 def skew(r):
     """Cross-product matrix S(r) with S(r) @ v == np.cross(r, v)."""
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
 
-@njit(cache=True)
+@compiled
 def cross(a, b):
     """a x b for 3-vectors."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
-@njit(cache=True)
+@compiled
 def matvec(a, v):
     """a @ v for a small dense matrix (no BLAS call; a 3x3 or 6x6 product is cheaper inline)."""
     out = np.zeros(a.shape[0])
@@ -126,7 +126,7 @@ def matvec(a, v):
     return out
 
 
-@njit(cache=True)
+@compiled
 def matvec_transposed(a, v):
     """a.T @ v for a small dense matrix, e.g. C_b2n' v_ned = v_frd."""
     out = np.zeros(a.shape[1])

@@ -37,7 +37,7 @@ enclosed_air_volume_m3) moves with it as a solid hemisphere of that volume would
 import math
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 from .aerodynamics import MIN_AIRSPEED_MPS
 from .rotation import cross
@@ -59,14 +59,14 @@ def enclosed_air_per_rho(geometry, volume_m3):
     return np.full(3, float(volume_m3)), np.array([across, across, 0.4 * volume_m3 * radius ** 2])
 
 
-@njit(cache=True)
+@compiled
 def apex_direction(riser_tilt_full_rad, delta_a):
     """Unit vector a of the canopy's axis toward the apex, FRD (module docstring)."""
     tilt = riser_tilt_full_rad * delta_a
     return np.array([0.0, math.sin(tilt), -math.cos(tilt)])
 
 
-@njit(cache=True)
+@compiled
 def round_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, delta_a):
     """Round canopy force [N] and moment [N m] about the c.g., FRD (module docstring).
 

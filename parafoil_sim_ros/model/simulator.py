@@ -23,7 +23,7 @@ The generalized mass is inverted in Python between calls, when rho has moved (MA
 import math
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 from scipy.optimize import fsolve
 
 from .aerodynamics import ATTACHED, ROUND, StallState, aero_parameters, stall_law, stall_step
@@ -44,6 +44,11 @@ DEFAULT_STEP_S = 0.01
 # last inversion (about every metre of altitude in the ISA): apparent mass tracks rho to 1e-4.
 RHO_REFACTOR_TOLERANCE = 1e-4
 TRIM_TOLERANCE = 1e-9
+
+
+class NoSteadyGlide(ValueError):
+    """A canopy and payload with no steady glide to start from (their coefficients or geometry give
+    none): a bad canopy file, refused like one."""
 
 
 class SimulationDiverged(RuntimeError):
@@ -317,7 +322,7 @@ NO_MALFUNCTION = (0.0, 0.0, True)
 ZERO_3 = np.zeros(3)
 
 
-@njit(cache=True)
+@compiled
 def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s):
     """|a - g| / g over a step: the specific force the payload feels, in g (1 in steady flight)."""
     accel = (v_after_ned_mps - v_before_ned_mps) / dt_s
@@ -325,7 +330,7 @@ def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s):
     return math.sqrt(accel[0] ** 2 + accel[1] ** 2 + accel[2] ** 2) / G0_MPS2
 
 
-@njit(cache=True)
+@compiled
 def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m,
                    mass_props, aero, mass, mass_rho_kgpm3, table, controls, stall, edges, dt_s):
     """The frame, compiled: up to len(commands) steps of the models in order (module docstring),
@@ -432,6 +437,6 @@ def trim_glide(aero, mass_props, rho_kgpm3, delta_s=0.0):
         guess = [speed, 0.1 * speed, -0.15]
     solution, info, status, message = fsolve(residual, guess, full_output=True, xtol=1e-12)
     if status != 1 or max(abs(r) for r in info["fvec"]) > TRIM_TOLERANCE * max(1.0, weight):
-        raise RuntimeError(f"no steady glide found (delta_s {delta_s}): {message}")
+        raise NoSteadyGlide(f"no steady glide found (delta_s {delta_s}): {' '.join(message.split())}")
     u, w, pitch = solution
     return np.array([u, 0.0, w]), float(pitch)

@@ -32,14 +32,14 @@ Woodbury identity with the inverse M it already has.
 import math
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 from .aerodynamics import (MIN_AIRSPEED_MPS, air_angles, canopy_axis_rates, canopy_moment_to_body, lift_direction,
                            separated_blend, stall_angle, wind_axes_force)
 from .rotation import cross
 
 
-@njit(cache=True)
+@compiled
 def moment_reference_from_cg(aero, r_canopy_from_cg_m):
     """c.g. -> quarter chord [m], FRD: the canopy centre plus the offset along the chord, whose body
     direction is T(mu)' e_x = (cos mu, 0, -sin mu)."""
@@ -48,7 +48,7 @@ def moment_reference_from_cg(aero, r_canopy_from_cg_m):
     return r_canopy_from_cg_m + np.array([d * math.cos(mu), 0.0, -d * math.sin(mu)])
 
 
-@njit(cache=True)
+@compiled
 def angle_rate_rows(v_ref):
     """(n_alpha, n_beta), arrays (3,): alpha_dot = n_alpha . dv/dt, beta_dot = n_beta . dv/dt of the
     body components of an air velocity v_ref (module docstring)."""
@@ -62,14 +62,14 @@ def angle_rate_rows(v_ref):
             np.array([-u * v, uw2, -v * w]) / (speed2 * uw))
 
 
-@njit(cache=True)
+@compiled
 def attached_lift_drag(aero, alpha, q_hat, edges_sum):
     """(CL, CD) of the attached flow, eq. (1)'s longitudinal rows (module docstring)."""
     return (aero.CL0 + aero.CL_alpha * alpha + aero.CL_q * q_hat + aero.CL_delta * edges_sum,
             aero.CD0 + aero.CD_alpha * alpha + aero.CD_alpha2 * alpha * alpha + aero.CD_delta * edges_sum)
 
 
-@njit(cache=True)
+@compiled
 def derivative_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, delta_s, delta_a, sigma):
     """(force [N], moment [N m]) about the c.g. with the angle rates at zero, FRD, and the rate terms:
     (g_alpha_dot, g_beta_dot) the generalized loads [force; moment] per unit alpha_dot and beta_dot
@@ -116,7 +116,7 @@ def derivative_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, r
     return force, moment + cross(r_ref, force), g_alpha, g_beta, n_alpha, n_beta, r_ref
 
 
-@njit(cache=True)
+@compiled
 def solve_with_angle_rates(mass_matrix_inverse, rhs, g_alpha, g_beta, h_alpha, h_beta):
     """a of (M - g_alpha h_alpha' - g_beta h_beta') a = rhs by the Woodbury identity, from M^-1."""
     y = mass_matrix_inverse @ rhs
@@ -132,7 +132,7 @@ def solve_with_angle_rates(mass_matrix_inverse, rhs, g_alpha, g_beta, h_alpha, h
     return y + t1 * z_alpha + t2 * z_beta
 
 
-@njit(cache=True)
+@compiled
 def angle_rate_row(n, r_ref):
     """h (6,) with rate = h . [dv/dt, domega/dt] (+ n . g_w): [n, r_ref x n]."""
     h = np.empty(6)

@@ -18,7 +18,7 @@ Montalvo & Costello 2015: T 2.0 s, 16 cm/s of 68 cm travel).
 import math
 from dataclasses import dataclass
 
-from numba import njit
+from .compiled import compiled
 
 
 def check_toggle(name, value):
@@ -41,7 +41,7 @@ MIN, MEAN = 0, 1
 BRAKE_MAPPINGS = {"min": MIN, "mean": MEAN}
 
 
-@njit(cache=True)
+@compiled
 def deflection_values(left, right, mapping):
     """(delta_s, delta_a) of toggle positions under a brake mapping's number."""
     return (min(left, right) if mapping == MIN else 0.5 * (left + right)), right - left
@@ -52,12 +52,12 @@ def deflections(positions, brake_mapping):
     return deflection_values(positions.left, positions.right, BRAKE_MAPPINGS[brake_mapping])
 
 
-@njit(cache=True)
+@compiled
 def _follow(position, command, lag_fraction, max_change):
     return position + max(-max_change, min(max_change, lag_fraction * (command - position)))
 
 
-@njit(cache=True)
+@compiled
 def follow_commands(left, right, left_command, right_command, rate_limit_per_s, dt_s, lag_s):
     """(left, right) positions after dt_s, each moving toward its command through a first-order
     lag of lag_s (none at 0) at most rate_limit_per_s."""

@@ -33,7 +33,7 @@ from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 FT_M = 0.3048
 KT_MPS = 0.514444
@@ -90,7 +90,7 @@ def steady_wind(wind_ned_mps):
     return WindStep(np.asarray(wind_ned_mps, float), 0.0, 0.0, np.zeros(3), np.zeros(3), np.zeros(3))
 
 
-@njit(cache=True)
+@compiled
 def shear_factor_and_slope(roughness_length_m, reference_height_m, height_m):
     """(log-law factor on the horizontal mean wind [-], its height derivative [1/m]) at height_m."""
     if reference_height_m <= 0.0 or height_m >= reference_height_m:
@@ -108,7 +108,7 @@ def shear_factor(shear, height_m):
     return shear_factor_and_slope(shear.roughness_length_m, shear.reference_height_m, height_m)[0]
 
 
-@njit(cache=True)
+@compiled
 def wind_at(wind, height_m, climb_rate_mps, tau_s):
     """(wind NED [m/s], its rate of change along the point's path [m/s^2]) for a point at
     height_m above ground climbing at climb_rate_mps, tau_s seconds into the step."""
@@ -150,7 +150,7 @@ def dryden_parameters(intensity):
                             np.array(EXCEEDANCE_ALTITUDES_FT), np.array(EXCEEDANCE_SIGMA_FTPS[intensity]))
 
 
-@njit(cache=True)
+@compiled
 def scales_and_sigmas(height_m, parameters):
     """(L_u, L_w [m], sigma_u, sigma_w [m/s]) at height_m above ground (L_v = L_w, sigma_v = sigma_w).
 
@@ -187,7 +187,7 @@ def dryden_scales_and_sigmas(height_m, intensity):
     return (length_u, length_w, length_w), (sigma_u, sigma_w, sigma_w)
 
 
-@njit(cache=True)
+@compiled
 def correlation_time_s(length_m, sigma_mps, airspeed_mps):
     """Time over which a body moving at airspeed_mps through turbulence of scale length_m and
     intensity sigma_mps sees a gust decorrelate (Csanady 1963; module docstring) [s]."""
@@ -197,13 +197,13 @@ def correlation_time_s(length_m, sigma_mps, airspeed_mps):
     return lagrangian_s / math.sqrt(1.0 + (airspeed_mps * lagrangian_s / length_m) ** 2)
 
 
-@njit(cache=True)
+@compiled
 def _exact_lag(state, decay, noise):
     """One exact step of a unit-variance first-order Gauss-Markov process."""
     return decay * state + math.sqrt(1.0 - decay * decay) * noise
 
 
-@njit(cache=True)
+@compiled
 def _shaped(first, second):
     """Output of (1 + sqrt(3) T s)/(1 + T s)^2 from its two lags: y = x2 + sqrt(3)(x1 - x2); for
     unit-variance x1 its variance is 2 (the integral of |G(jw)|^2), hence 1/sqrt(2)."""
@@ -217,7 +217,7 @@ LAG_U, LAG_V1, LAG_V2, LAG_W1, LAG_W2, LAG_P, ROTATION_Q, ROTATION_R, LATERAL_BE
 FILTER_STATES = 11
 
 
-@njit(cache=True)
+@compiled
 def filters_gust_ned(filters, sigma_u, sigma_w, gust_axes_rad):
     """The linear gust [m/s] of the filter states with these intensities, NED (u along gust_axes_rad)."""
     gust_u, gust_v = sigma_u * filters[LAG_U], sigma_w * _shaped(filters[LAG_V1], filters[LAG_V2])
@@ -226,7 +226,7 @@ def filters_gust_ned(filters, sigma_u, sigma_w, gust_axes_rad):
                      sigma_w * _shaped(filters[LAG_W1], filters[LAG_W2])])
 
 
-@njit(cache=True)
+@compiled
 def _advance_pair(filters, first, second, decay, noise):
     """One exact step of the two lags of a second-order (v or w) filter, in place."""
     first_before = filters[first]
@@ -234,7 +234,7 @@ def _advance_pair(filters, first, second, decay, noise):
     filters[second] = decay * filters[second] + (1.0 - decay) * first_before
 
 
-@njit(cache=True)
+@compiled
 def advance_filters(filters, parameters, noise, height_m, airspeed_mps, gust_axes_rad, heading_rad, span_m, dt_s):
     """Advance the filter states (in place) by dt_s with unit normal noise (4,); return (gust NED
     [m/s], rotational gust FRD [rad/s]). gust_axes_rad is the bearing of the u axis (the mean
@@ -413,7 +413,7 @@ NO_SHEAR = WindShear(0.0, 0.0)
 CALM_NOISE = np.zeros((NOISE_BLOCK_STEPS, 4))  # no turbulence: no limit on the steps of one kernel call
 
 
-@njit(cache=True)
+@compiled
 def advance_wind(state, noise, height_m, airspeed_mps, heading_rad, span_m, dt_s):
     """The WindStep for the next dt_s of a WindField's kernel_state, which it advances in place by
     one step: the turbulence (with this step's unit normal noise (4,)) and a mean-wind change
