@@ -9,12 +9,12 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
 import ros_harness as rh
 from conftest import CONFIG, REPO
+from helpers.fuzz_bag_tools import BOMB as ALIAS_BOMB
 from parafoil_sim_ros import input_limits
 from parafoil_sim_ros.bags.schema import message_class
 from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy
@@ -96,8 +96,6 @@ def test_replay_never_imports_a_module_a_schema_names(fuzz_results):
 
 # -- file readers ------------------------------------------------------------------------------
 
-ALIAS_BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
-    f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join([f'*{chr(97 + i)}'] * 9)}]\n" for i in range(8))
 HOSTILE_YAML = {
     "alias_bomb": (ALIAS_BOMB, "expands to more than"),
     "self_alias": ("a: &a [*a]\n", "expands to more than"),
@@ -252,3 +250,14 @@ def test_extreme_canopy_values_end_the_runner_with_one_line_never_a_traceback(ca
             assert rc == 0 or (err.count("\n") == 1 and len(err) < 600), (key, new, err)
             outcomes.add(rc)
     assert 0 in outcomes  # some edits still fly: the refusals are the edits'
+
+
+def test_a_scenario_is_bounded_in_steps_since_a_run_keeps_every_one():
+    from parafoil_sim_ros.model.scenario import MAX_STEPS
+    text = (CONFIG / "scenarios" / "default.yaml").read_text()
+    assert "duration_s: 3600" in text
+    longest = text.replace("duration_s: 3600", f"duration_s: {MAX_STEPS * 0.01:g}")
+    assert parse_scenario(longest, "longest.yaml", base_dir=CONFIG / "scenarios").duration_s == MAX_STEPS * 0.01
+    for change in (f"duration_s: {MAX_STEPS * 0.01 + 0.02:g}", "duration_s: 600\ndt_s: 0.0001"):
+        with pytest.raises(ScenarioFileError, match=f"more than {MAX_STEPS}"):
+            parse_scenario(text.replace("duration_s: 3600", change), "long.yaml", base_dir=CONFIG / "scenarios")

@@ -33,6 +33,8 @@ from parafoil_sim_ros import identify
 RUN_TIMEOUT_S = 60
 PREFIX_S = 3.0  # the source bag's first seconds: every tool reads all of a bag, and these runs are many
 REPLAYED = ("/phase", "/landing")  # replay's damage checks read the whole bag; publishing all of it is slow
+# A "billion laughs": nine anchors of nine aliases each, which a walker of yaml.safe_load's result
+# expands to 9^9 values.
 BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
     f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join([f'*{chr(97 + i)}'] * 9)}]\n" for i in range(8))
 CHUNK_BYTES = 16_384  # several chunks in a few seconds of flight, as a long run has
