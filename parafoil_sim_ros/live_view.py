@@ -2,23 +2,29 @@
 topic the node publishes, with the same ``ros2msg`` schema text and CDR bytes as its bags, and sim
 time as the server's time (docs/ros.md, "Foxglove").
 
-A browser sees the simulation but never steers it unless ``foxglove_client_publish`` is true: only
-then is the ClientPublish capability offered, and only ``sensor_msgs/msg/Joy`` on the node's
-toggles topic is taken. Only pages from an allowed Origin connect (origin_gate.py). The server's
-callbacks run on its own thread; toggles received there wait in a queue that the node drains on
-its own thread, so the run core is only ever touched by one thread.
+A browser sees the simulation but steers it only while ``foxglove_client_publish`` is true (it
+applies live, so the ClientPublish and Services capabilities are always announced): then
+``sensor_msgs/msg/Joy`` on the node's toggles topic is taken, and the node's ``deploy``,
+``cutaway``, ``deploy_reserve`` and ``reset`` are offered as the protocol's services
+(``std_srvs/srv/Trigger`` in CDR, answered as the DDS services answer); nothing else a viewer sends
+reaches the node. Only pages from an allowed Origin connect (origin_gate.py). The server's
+callbacks run on its own thread; toggles and calls received there wait in queues that the node
+drains on its own thread, so the run core is only ever touched by one thread (a call's answer is
+sent once the node has taken it, within a tick).
 """
 import collections
 import math
+import threading
 import time
 
 import foxglove
-from foxglove import Schema
+from foxglove import MessageSchema, Schema, Service, ServiceSchema
 from foxglove.websocket import Capability
-from rclpy.serialization import deserialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import Joy
+from std_srvs.srv import Trigger
 
-from .bags.schema import schema_text, type_name
+from .bags.schema import schema_text, service_texts, type_name
 from .origin_gate import OriginGate
 
 SCHEMA_ENCODING = "ros2msg"
@@ -27,6 +33,25 @@ TOGGLES_SCHEMA = "sensor_msgs/msg/Joy"
 # Frames at least this share of the cap's interval apart in sim time (LiveView.__init__): below 1 so
 # that at real time the wall clock is what caps the rate (frames 30 or 40 ms apart at 30 Hz).
 VIEWER_INTERVAL_SHARE = 0.9
+TRIGGER = "std_srvs/srv/Trigger"
+CALL_ANSWER_S = 2.0      # a call the node has not taken by then (paused executor, a stall) is failed
+MAX_WAITING_CALLS = 8    # beyond these a viewer's calls are refused at once: a flood queues nothing
+
+
+class ViewerCall:
+    """A viewer's call of one of the node's Trigger services, answered from the node's thread."""
+
+    def __init__(self, name):
+        self.name = name
+        self.answer = None          # (success, message) once the node has taken it
+        self._done = threading.Event()
+
+    def reply(self, success, message):
+        self.answer = (bool(success), str(message))
+        self._done.set()
+
+    def wait(self, seconds):
+        return self._done.wait(seconds)
 
 
 class LiveViewError(RuntimeError):
@@ -37,10 +62,12 @@ class LiveView:
     """Foxglove WebSocket server for one node; ``offer`` each topic once, ``publish`` each message."""
 
     def __init__(self, address, port, toggles_topic, client_publish=False, name="parafoil_sim", max_rate_hz=0.0,
-                 allowed_origins=()):
-        capabilities = [Capability.Time] + ([Capability.ClientPublish] if client_publish else [])
+                 allowed_origins=(), services=()):
+        """services: {name a viewer calls: the node's action} (deploy, cutaway, deploy_reserve, reset)."""
+        capabilities = [Capability.Time, Capability.ClientPublish, Capability.Services]
         self._toggles_topic = toggles_topic
-        self._client_publish = client_publish
+        self.client_publish = client_publish  # live (foxglove_client_publish): read on the server's thread
+        self.received_calls = collections.deque()  # ViewerCall, drained by the node
         self._channels = {}            # topic -> (foxglove Channel, latched)
         self._by_id = {}               # channel id -> foxglove Channel
         self._latched = {}             # channel id -> cdr bytes of a latched topic's last message
@@ -70,7 +97,9 @@ class LiveView:
         server = None
         try:
             server = foxglove.start_server(name=name, host="127.0.0.1", port=0, capabilities=capabilities,
-                                           supported_encodings=[MESSAGE_ENCODING], server_listener=self)
+                                           supported_encodings=[MESSAGE_ENCODING], server_listener=self,
+                                           services=[self._service(called, action)
+                                                     for called, action in dict(services).items()])
             self.gate = OriginGate(address, port, server.port, allowed_origins)
         except Exception as error:  # the SDK raises its own RuntimeError subclasses; the gate OSError
             if server is not None:
@@ -81,6 +110,28 @@ class LiveView:
     @property
     def port(self):
         return self.gate.port
+
+    def _service(self, called, action):
+        request, response = service_texts(TRIGGER)
+        schema = ServiceSchema(TRIGGER, request=MessageSchema(encoding=MESSAGE_ENCODING, schema=Schema(
+            name=f"{TRIGGER}_Request", encoding=SCHEMA_ENCODING, data=request.encode())), response=MessageSchema(
+            encoding=MESSAGE_ENCODING, schema=Schema(name=f"{TRIGGER}_Response", encoding=SCHEMA_ENCODING,
+                                                     data=response.encode())))
+        return Service(called, schema=schema, handler=lambda _request: self._on_call(action))
+
+    def _on_call(self, action):
+        """A viewer's call (the server's thread): queued for the node, answered when it has taken it.
+        Raising makes the SDK answer the viewer with a call failure and the reason."""
+        if not self.client_publish:
+            raise PermissionError("this node takes no viewer's commands (foxglove_client_publish is false)")
+        if len(self.received_calls) >= MAX_WAITING_CALLS:
+            raise PermissionError(f"{MAX_WAITING_CALLS} calls are already waiting for the node")
+        call = ViewerCall(action)
+        self.received_calls.append(call)
+        if not call.wait(CALL_ANSWER_S):
+            raise TimeoutError(f"the node did not take {action} within {CALL_ANSWER_S:g} s")
+        success, message = call.answer
+        return serialize_message(Trigger.Response(success=success, message=message))
 
     def offer(self, topic, msg_class, latched=False):
         """Advertise a topic: its ROS type as a ros2msg schema, CDR messages."""
@@ -147,7 +198,7 @@ class LiveView:
         pass
 
     def on_client_advertise(self, client, channel):
-        if (self._client_publish and channel.topic == self._toggles_topic
+        if (channel.topic == self._toggles_topic
                 and channel.encoding == MESSAGE_ENCODING and channel.schema_name == TOGGLES_SCHEMA):
             self._client_toggles.add((client.id, channel.id))
 
@@ -155,7 +206,7 @@ class LiveView:
         self._client_toggles.discard((client.id, client_channel_id))
 
     def on_message_data(self, client, client_channel_id, data):
-        if (client.id, client_channel_id) in self._client_toggles:
+        if self.client_publish and (client.id, client_channel_id) in self._client_toggles:
             try:
                 self.received_toggles.append(deserialize_message(data, Joy))
             except Exception:  # a malformed message from a browser is dropped, not raised into the SDK

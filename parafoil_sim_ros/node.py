@@ -65,6 +65,8 @@ UNPACED_ACTION_STEPS = 100   # a simulate_steps goal's steps a tick at real_time
 MAX_RECORDED_INPUTS_PER_STEP = 4  # toggle messages a sim step records (bags/runs.StepInputCap)
 LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
 
+RESET = "reset"  # the service that starts a new run (also offered to viewers that may steer)
+
 
 def plain(value):
     """A parameter value as plain Python (rclpy gives arrays as array.array), so it stores as JSON."""
@@ -126,7 +128,7 @@ class ParafoilSimNode(Node):
         self.toggles_recorded = StepInputCap(MAX_RECORDED_INPUTS_PER_STEP)
         self.sub_toggles = self.create_subscription(Joy, "toggles", self._on_toggles, COMMAND_QOS)
         self.live_view = self._open_live_view()
-        self.create_service(Trigger, "reset", self._on_reset)
+        self.create_service(Trigger, RESET, self._on_reset)
         self.create_service(SetBool, "pause", self._on_pause)
         self.simulation_control = SimulationControl(self)
         for action in JUMP_ACTIONS:
@@ -183,7 +185,8 @@ class ParafoilSimNode(Node):
         try:
             view = LiveView(p["foxglove_address"], p["foxglove_port"], self.sub_toggles.topic_name,
                             p["foxglove_client_publish"], name=self.get_fully_qualified_name(),
-                            max_rate_hz=p["foxglove_max_rate_hz"], allowed_origins=p["foxglove_allowed_origins"])
+                            max_rate_hz=p["foxglove_max_rate_hz"], allowed_origins=p["foxglove_allowed_origins"],
+                            services={self.resolve_service_name(action): action for action in (*JUMP_ACTIONS, RESET)})
         except LiveViewError as error:
             self.log.warning(f"{error}; running without the live view")
             return None
@@ -191,7 +194,7 @@ class ParafoilSimNode(Node):
             view.offer(topic, publisher.msg_type,
                        latched=publisher in (self.pub_phase, self.pub_canopy, self.pub_malfunction, self.pub_landing))
         self.log.info(f"Foxglove live view: ws://{p['foxglove_address']}:{view.port}"
-                               + (" (viewers may publish toggles)" if p["foxglove_client_publish"] else ""))
+                      + (" (viewers may steer: toggles, jump actions, reset)" if p["foxglove_client_publish"] else ""))
         return view
 
     def _tick_period_s(self):
@@ -209,6 +212,8 @@ class ParafoilSimNode(Node):
     def _on_tick(self):
         while self.live_view is not None and self.live_view.received_toggles:
             self._on_toggles(self.live_view.received_toggles.popleft())  # as if over DDS: checked, recorded
+        while self.live_view is not None and self.live_view.received_calls:
+            self._on_viewer_call(self.live_view.received_calls.popleft())
         if self.session.paused:
             if self.simulation_control.stepping:  # a simulate_steps goal, at the node's pace
                 start = time.monotonic()
@@ -359,6 +364,15 @@ class ParafoilSimNode(Node):
         return {JUMPER: (enu, shape.r_payload_flu, frame.clock_ns),
                 frame.observation.canopy: (enu, shape.r_canopy_flu, frame.clock_ns)}
 
+    def _on_viewer_call(self, call):
+        """A viewer's deploy, cutaway, deploy_reserve or reset, taken as the DDS service takes it."""
+        response = Trigger.Response()
+        if call.name == RESET:
+            self._on_reset(None, response)
+        else:
+            self._on_jump_action(call.name, response)
+        call.reply(response.success, response.message)
+
     def _on_jump_action(self, action, response):
         """deploy, cutaway, deploy_reserve: recorded as received (jump_actions), taken between steps."""
         self._emit(self.pub_jump_actions, String(data=action))
@@ -395,6 +409,8 @@ class ParafoilSimNode(Node):
         if "real_time_factor" in changed:
             self.pacer.real_time_factor = changed["real_time_factor"]
             self.pacer.restart(time.monotonic())
+        if "foxglove_client_publish" in changed and self.live_view is not None:
+            self.live_view.client_publish = changed["foxglove_client_publish"]
         if "max_catch_up_steps" in changed:
             self.pacer.max_catch_up_steps = changed["max_catch_up_steps"]
         if changed.keys() & {"rate_hz", "real_time_factor"}:

@@ -71,8 +71,8 @@ PARAMETERS = [
               "web pages (scheme://host, any port) whose viewers may connect to the live view; a browser sends its "
               "page's Origin, and any other page is refused (HTTP 403); clients that send none (scripts) connect",
               fixed_because="the server is opened when the node starts"),
-    Parameter("foxglove_client_publish", False, "let a Foxglove viewer publish toggles (sensor_msgs/Joy)",
-              fixed_because="the server's capabilities are announced when it opens"),
+    Parameter("foxglove_client_publish", False, "let Foxglove viewers steer: publish toggles (sensor_msgs/Joy) and "
+              "call deploy, cutaway, deploy_reserve and reset (std_srvs/Trigger), validated and recorded as over DDS"),
     Parameter("wind_enu_mps", None, "the mean wind [east, north, up] m/s at the reference height (default the "
               "scenario's); a change is reached over 2 s"),
     Parameter("turbulence", None, "none, light, moderate or severe (default the scenario's); new turbulence starts "

@@ -4,22 +4,28 @@ import asyncio
 import json
 import runpy
 import struct
+import time
 
 import pytest
 from nav_msgs.msg import Odometry
+from rcl_interfaces.srv import SetParameters
+from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import Joy
 from std_msgs.msg import String
+from std_srvs.srv import Trigger
 from tf2_msgs.msg import TFMessage
 
 import ros_harness as rh
-from conftest import free_port
+from conftest import CONFIG, free_port
+from parafoil_sim_ros.bags.bag_files import messages_of
+from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.bags.schema import message_class, schema_text
 from parafoil_sim_ros.model.observation import FLYING
 
 SUBPROTOCOL = "foxglove.sdk.v1"
-MESSAGE_DATA, TIME = 0x01, 0x02          # server binary opcodes
-CLIENT_MESSAGE_DATA = 0x01              # client binary opcode
+MESSAGE_DATA, TIME, SERVICE_RESPONSE = 0x01, 0x02, 0x03   # server binary opcodes
+CLIENT_MESSAGE_DATA, SERVICE_CALL = 0x01, 0x02             # client binary opcodes
 
 
 class FoxgloveClient:
@@ -31,6 +37,8 @@ class FoxgloveClient:
         self.channels = {}        # topic -> advertised channel
         self.messages = {}        # subscription id -> [(log time, payload)]
         self.times = []
+        self.services = {}        # name -> advertised service
+        self.answers = {}         # call id -> (encoding, payload) or the failure's message
 
     async def read(self, seconds, until=None):
         loop = asyncio.get_running_loop()
@@ -46,11 +54,26 @@ class FoxgloveClient:
                     self.info = message
                 elif message["op"] == "advertise":
                     self.channels.update({c["topic"]: c for c in message["channels"]})
+                elif message["op"] == "advertiseServices":
+                    self.services.update({s["name"]: s for s in message["services"]})
+                elif message["op"] == "serviceCallFailure":
+                    self.answers[message["callId"]] = message["message"]
             elif frame[0] == MESSAGE_DATA:
                 subscription, log_time = struct.unpack_from("<IQ", frame, 1)
                 self.messages.setdefault(subscription, []).append((log_time, bytes(frame[13:])))
             elif frame[0] == TIME:
                 self.times.append(struct.unpack_from("<Q", frame, 1)[0])
+            elif frame[0] == SERVICE_RESPONSE:
+                _, call_id, length = struct.unpack_from("<III", frame, 1)
+                self.answers[call_id] = (bytes(frame[13:13 + length]).decode(), bytes(frame[13 + length:]))
+
+    async def call(self, name, call_id, seconds=5.0):
+        """Call a Trigger service with an empty request: its answer, a Trigger.Response or the failure's text."""
+        request = serialize_message(Trigger.Request())
+        await self.ws.send(struct.pack("<BIII", SERVICE_CALL, self.services[name]["id"], call_id, 3) + b"cdr" + request)
+        await self.read(seconds, until=lambda: call_id in self.answers)
+        answer = self.answers[call_id]
+        return answer if isinstance(answer, str) else deserialize_message(answer[1], Trigger.Response)
 
     async def subscribe(self, subscription_id, topic):
         await self.ws.send(json.dumps({"op": "subscribe", "subscriptions": [
@@ -147,11 +170,47 @@ def test_a_viewer_steers_only_when_foxglove_client_publish_is_on(visualiser):
             visualiser.wait_for("/toggles/applied", 10)
             client = asyncio.run(view(port, steer))
             right = max(m.axes[1] for _, m in visualiser.get("/toggles/applied"))
-        assert ("clientPublish" in client.info["capabilities"]) == allowed
+        assert {"clientPublish", "services"} <= set(client.info["capabilities"])  # announced: the opt-in is live
         if allowed:
             assert right > 0.9
         else:
             assert right == 0.0
+
+
+def test_a_viewer_resets_and_acts_through_the_protocols_services_only_while_allowed_and_it_is_recorded(tmp_path,
+                                                                                                      visualiser):
+    """reset and deploy as services of the view: refused with the reason while foxglove_client_publish is
+    false, answered as the DDS services answer once it is set true live; the viewer's reset starts a new
+    bag and its deploy is recorded on jump_actions, as a console's would be."""
+    port = free_port()
+    outcome = {}
+
+    async def script(client):
+        await client.read(2.0, until=lambda: {"/reset", "/deploy"} <= client.services.keys())
+        outcome["services"] = dict(client.services)
+        outcome["refused"] = await client.call("/reset", 1)
+        request = SetParameters.Request(parameters=[Parameter("foxglove_client_publish", value=True).to_parameter_msg()])
+        assert visualiser.call(SetParameters, "/parafoil_sim/set_parameters", request).results[0].successful
+        outcome["deploy"] = await client.call("/deploy", 2)
+        outcome["reset"] = await client.call("/reset", 3)
+
+    params = {"foxglove_port": port, "record": "true", "bag_dir": tmp_path,
+              "scenario": CONFIG / "scenarios" / "jump.yaml"}
+    with rh.running_node(params=params):
+        asyncio.run(view(port, script))
+        time.sleep(1.0)
+    services = outcome["services"]
+    assert {"/deploy", "/cutaway", "/deploy_reserve", "/reset"} <= services.keys()
+    assert services["/reset"]["type"] == "std_srvs/srv/Trigger"
+    assert isinstance(outcome["refused"], str) and "foxglove_client_publish is false" in outcome["refused"]
+    assert outcome["deploy"].success, outcome["deploy"]
+    assert outcome["reset"].success and "run 1 started" in outcome["reset"].message
+    bags = sorted(p.parent for p in tmp_path.rglob("metadata.yaml"))
+    assert len(bags) == 2  # the viewer's reset finished the first run's bag and opened a second
+    actions = [m.decode(String).data for m in messages_of(bags[0]) if m.topic == "/jump_actions"]
+    assert actions == ["deploy"]
+    steps, diverged_at, detail = resimulate(bags[0])  # the viewer's deploy re-flies as recorded
+    assert diverged_at is None and steps > 0, detail
 
 
 def test_a_catch_up_burst_sends_no_frame_closer_than_the_cap_in_the_viewers_time(monkeypatch):

@@ -82,6 +82,15 @@ def _dependencies(package, text):
 
 
 @functools.lru_cache(maxsize=None)
+def service_texts(name):
+    """(request, response) ros2msg texts of the service type 'pkg/srv/Type', from its .srv file
+    (the two parts either side of its '---' line; a Trigger's request is empty)."""
+    package, *_, type_ = name.split("/")
+    request, _, response = (_share_dir(package) / "srv" / f"{type_}.srv").read_text().partition("\n---\n")
+    return request.strip() + "\n", response.strip() + "\n"
+
+
+@functools.lru_cache(maxsize=None)
 def schema_text(name):
     """Full ros2msg definition of 'pkg/msg/Type'."""
     package, *_, type_ = name.split("/")
