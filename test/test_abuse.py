@@ -249,6 +249,9 @@ def test_the_console_shows_bad_applied_toggles_and_odometry_as_such_and_keeps_ru
     odom = node.create_publisher(Odometry, "/odom", 10)
     with station("parafoil-console") as terminal:
         terminal.wait_for_text("toggles", timeout_s=30)
+        deadline = time.monotonic() + 30  # the console's subscriptions matched: volatile messages reach it
+        while time.monotonic() < deadline and not (applied.get_subscription_count() and odom.get_subscription_count()):
+            time.sleep(0.05)
         bad = Odometry()
         bad.pose.pose.position.z = math.nan
         bad.pose.pose.orientation.w = math.nan

@@ -116,7 +116,7 @@ def test_a_foxglove_viewer_gets_every_topic_as_in_the_bags_and_the_same_odom_as_
         client = asyncio.run(view(port, script))
         dds = {(m.header.stamp.sec, m.header.stamp.nanosec): m for _, m in visualiser.get("/odom")}
 
-    assert "time" in client.info["capabilities"] and "clientPublish" not in client.info["capabilities"]
+    assert "time" in client.info["capabilities"]  # steering is announced but refused by default (the tests below)
     for topic in ("/odom", "/pose", "/twist", "/clock", "/diagnostics", "/air_data/wind", "/toggles/applied",
                   "/phase", "/tf"):
         channel = client.channels[topic]
