@@ -36,7 +36,7 @@ import yaml
 
 from .cli import parse_own_args
 from .model.aerodynamics import DERIVATIVES, ROUND, aero_parameters
-from .model.canopy import CanopyFileError, load_canopy, parse_canopy
+from .model.canopy import CanopyFileError, load_canopy
 from .model.equations_of_motion import canopy_generalized_loads, state_derivative, step_inputs
 from .model.mass_properties import body_to_canopy, system_mass_properties
 from .model.rotation import dcm_body_to_ned, quaternion_from_euler
@@ -69,7 +69,7 @@ STALL_MARGIN_RAD = math.radians(1.0)
 # (controls.toggle_lag_s) approaches a new setting exponentially and never stops exactly, and its
 # tail falls below this within about seven lags. Moving toggles are left out, and not for the
 # differencing alone: flights whose toggles ramp slowly between settings (0.02-0.2 of travel a
-# second) give consistently biased estimates (Cm_q 15 % low, Cm_delta_s 8 % high, with both halves
+# second) give consistently biased estimates (Cm_q 16 % low, Cm_delta_s 8 % high, with both halves
 # agreeing), a model-data mismatch this regression does not explain yet.
 HELD_TOGGLE_RATE_PER_S = 0.001
 # The flight_log columns a flight's samples are made of.
@@ -407,11 +407,8 @@ def read_flight(source):
     if path.is_dir():
         from .bags.bag_files import setup_of
         from .bags.plot import bag_columns
-        from .model.scenario import parse_scenario
-        setup = setup_of(path)
-        scenario = parse_scenario(setup["scenario_yaml"], "bag:scenario.yaml",
-                                  canopy=parse_canopy(setup["canopy_yaml"], "bag:canopy.yaml"))
-        if scenario.turbulence:
+        from .bags.resim import recorded_scenario
+        if recorded_scenario(setup_of(path)).turbulence:
             raise IdentifyError(f"{source}: the run flew in turbulence, whose gust loads a recording does not "
                                 "hold: identify needs a run without it")
         return bag_columns(path)

@@ -325,13 +325,13 @@ def _summary_intact(stream):
     size = stream.seek(0, io.SEEK_END)
     if size < len(MAGIC) * 2 + FOOTER_BYTES:
         return False
-    stream.seek(size - len(MAGIC) - FOOTER_BYTES)
+    footer_start = size - len(MAGIC) - FOOTER_BYTES
+    stream.seek(footer_start)
     footer = stream.read(FOOTER_BYTES + len(MAGIC))
     if footer[0] != FOOTER_OPCODE or footer[FOOTER_BYTES:] != MAGIC:
         return False
     summary_start = int.from_bytes(footer[9:17], "little")
     summary_crc = int.from_bytes(footer[25:29], "little")
-    footer_start = size - len(MAGIC) - FOOTER_BYTES
     if not len(MAGIC) <= summary_start <= footer_start or summary_start == 0 or summary_crc == 0:
         return False
     stream.seek(summary_start)
