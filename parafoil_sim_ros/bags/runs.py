@@ -17,7 +17,7 @@ from pathlib import Path
 
 from .. import __version__
 from .bag_files import DAMAGED_SUFFIX, METADATA_FILE, RECOVERING_SUFFIX, is_unfinished, recover
-from .recorder import BAG_MARKER, BagRecorder
+from .recorder import BAG_MARKER, BagRecorder, BagWriter
 
 
 class RunRecordings:
@@ -30,8 +30,8 @@ class RunRecordings:
         self.max_mb = max_mb  # bag_dir's size limit in MB (1e6 bytes); 0: no limit
         self.recorder = None
         self.state = "off"
-        self._finishing = []  # threads finishing earlier runs' bags
-        self._retention = threading.Lock()  # one sweep at a time (finishing threads run them)
+        self._bag_writer = BagWriter()  # every bag's disk work, and retention after each finishes
+        self._retention = threading.Lock()  # one sweep at a time (the node's at start-up, the writer's)
 
     @property
     def active(self):
@@ -75,31 +75,23 @@ class RunRecordings:
         attachments = {"scenario.yaml": scenario.source_text, "canopy.yaml": scenario.canopy.source_text}
         if scenario.reserve_canopy is not None:
             setup["reserve_canopy_yaml"] = attachments["reserve_canopy.yaml"] = scenario.reserve_canopy.source_text
-        try:
-            self.recorder = BagRecorder(self.bag_dir / name, setup, attachments, f"parafoil_sim_ros {__version__}",
-                                        on_stop=lambda reason: self.logger.error(f"recording {reason}"))
-            self.logger.info(f"recording run {run_index} to {self.recorder.bag_path}")
-        except OSError as error:
-            self.recorder = None
-            self.state = f"stopped: cannot start: {error.strerror or error}"
-            self.logger.error(f"recording disabled: {self.state}")
+        bag_path = self.bag_dir / name
+        self.recorder = BagRecorder(bag_path, setup, attachments, f"parafoil_sim_ros {__version__}",
+                                    on_stop=lambda reason: self.logger.error(f"recording {reason}"),
+                                    writer=self._bag_writer,
+                                    on_open=lambda: self.logger.info(f"recording run {run_index} to {bag_path}"))
 
     def record(self, topic, msg_class, cdr, log_time_ns, qos):
         if self.recorder is not None:
             self.recorder.record(topic, msg_class, cdr, log_time_ns, qos)
 
     def finish(self):
-        """Finish the run's bag in the background: writing the indexes must not delay a tick."""
+        """Finish the run's bag in the background, then apply retention: writing the indexes must
+        not delay a tick."""
         recorder, self.recorder = self.recorder, None
         if recorder is not None:
             self.state = f"finished {recorder.bag_path.name}"
-            finishing = threading.Thread(target=self._close_then_retain, args=(recorder,), name="bag-close")
-            finishing.start()
-            self._finishing = [thread for thread in self._finishing if thread.is_alive()] + [finishing]
-
-    def _close_then_retain(self, recorder):
-        recorder.close()
-        self.retain()
+            recorder.finish_later(then=self.retain)
 
     def retain(self):
         """Delete the oldest finished bags of this project in the bag root while its bags hold more
@@ -127,14 +119,13 @@ class RunRecordings:
     def close(self):
         """At shutdown: write everything queued and leave indexed files."""
         if self.recorder is not None:
-            self.recorder.close()
+            self.recorder.finish_later()
             self.recorder = None
-        for finishing in self._finishing:
-            finishing.join()
+        self._bag_writer.close()
 
     def set_max_mb(self, max_mb):
         self.max_mb = max_mb
-        threading.Thread(target=self.retain, name="bag-retention").start()
+        self._bag_writer.later(self.retain)
 
     def backlog(self):
         """Messages the current bag's writer has still to write (0 when not recording)."""
