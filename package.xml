@@ -2,7 +2,7 @@
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
   <name>parafoil_sim_ros</name>
-  <version>0.11.0</version>
+  <version>0.12.0</version>
   <description>Live 6-DOF ram-air parachute physics backend (100 Hz, RK4, Lissaman &amp; Brown apparent mass) for a ROS 2 training simulator, with MCAP recording and replay.</description>
   <maintainer email="parafoil-sim@example.invalid">parafoil_sim_ros developers</maintainer>
   <license>Apache-2.0</license>

@@ -13,6 +13,7 @@ setup(
     name=package_name,
     version=version,
     packages=find_packages(exclude=["test", "test.*"]),
+    package_data={package_name: ["trainer/*.html", "trainer/*.js"]},  # the trainee's page (parafoil-trainer)
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -42,6 +43,7 @@ setup(
             "parafoil-resim = parafoil_sim_ros.cli:resim",
             "parafoil-plot = parafoil_sim_ros.cli:plot",
             "parafoil-identify = parafoil_sim_ros.cli:identify",
+            "parafoil-trainer = parafoil_sim_ros.cli:trainer",
         ],
     },
 )

@@ -1,0 +1,308 @@
+// The trainee's view (docs/trainer.md): under the canopy, looking out from the jumper's eyes, or
+// a chase view; the scene in the node's map frame (REP-103 ENU, z up), drawn from what the node
+// publishes: /odom for the body, /markers for the canopy, its lines, the jumper, the ground and the
+// landing target, air_data/wind for the windsock, phase, canopy and malfunction for the HUD.
+import * as THREE from "./three.module.js";
+import { ViewLink } from "./view_link.js";
+
+const TOPICS = ["odom", "markers", "phase", "canopy", "malfunction", "toggles/applied", "air_data/wind",
+                "air_data/velocity", "landing"];
+const PULL_RATE_PER_S = 1.0;      // a held key moves its toggle through its whole travel in a second
+const SEND_PERIOD_S = 0.05;       // 20 Hz, as the console and joy_node's autorepeat: toggles are levels
+const INTERPOLATION_DELAY_S = 0.05; // drawn this far behind the newest state, between two received ones
+const EYE_ABOVE_PAYLOAD_M = 0.45;
+const LOOK_RATE_RAD_PER_S = 1.5;
+const WINDSOCK_FULL_MPS = 8;      // a windsock stands out straight from about 15 kt
+const PULL_KEYS = { a: [1, 0], z: [-1, 0], l: [0, 1], ",": [0, -1], g: [1, 1] };
+const ACTION_KEYS = { p: "deploy", c: "cutaway", s: "deploy_reserve", r: "reset" };
+
+const params = new URLSearchParams(location.search);
+const viewUrl = params.get("view") || `ws://${location.hostname || "127.0.0.1"}:8765`;
+
+// -- the scene (map frame: x east, y north, z up) --------------------------------------------------
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio);
+renderer.setSize(window.innerWidth, window.innerHeight);
+renderer.xr.enabled = true;
+document.body.appendChild(renderer.domElement);
+
+const scene = new THREE.Scene();
+const SKY = new THREE.Color(0x7fb2e5);
+scene.background = SKY;
+scene.fog = new THREE.Fog(SKY, 2000, 9000);
+scene.add(new THREE.HemisphereLight(0xdfefff, 0x556633, 1.6));
+const sun = new THREE.DirectionalLight(0xffffff, 1.4);
+sun.position.set(300, -200, 800);
+scene.add(sun);
+
+const ground = new THREE.Mesh(new THREE.PlaneGeometry(40000, 40000), new THREE.MeshLambertMaterial({ color: 0x5a8c4a }));
+scene.add(ground);
+const fields = new THREE.GridHelper(4000, 40, 0x46703a, 0x46703a);  // field edges: motion and height cues
+fields.rotation.x = Math.PI / 2;
+fields.position.z = 0.05;
+scene.add(fields);
+
+const target = new THREE.Group();  // the drop zone: a red disc and its white ring
+target.visible = false;
+const targetDisc = new THREE.Mesh(new THREE.CircleGeometry(1, 48), new THREE.MeshBasicMaterial({ color: 0xe02020 }));
+const targetRing = new THREE.Mesh(new THREE.RingGeometry(1.0, 1.25, 48), new THREE.MeshBasicMaterial({ color: 0xffffff }));
+targetDisc.position.z = targetRing.position.z = 0.1;
+target.add(targetDisc, targetRing);
+scene.add(target);
+
+const windsock = new THREE.Group();  // a pole and a cone blown downwind
+const pole = new THREE.Mesh(new THREE.CylinderGeometry(0.05, 0.05, 6, 8), new THREE.MeshLambertMaterial({ color: 0xdddddd }));
+pole.rotation.x = Math.PI / 2;
+pole.position.z = 3;
+const sock = new THREE.Mesh(new THREE.ConeGeometry(0.4, 2.5, 16, 1, true),
+  new THREE.MeshLambertMaterial({ color: 0xff7a00, side: THREE.DoubleSide }));
+const sockPivot = new THREE.Group();
+sockPivot.position.z = 6;
+sock.rotation.z = -Math.PI / 2;  // the cone's tip (+y) along the pivot's +x, downwind; its mouth at the pole
+sock.position.x = 1.25;
+sockPivot.add(sock);
+windsock.add(pole, sockPivot);
+scene.add(windsock);
+
+// the body: placed at the c.g. with the body's attitude (FLU axes), carrying canopy, lines, jumper
+const body = new THREE.Group();
+scene.add(body);
+// the fabric's colour (markers.CANOPY_RGBA); lit from within too, as daylight through the cloth shows
+// a canopy's underside to the jumper
+const canopyMesh = new THREE.Mesh(new THREE.BufferGeometry(),
+  new THREE.MeshLambertMaterial({ color: 0xf25a1a, emissive: 0x8a3010, side: THREE.DoubleSide }));
+const lines = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0xdddddd }));
+const jumper = new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), new THREE.MeshLambertMaterial({ color: 0x3350cc }));
+canopyMesh.visible = lines.visible = false;
+body.add(canopyMesh, lines, jumper);
+
+// the trainee's head: at the jumper's eyes, facing forward; the camera turns within it (keys,
+// mouse, or a headset's tracking). Camera axes: -z forward, +y up; body FLU: +x forward, +z up.
+const head = new THREE.Group();
+head.quaternion.setFromRotationMatrix(new THREE.Matrix4().makeBasis(
+  new THREE.Vector3(0, -1, 0), new THREE.Vector3(0, 0, 1), new THREE.Vector3(-1, 0, 0)));
+body.add(head);
+const camera = new THREE.PerspectiveCamera(75, window.innerWidth / window.innerHeight, 0.1, 20000);
+head.add(camera);
+const look = { yaw: 0, pitch: params.get("look") === "up" ? 1.2 : 0 };
+let chase = params.get("camera") === "chase";
+
+// -- what the node says ---------------------------------------------------------------------------
+const states = [];          // [{t (s of sim time), position, quaternion}], newest last
+const shown = { phase: "?", canopy: "?", malfunction: "?", applied: [NaN, NaN], wind: null, airspeed: NaN,
+                landing: null, answer: "" };
+let newestArrival = 0;      // performance.now() / 1000 of the newest state
+
+function vector(p) { return new THREE.Vector3(p.x, p.y, p.z); }
+function quaternion(q) { return new THREE.Quaternion(q.x, q.y, q.z, q.w); }
+
+function onMarkers(array) {
+  const parts = Object.fromEntries(array.markers.map((marker) => [marker.ns, marker]));
+  const canopyOut = parts.canopy !== undefined && parts.canopy.action === 0;
+  // the c.g. is where the lines' marker sits (under canopy) or the jumper (freefall): offsets in FLU
+  const cg = vector((canopyOut ? parts.lines : parts.payload).pose.position);
+  const inverse = quaternion(parts.payload.pose.orientation).invert();
+  const local = (marker) => vector(marker.pose.position).sub(cg).applyQuaternion(inverse);
+  if (canopyOut) {
+    setPoints(canopyMesh, parts.canopy.points);
+    canopyMesh.position.copy(local(parts.canopy));
+    setPoints(lines, parts.lines.points);
+  }
+  canopyMesh.visible = lines.visible = canopyOut;
+  jumper.position.copy(local(parts.payload));
+  jumper.scale.set(parts.payload.scale.x, parts.payload.scale.y, parts.payload.scale.z);
+  head.position.copy(jumper.position).add(new THREE.Vector3(0, 0, EYE_ABOVE_PAYLOAD_M * parts.payload.scale.z));
+  if (parts.target !== undefined) {
+    target.visible = true;
+    target.position.set(parts.target.pose.position.x, parts.target.pose.position.y, 0);
+    target.scale.set(parts.target.scale.x / 2, parts.target.scale.x / 2, 1);
+    windsock.position.set(target.position.x + 1.6 * parts.target.scale.x, target.position.y, 0);
+  }
+}
+
+function setPoints(object, points) {
+  if (object.userData.count === points.length) return;  // the canopy's shape is fixed: formed once
+  const flat = new Float32Array(points.length * 3);
+  points.forEach((p, i) => flat.set([p.x, p.y, p.z], 3 * i));
+  object.geometry.setAttribute("position", new THREE.BufferAttribute(flat, 3));
+  object.geometry.computeVertexNormals();
+  object.geometry.computeBoundingSphere();
+  object.userData.count = points.length;
+}
+
+function onMessage(topic, message, stampNs) {
+  if (topic === "odom") {
+    const t = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9;
+    if (states.length && t < states[states.length - 1].t) states.length = 0;  // a reset: a new run's clock
+    states.push({ t, position: vector(message.pose.pose.position), quaternion: quaternion(message.pose.pose.orientation) });
+    if (states.length > 64) states.shift();
+    newestArrival = performance.now() / 1000;
+  } else if (topic === "markers") onMarkers(message);
+  else if (topic === "phase" || topic === "canopy" || topic === "malfunction") shown[topic] = message.data;
+  else if (topic === "toggles/applied") shown.applied = message.axes;
+  else if (topic === "air_data/wind") shown.wind = message.vector;
+  else if (topic === "air_data/velocity") shown.airspeed = Math.hypot(message.vector.x, message.vector.y, message.vector.z);
+  else if (topic === "landing") { try { shown.landing = JSON.parse(message.data); } catch { shown.landing = null; } }
+}
+
+const status = document.getElementById("status");
+function onState(state, detail) {
+  status.textContent = state === "connected" ? "" : `NOT CONNECTED to the simulator (${detail})`;
+  status.style.display = state === "connected" ? "none" : "block";
+  document.body.dataset.link = state;
+}
+const link = new ViewLink(viewUrl, TOPICS, onMessage, onState);
+onState("not connected", `${viewUrl}: connecting`);
+
+// the body's pose drawn: between the two received states around (newest - delay), at the wall
+// clock's pace since the newest arrived
+function drawnState(nowS) {
+  if (!states.length) return null;
+  const newest = states[states.length - 1];
+  const t = newest.t - INTERPOLATION_DELAY_S + Math.min(nowS - newestArrival, 0.25);
+  let i = states.length - 1;
+  while (i > 0 && states[i - 1].t > t) i--;
+  const after = states[i], before = states[Math.max(0, i - 1)];
+  const span = after.t - before.t;
+  const f = span > 0 ? Math.min(1, Math.max(0, (t - before.t) / span)) : 1;
+  return { position: before.position.clone().lerp(after.position, f),
+           quaternion: before.quaternion.clone().slerp(after.quaternion, f), newest };
+}
+
+// -- the trainee's hands --------------------------------------------------------------------------
+const toggles = { left: 0, right: 0 };
+const held = new Set();
+addEventListener("keydown", (event) => {
+  const key = event.key.toLowerCase();
+  if (event.repeat) return;
+  if (key in ACTION_KEYS) {
+    const action = ACTION_KEYS[key];
+    link.call(action).then((answer) => {
+      shown.answer = `${action}: ${answer.success ? answer.message : "refused: " + answer.message}`;
+    });
+  } else if (key === " ") { toggles.left = toggles.right = 0; }
+  else if (key === "v") { chase = !chase; }
+  else held.add(key);
+});
+addEventListener("keyup", (event) => held.delete(event.key.toLowerCase()));
+addEventListener("blur", () => held.clear());
+let dragging = null;
+renderer.domElement.addEventListener("pointerdown", (event) => { dragging = [event.clientX, event.clientY]; });
+addEventListener("pointerup", () => { dragging = null; });
+addEventListener("pointermove", (event) => {
+  if (!dragging) return;
+  look.yaw -= (event.clientX - dragging[0]) * 0.005;
+  look.pitch = Math.max(-1.5, Math.min(1.5, look.pitch - (event.clientY - dragging[1]) * 0.005));
+  dragging = [event.clientX, event.clientY];
+});
+
+let gamepadTriggers = null;  // the last (left, right) a gamepad's triggers gave
+function readHands(dt) {
+  for (const key of held) {
+    if (key in PULL_KEYS) {
+      toggles.left += PULL_KEYS[key][0] * PULL_RATE_PER_S * dt;
+      toggles.right += PULL_KEYS[key][1] * PULL_RATE_PER_S * dt;
+    }
+  }
+  if (held.has("arrowleft")) look.yaw += LOOK_RATE_RAD_PER_S * dt;
+  if (held.has("arrowright")) look.yaw -= LOOK_RATE_RAD_PER_S * dt;
+  if (held.has("arrowup")) look.pitch = Math.min(1.5, look.pitch + LOOK_RATE_RAD_PER_S * dt);
+  if (held.has("arrowdown")) look.pitch = Math.max(-1.5, look.pitch - LOOK_RATE_RAD_PER_S * dt);
+  // a gamepad's triggers (standard mapping: buttons 6 and 7) are the toggles while they move
+  for (const pad of navigator.getGamepads ? navigator.getGamepads() : []) {
+    if (!pad || pad.mapping !== "standard") continue;
+    const triggers = [pad.buttons[6].value, pad.buttons[7].value];
+    if (gamepadTriggers === null || triggers.some((v, i) => Math.abs(v - gamepadTriggers[i]) > 0.01)) {
+      [toggles.left, toggles.right] = triggers;
+      gamepadTriggers = triggers;
+    }
+  }
+  toggles.left = Math.min(1, Math.max(0, toggles.left));
+  toggles.right = Math.min(1, Math.max(0, toggles.right));
+}
+
+// -- the HUD --------------------------------------------------------------------------------------
+const hud = document.getElementById("hud");
+function bar(value) {
+  if (!Number.isFinite(value)) return "[  ?  ]";
+  const n = Math.round(Math.min(1, Math.max(0, value)) * 10);
+  return `[${"#".repeat(n)}${".".repeat(10 - n)}]`;
+}
+function drawHud(state) {
+  const lines = [`phase ${shown.phase}   canopy ${shown.canopy}   malfunction ${shown.malfunction}`];
+  if (state) {
+    const p = state.position;
+    lines.push(`altitude ${p.z.toFixed(0)} m   airspeed ${Number.isFinite(shown.airspeed) ? shown.airspeed.toFixed(1) : "?"} m/s`);
+  }
+  if (shown.wind) {
+    const speed = Math.hypot(shown.wind.x, shown.wind.y);
+    const from = (Math.atan2(-shown.wind.x, -shown.wind.y) * 180 / Math.PI + 360) % 360;  // compass, from
+    lines.push(`wind ${speed.toFixed(1)} m/s from ${from.toFixed(0)} deg`);
+  }
+  lines.push(`left  ${bar(toggles.left)} applied ${bar(shown.applied[0])}`);
+  lines.push(`right ${bar(toggles.right)} applied ${bar(shown.applied[1])}`);
+  if (shown.landing) lines.push(`landed: ${JSON.stringify(shown.landing).slice(0, 120)}`);
+  if (shown.answer) lines.push(shown.answer);
+  lines.push(`${chase ? "chase" : "eye"} view (v)   a/z l/, g space toggles   p c s r jump   arrows look`);
+  hud.textContent = lines.join("\n");
+}
+
+// -- the frame loop: the display's rate (a headset's own in VR) -------------------------------------
+let lastFrameS = performance.now() / 1000, lastSendS = 0;
+const chaseOffset = new THREE.Vector3();
+renderer.setAnimationLoop(() => {
+  const nowS = performance.now() / 1000, dt = Math.min(0.1, nowS - lastFrameS);
+  lastFrameS = nowS;
+  readHands(dt);
+  if (nowS - lastSendS >= SEND_PERIOD_S) {
+    link.sendToggles(toggles.left, toggles.right);
+    lastSendS = nowS;
+  }
+  const state = drawnState(nowS);
+  if (state) {
+    body.position.copy(state.position);
+    body.quaternion.copy(state.quaternion);
+  }
+  if (shown.wind) {  // the sock streams downwind (the wind's ENU vector is where the air goes), limp in a calm
+    const speed = Math.hypot(shown.wind.x, shown.wind.y);
+    sockPivot.rotation.set(0, (1 - Math.min(1, speed / WINDSOCK_FULL_MPS)) * 1.2, Math.atan2(shown.wind.y, shown.wind.x), "ZYX");
+  }
+  if (chase && !renderer.xr.isPresenting) {
+    // behind and above the jumper, following its heading, looking at it
+    const forward = new THREE.Vector3(1, 0, 0).applyQuaternion(body.quaternion).setZ(0).normalize();
+    chaseOffset.copy(forward).multiplyScalar(-18).add(new THREE.Vector3(0, 0, 6));
+    scene.attach(camera);
+    camera.position.copy(body.position).add(chaseOffset);
+    camera.up.set(0, 0, 1);
+    camera.lookAt(body.position.clone().add(new THREE.Vector3(0, 0, 2)));
+  } else {
+    head.attach(camera);
+    camera.position.set(0, 0, 0);
+    camera.quaternion.setFromEuler(new THREE.Euler(look.pitch, look.yaw, 0, "YXZ"));
+  }
+  renderer.render(scene, camera);
+  drawHud(state);
+  document.body.dataset.frames = String(Number(document.body.dataset.frames || 0) + 1);
+});
+
+addEventListener("resize", () => {
+  camera.aspect = window.innerWidth / window.innerHeight;
+  camera.updateProjectionMatrix();
+  renderer.setSize(window.innerWidth, window.innerHeight);
+});
+
+// -- WebXR: the headset looks around by head tracking, the camera's pose within the head ------------
+const vr = document.getElementById("vr");
+if (navigator.xr) {
+  navigator.xr.isSessionSupported("immersive-vr").then((supported) => {
+    vr.disabled = !supported;
+    vr.textContent = supported ? "Enter VR" : "VR not available";
+  });
+  vr.onclick = async () => {
+    const session = await navigator.xr.requestSession("immersive-vr", { optionalFeatures: ["local-floor"] });
+    await renderer.xr.setSession(session);
+  };
+} else {
+  vr.disabled = true;
+  vr.textContent = "VR not available (no WebXR)";
+}

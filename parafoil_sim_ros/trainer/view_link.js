@@ -1,0 +1,136 @@
+// The page's link to the node's live view: the Foxglove WebSocket protocol (docs/trainer.md).
+// It subscribes to the topics the page draws, decodes them (ros2msg.js), sends the trainee's toggles
+// as sensor_msgs/msg/Joy on the node's toggles topic, calls the node's Trigger services, and
+// reconnects whenever the connection drops (the node restarting).
+import { decoderFor, encodeJoy } from "./ros2msg.js";
+
+const SUBPROTOCOLS = ["foxglove.sdk.v1", "foxglove.websocket.v1"];
+const MESSAGE_DATA = 1, TIME = 2, SERVICE_RESPONSE = 3;       // server -> client binary opcodes
+const CLIENT_MESSAGE_DATA = 1, SERVICE_CALL = 2;              // client -> server
+const RECONNECT_S = 1.0;
+const TOGGLES_CHANNEL = 1;
+const EMPTY_TRIGGER_REQUEST = new Uint8Array([0, 1, 0, 0]);   // std_srvs/srv/Trigger's request has no fields
+
+export class ViewLink {
+  // topics: relative names the page draws ("odom", "phase", ...), looked for under the node's
+  // namespace; onMessage(topic, message, stampNs); onState("connected" | "not connected", detail)
+  constructor(url, topics, onMessage, onState) {
+    Object.assign(this, { url, topics, onMessage, onState });
+    this.socket = null;
+    this.namespace = null;
+    this._nextCall = 1;
+    this._calls = new Map();   // call id -> resolve
+    this._connect();
+  }
+
+  get connected() { return this.socket !== null && this.socket.readyState === WebSocket.OPEN && this.namespace !== null; }
+
+  _connect() {
+    this.namespace = null;
+    this.channels = new Map();      // channel id -> {topic, decode}
+    this.services = new Map();      // relative name -> service id
+    this.subscriptions = new Map(); // subscription id -> channel
+    let socket;
+    try {
+      socket = new WebSocket(this.url, SUBPROTOCOLS);
+    } catch (error) {
+      this.onState("not connected", `${this.url}: ${error.message}`);
+      return;
+    }
+    socket.binaryType = "arraybuffer";
+    socket.onmessage = (event) => this._receive(event.data);
+    socket.onclose = () => {
+      if (this.socket === socket) this.socket = null;
+      for (const resolve of this._calls.values()) resolve({ success: false, message: "the connection closed" });
+      this._calls.clear();
+      this.onState("not connected", `${this.url}: retrying every ${RECONNECT_S} s`);
+      setTimeout(() => this._connect(), RECONNECT_S * 1000);
+    };
+    this.socket = socket;
+  }
+
+  _receive(data) {
+    if (typeof data === "string") {
+      const message = JSON.parse(data);
+      if (message.op === "advertise") this._advertised(message.channels);
+      else if (message.op === "advertiseServices") {
+        for (const service of message.services) this.services.set(service.name.replace(/^.*\//, ""), service.id);
+      } else if (message.op === "serviceCallFailure") this._answer(message.callId, { success: false, message: message.message });
+      return;
+    }
+    const view = new DataView(data);
+    const op = view.getUint8(0);
+    if (op === MESSAGE_DATA) {
+      const channel = this.subscriptions.get(view.getUint32(1, true));
+      if (channel === undefined) return;
+      const stampNs = Number(view.getBigUint64(5, true));
+      this.onMessage(channel.topic, channel.decode(new Uint8Array(data, 13)), stampNs);
+    } else if (op === SERVICE_RESPONSE) {
+      const callId = view.getUint32(5, true), encodingLength = view.getUint32(9, true);
+      const bytes = new Uint8Array(data, 13 + encodingLength);
+      // std_srvs/srv/Trigger's response: bool success, string message
+      const response = decoderFor("std_srvs/msg/Trigger_Response", "bool success\nstring message")(bytes);
+      this._answer(callId, response);
+    } else if (op === TIME) {
+      this.serverTimeNs = Number(view.getBigUint64(1, true));
+    }
+  }
+
+  _advertised(channels) {
+    // the node's namespace: where its odom is ("/odom", "/jumper2/odom")
+    const odom = channels.find((channel) => channel.topic.endsWith("/odom"));
+    if (this.namespace === null && odom !== undefined) {
+      this.namespace = odom.topic.slice(0, -"odom".length);
+      this.socket.send(JSON.stringify({ op: "advertise", channels: [{ id: TOGGLES_CHANNEL,
+        topic: `${this.namespace}toggles`, encoding: "cdr", schemaName: "sensor_msgs/msg/Joy" }] }));
+      this.onState("connected", this.url);
+    }
+    const subscriptions = [];
+    for (const channel of channels) {
+      const relative = this.namespace !== null && channel.topic.startsWith(this.namespace)
+        ? channel.topic.slice(this.namespace.length) : null;
+      if (!this.topics.includes(relative) || channel.encoding !== "cdr") continue;
+      const id = this.subscriptions.size + 1;
+      this.subscriptions.set(id, { topic: relative, decode: decoderFor(channel.schemaName, channel.schema) });
+      subscriptions.push({ id, channelId: channel.id });
+    }
+    if (subscriptions.length) this.socket.send(JSON.stringify({ op: "subscribe", subscriptions }));
+  }
+
+  sendToggles(left, right) {
+    if (!this.connected) return;
+    const header = new Uint8Array([CLIENT_MESSAGE_DATA, TOGGLES_CHANNEL, 0, 0, 0]);
+    const joy = encodeJoy([left, right], Date.now() / 1000);
+    const frame = new Uint8Array(header.length + joy.length);
+    frame.set(header);
+    frame.set(joy, header.length);
+    this.socket.send(frame);
+  }
+
+  // deploy, cutaway, deploy_reserve or reset: resolves to {success, message}
+  call(name) {
+    const serviceId = this.services.get(name);
+    if (!this.connected || serviceId === undefined) {
+      return Promise.resolve({ success: false, message: `${name}: the node offers no such call here` });
+    }
+    const callId = this._nextCall++;
+    const encoding = new TextEncoder().encode("cdr");
+    const frame = new DataView(new ArrayBuffer(13 + encoding.length + EMPTY_TRIGGER_REQUEST.length));
+    frame.setUint8(0, SERVICE_CALL);
+    frame.setUint32(1, serviceId, true);
+    frame.setUint32(5, callId, true);
+    frame.setUint32(9, encoding.length, true);
+    new Uint8Array(frame.buffer, 13).set(encoding);
+    new Uint8Array(frame.buffer, 13 + encoding.length).set(EMPTY_TRIGGER_REQUEST);
+    return new Promise((resolve) => {
+      this._calls.set(callId, resolve);
+      this.socket.send(frame.buffer);
+    });
+  }
+
+  _answer(callId, response) {
+    const resolve = this._calls.get(callId);
+    this._calls.delete(callId);
+    if (resolve) resolve(response);
+  }
+}

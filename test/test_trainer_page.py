@@ -1,0 +1,225 @@
+"""The trainee's page (parafoil-trainer, docs/trainer.md) in a real browser against a running node:
+headless Chromium (test/studio_browser.py) opens the page that parafoil-trainer serves and names;
+the page talks to the node's live view over WebSocket, as on a trainee's machine without ROS.
+
+What the page draws is measured from the screenshot's pixels; what it does to the node is
+measured over DDS by a separate visualiser process's subscriptions (the node's applied toggles, its
+odometry and phase), never by trusting the page's own state. Screenshots go to build/test-artifacts/.
+"""
+import asyncio
+import contextlib
+import io
+import math
+import re
+import signal
+import subprocess
+
+import numpy as np
+import pytest
+from PIL import Image
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Joy
+from std_msgs.msg import String
+
+import ros_harness as rh
+import studio_browser
+from conftest import REPO, free_port
+from test_foxglove_studio import canopy_mask
+
+ARTIFACTS = REPO / "build" / "test-artifacts"
+WIDTH, HEIGHT = 960, 600
+KEY_CODES = {"l": 76, "p": 80, "r": 82, "ArrowUp": 38}
+
+
+@contextlib.contextmanager
+def trainer_server(view_port):
+    """parafoil-trainer on a free port; yields the URL it says to open."""
+    process = subprocess.Popen([rh.command("parafoil-trainer"), "--port", "0", "--view", f"ws://127.0.0.1:{view_port}"],
+                               cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        line = process.stdout.readline()
+        url = re.search(r"open (http://\S+)", line)
+        assert url, f"parafoil-trainer said {line!r}"
+        yield url[1]
+    finally:
+        process.terminate()
+        process.wait(10)
+
+
+async def hold(browser, key, seconds):
+    """A key held down for seconds, as a trainee holds it (one keydown, one keyup)."""
+    fields = {"key": key, "code": key if len(key) > 1 else f"Key{key.upper()}",
+              "windowsVirtualKeyCode": KEY_CODES[key]}
+    await browser.send("Input.dispatchKeyEvent", type="keyDown", **fields)
+    await asyncio.sleep(seconds)
+    await browser.send("Input.dispatchKeyEvent", type="keyUp", **fields)
+
+
+async def drawing(browser, frames=20, timeout_s=60):
+    """Wait until the page is connected and has drawn frames more frames."""
+    assert await browser.wait_for("document.body.dataset.link === 'connected'", timeout_s), \
+        await browser.evaluate("document.getElementById('status').textContent")
+    start = int(await browser.evaluate("Number(document.body.dataset.frames || 0)"))
+    assert await browser.wait_for(f"Number(document.body.dataset.frames) > {start + frames}", timeout_s)
+
+
+def colour_shares(png):
+    """Shares of sky, ground and canopy colour in the top, middle and bottom thirds of a screenshot."""
+    rgb = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int)
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    sky = (b > r + 40) & (b > g + 15)
+    ground = (g > r + 15) & (g > b + 15)
+    canopy = canopy_mask(rgb)
+    thirds = np.array_split(np.arange(rgb.shape[0]), 3)
+    return {name: [float(mask[rows].mean()) for rows in thirds] for name, mask in
+            (("sky", sky), ("ground", ground), ("canopy", canopy))}
+
+
+def yaw_deg(odom):
+    q = odom.pose.pose.orientation
+    return math.degrees(math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z)))
+
+
+def test_the_page_draws_sky_ground_and_overhead_the_canopy_and_its_right_key_turns_the_node_right(visualiser):
+    visualiser.subscribe(Joy, "/toggles/applied")
+    visualiser.subscribe(Odometry, "/odom")
+    port = free_port()
+    params = {"foxglove_port": port, "foxglove_client_publish": "true"}
+
+    async def script(url):
+        async with studio_browser.Browser(WIDTH, HEIGHT) as browser:
+            await browser.open(url)
+            await drawing(browser)
+            ahead = await browser.screenshot(ARTIFACTS / "trainer_eye_view.png")
+            await hold(browser, "ArrowUp", 1.3)  # the head turns up: the canopy overhead
+            await drawing(browser, frames=5)
+            overhead = await browser.screenshot(ARTIFACTS / "trainer_looking_up.png")
+            visualiser.clear()
+            await hold(browser, "l", 0.8)  # the right toggle, pulled for 0.8 s at a full travel a second
+            await asyncio.sleep(4.0)
+            return ahead, overhead, browser.errors
+
+    with rh.running_node(params=params):
+        visualiser.wait_for("/odom", 10, timeout_s=60)
+        with trainer_server(port) as url:
+            ahead, overhead, errors = asyncio.run(script(url))
+        applied = visualiser.get("/toggles/applied")
+        odoms = visualiser.get("/odom")
+    assert not errors, errors
+    looking_ahead, looking_up = colour_shares(ahead), colour_shares(overhead)
+    # eyes level at 1000 m: sky above the horizon, the ground below it
+    assert looking_ahead["sky"][0] > 0.8 and looking_ahead["ground"][2] > 0.5, looking_ahead
+    # looking up: the canopy fills part of the view, with sky around it, and no ground
+    assert sum(looking_up["canopy"]) / 3 > 0.03 and looking_up["sky"][0] > 0.2, looking_up
+    assert max(looking_up["ground"]) < 0.05, looking_up
+    rights = [m.axes[1] for _, m in applied]
+    lefts = [m.axes[0] for _, m in applied]
+    assert max(rights) > 0.6 and max(lefts) < 0.05, (max(rights), max(lefts))
+    # the node turns right: its heading (ENU yaw, counter-clockwise) falls
+    start = next(t for t, m in applied if m.axes[1] > 0.3)
+    yaws = np.unwrap(np.radians([yaw_deg(m) for t, m in odoms if t >= start]))
+    assert math.degrees(yaws[-1] - yaws[0]) < -20.0, math.degrees(yaws[-1] - yaws[0])
+
+
+def test_deploy_from_the_page_moves_the_jumps_phase(visualiser):
+    visualiser.subscribe(String, "/phase", rh.LATCHED)
+    port = free_port()
+    params = {"foxglove_port": port, "foxglove_client_publish": "true", "scenario": "scenarios/jump.yaml"}
+
+    async def script(url):
+        async with studio_browser.Browser(WIDTH, HEIGHT) as browser:
+            await browser.open(url)
+            await drawing(browser)
+            await hold(browser, "p", 0.1)
+            answer = await browser.wait_for("document.getElementById('hud').textContent.match(/deploy: .*/)?.[0]", 10)
+            await asyncio.sleep(1.0)
+            await browser.screenshot(ARTIFACTS / "trainer_deploy.png")
+            return answer, browser.errors
+
+    with rh.running_node(params=params):
+        visualiser.wait_for("/phase", 1, timeout_s=60)
+        with trainer_server(port) as url:
+            answer, errors = asyncio.run(script(url))
+        phases = [m.data for _, m in visualiser.get("/phase")]
+    assert not errors, errors
+    assert phases[0] == "freefall" and "deploying" in phases, phases
+    assert answer and "refused" not in answer, answer
+
+
+def test_the_page_says_not_connected_and_reconnects_when_the_node_comes_back():
+    port = free_port()
+
+    async def link(browser):
+        return await browser.evaluate("[document.body.dataset.link, getComputedStyle("
+                                      "document.getElementById('status')).display]")
+
+    async def script(url):
+        async with studio_browser.Browser(WIDTH, HEIGHT) as browser:
+            await browser.open(url)
+            await asyncio.sleep(3.0)
+            states = [await link(browser)]
+            await browser.screenshot(ARTIFACTS / "trainer_not_connected.png")
+            for _ in range(2):  # the node starts, stops, starts again
+                with rh.running_node(params={"foxglove_port": port}):
+                    await drawing(browser, timeout_s=90)
+                    states.append(await link(browser))
+                assert await browser.wait_for("document.body.dataset.link === 'not connected'", 20)
+                states.append(await link(browser))
+            return states, browser.errors
+
+    with trainer_server(port) as url:
+        states, errors = asyncio.run(script(url))
+    assert states == [["not connected", "block"], ["connected", "none"], ["not connected", "block"],
+                      ["connected", "none"], ["not connected", "block"]], states
+    assert all("WebSocket" in e for e in errors), errors  # only the refused connections, as the browser logs them
+
+
+def test_with_client_publish_off_nothing_the_page_sends_reaches_the_node(visualiser):
+    visualiser.subscribe(Joy, "/toggles/applied")
+    visualiser.subscribe(String, "/phase", rh.LATCHED)
+    port = free_port()
+
+    async def script(url):
+        async with studio_browser.Browser(WIDTH, HEIGHT) as browser:
+            await browser.open(url)
+            await drawing(browser)
+            visualiser.clear()
+            await hold(browser, "l", 0.8)
+            await hold(browser, "r", 0.1)  # reset, refused
+            answer = await browser.wait_for("document.getElementById('hud').textContent.match(/reset: .*/)?.[0]", 10)
+            await asyncio.sleep(2.0)
+            return answer, browser.errors
+
+    with rh.running_node(params={"foxglove_port": port, "foxglove_client_publish": "false"}):
+        visualiser.wait_for("/toggles/applied", 10, timeout_s=60)
+        with trainer_server(port) as url:
+            answer, errors = asyncio.run(script(url))
+        applied = visualiser.get("/toggles/applied")
+    assert not errors, errors
+    assert len(applied) > 100 and max(max(m.axes) for _, m in applied) == 0.0
+    assert answer and "refused" in answer, answer
+
+
+def test_the_trainer_server_serves_only_the_page_and_says_what_is_wrong():
+    with trainer_server(8765) as url:
+        import urllib.error
+        import urllib.request
+        base = url.split("?")[0]
+        page = urllib.request.urlopen(base, timeout=5).read().decode()
+        assert 'src="trainer.js"' in page
+        three = urllib.request.urlopen(base + "three.module.js", timeout=5).read()
+        assert b"REVISION" in three
+        for path in ("../setup.py", "trainer_server.py", "%2e%2e/setup.py", "node_modules/three/package.json"):
+            with pytest.raises(urllib.error.HTTPError) as refused:
+                urllib.request.urlopen(base + path, timeout=5)
+            assert refused.value.code == 404
+    taken = subprocess.run([rh.command("parafoil-trainer"), "--port", "99999"], capture_output=True, text=True,
+                           timeout=30)
+    assert taken.returncode == 2 and "cannot serve on 127.0.0.1:99999" in taken.stderr
+    assert "Traceback" not in taken.stderr
+    # it takes --ros-args as every executable does, and Ctrl-C ends it cleanly
+    process = subprocess.Popen([rh.command("parafoil-trainer"), "--port", "0", "--ros-args", "-p", "x:=1"],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    assert "open http://127.0.0.1:" in process.stdout.readline()
+    process.send_signal(signal.SIGINT)
+    assert process.wait(10) == 0 and "Traceback" not in process.stdout.read()
