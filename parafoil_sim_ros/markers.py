@@ -2,8 +2,8 @@
 
 Parts (marker namespaces): ``canopy`` an arched wing of the canopy file's span, chord and arc
 height (a round canopy: a dome of its inflated diameter), at the canopy centre with the body's
-attitude; ``lines`` from the payload to the canopy's leading and trailing edges (a round canopy's
-skirt); ``payload`` a box at the payload (a jumper, or a cargo cube of the payload's drag area); ``trail`` the c.g.'s path over the
+attitude; ``lines`` two risers up from the payload's shoulders and the lines from each riser to
+the canopy's leading and trailing edges on its side (a round canopy's skirt); ``payload`` a box at the payload (a jumper, or a cargo cube of the payload's drag area); ``trail`` the c.g.'s path over the
 last minute (a point every half second, and the present); ``ground`` the field around the start, at the ground; ``target`` the scenario's landing target,
 a disc on the ground, when it has one; ``wind`` an arrow of the wind at the canopy, 1 m per m/s. Everything is in ``map`` with each part's own pose, so a viewer needs no
 transform tree to draw them. The canopy's shape is fixed, so its vertices are
@@ -34,6 +34,8 @@ GROUND_RGBA = (0.35, 0.55, 0.3, 1.0)
 WIND_RGBA = (0.3, 0.8, 1.0, 1.0)
 TARGET_RGBA = (0.9, 0.1, 0.1, 1.0)
 PAYLOAD_SIZE_M = (0.4, 0.5, 1.2)   # a jumper's chest depth, shoulder width and height, FLU
+RISER_LENGTH_M = 0.55              # a sport rig's risers: the lines meet them above the jumper's head
+SHOULDER_BELOW_TOP_M = 0.2         # the risers' harness ends, below the payload box's top
 
 
 def rotate(q_wxyz, v):
@@ -82,7 +84,7 @@ def canopy_shape_flu(canopy):
     leading, trailing = arched_wing_flu(canopy.geometry.span_m, canopy.geometry.chord_m, canopy.geometry.arc_height_m)
     triangles = [p for i in range(SPAN_SEGMENTS)
                  for p in (leading[i], trailing[i], leading[i + 1], leading[i + 1], trailing[i], trailing[i + 1])]
-    stations = np.linspace(0, SPAN_SEGMENTS, 5).astype(int)
+    stations = np.rint(np.linspace(0, SPAN_SEGMENTS, 6)).astype(int)  # three line groups a side
     return triangles, [edge[i] for i in stations for edge in (leading, trailing)]
 
 
@@ -101,16 +103,27 @@ def _pose(position, q_wxyz=(1.0, 0.0, 0.0, 0.0)):
 
 
 class CanopyShape:
-    """One canopy's drawn parts in the body's FLU axes about the system's c.g."""
+    """One canopy's drawn parts in the body's FLU axes about the system's c.g.; the payload a box of
+    payload_size_m (FLU) whose shoulders carry the risers."""
 
-    def __init__(self, canopy, mass_props):
+    def __init__(self, canopy, mass_props, payload_size_m):
         self.r_canopy_flu = frd_to_flu(mass_props.r_canopy_from_cg_m)
         self.r_payload_flu = frd_to_flu(mass_props.r_payload_from_cg_m)
-        triangles, attachments = canopy_shape_flu(canopy)
+        triangles, self._attachments = canopy_shape_flu(canopy)
         self.triangles = [_point(p) for p in triangles]
-        # lines from the payload to each attachment point
-        self.line_points = [_point(p) for attachment in attachments
-                            for p in (self.r_payload_flu, self.r_canopy_flu + attachment)]
+        _, width_m, height_m = payload_size_m
+        shoulders = [self.r_payload_flu + (0.0, side * 0.4 * width_m, 0.5 * height_m - SHOULDER_BELOW_TOP_M)
+                     for side in (1.0, -1.0)]
+        self.riser_tops_flu = [shoulder + (0.0, 0.0, RISER_LENGTH_M) for shoulder in shoulders]
+        self._risers = [_point(p) for shoulder, top in zip(shoulders, self.riser_tops_flu) for p in (shoulder, top)]
+        self.line_points = self.lines_at(1.0)
+
+    def lines_at(self, size):
+        """The risers, then the lines from each riser's top to the attachment points on its side
+        (left, +y, for the left riser) of the canopy drawn at size (1: as inflated; less while it opens)."""
+        return self._risers + [_point(p) for attachment in self._attachments
+                               for p in (self.riser_tops_flu[0 if attachment[1] >= 0.0 else 1],
+                                         self.r_canopy_flu + size * attachment)]
 
 
 class SceneMarkers:
@@ -120,10 +133,10 @@ class SceneMarkers:
     (canopy file, system mass properties) pairs."""
 
     def __init__(self, canopies):
-        self.shapes = {name: CanopyShape(*pair) for name, pair in canopies.items()}
         canopy = canopies["main"][0]
         self.payload_size_m = (PAYLOAD_SIZE_M if canopy.canopy_type == "ram_air"
                                else (math.sqrt(canopy.payload.drag_area_m2),) * 3)
+        self.shapes = {name: CanopyShape(*pair, self.payload_size_m) for name, pair in canopies.items()}
         self.trail = collections.deque(maxlen=int(round(TRAIL_S / TRAIL_PERIOD_S)))
         self._last_trail_ns = None
 
@@ -132,11 +145,14 @@ class SceneMarkers:
         self.trail.clear()
         self._last_trail_ns = None
 
-    def markers(self, enu, clock_ns, ground_centre_enu_m, target=None, canopy="main"):
+    def markers(self, enu, clock_ns, ground_centre_enu_m, target=None, canopy="main", inflated_share=1.0):
         """MarkerArray for EnuState enu (frames.enu_state) at sim time clock_ns under ``canopy`` (a
         name of the constructor's canopies, or none); target, if given, is (east_m, north_m,
         radius_m) in the map frame. With no canopy (freefall) the canopy and its lines are deleted
-        (the same parts, so a viewer's list keeps its order) and the payload is at the c.g."""
+        (the same parts, so a viewer's list keeps its order) and the payload is at the c.g. While
+        it opens, the canopy is drawn at the square root of its inflated share of the area (its
+        marker's scale, which RViz and Foxglove apply to a triangle list's points), its lines
+        meeting it there."""
         canopy_out = canopy in self.shapes
         shape = self.shapes.get(canopy, self.shapes["main"])
         position, q = enu.position_enu_m, enu.q_flu2enu
@@ -155,13 +171,14 @@ class SceneMarkers:
             return m
 
         wind = enu.wind_enu_mps
+        size = math.sqrt(min(1.0, max(0.0, inflated_share)))
         canopy_position = position + rotate(q, shape.r_canopy_flu)
         payload_position = position + rotate(q, shape.r_payload_flu) if canopy_out else position
         parts = [
-            marker("canopy", Marker.TRIANGLE_LIST, _pose(canopy_position, q), (1.0, 1.0, 1.0), CANOPY_RGBA,
+            marker("canopy", Marker.TRIANGLE_LIST, _pose(canopy_position, q), (size,) * 3, CANOPY_RGBA,
                    points=shape.triangles),
             marker("lines", Marker.LINE_LIST, _pose(position, q), (0.03, 0.0, 0.0), LINE_RGBA,
-                   points=shape.line_points),
+                   points=shape.line_points if size == 1.0 else shape.lines_at(size)),
             marker("payload", Marker.CUBE, _pose(payload_position, q), self.payload_size_m, PAYLOAD_RGBA),
             marker("trail", Marker.LINE_STRIP, _pose((0.0, 0.0, 0.0)), (0.15, 0.0, 0.0), TRAIL_RGBA,
                    points=trail),

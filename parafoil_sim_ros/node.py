@@ -258,7 +258,8 @@ class ParafoilSimNode(Node):
             if run_started:
                 self.scene.reset()
             outputs.append((self.pub_markers, self.scene.markers(m.enu, frame.clock_ns, (0.0, 0.0),
-                                                                 self._target_in_map(), frame.observation.canopy)))
+                                                                 self._target_in_map(), frame.observation.canopy,
+                                                                 frame.observation.inflated_share)))
             self._markers_due_ns = frame.clock_ns + round(MARKER_PERIOD_S * 1e9)
         if self.live_view is not None:
             self.live_view.begin_frame(frame.clock_ns)

@@ -16,8 +16,9 @@ from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_v
 from parafoil_sim_ros.model.jump import AAD_DESCENT_MPS
 from parafoil_sim_ros.model.observation import Flight
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
-from parafoil_sim_ros.model.malfunctions import (END_CELL_REINFLATION_S, LINE_TWISTS_KICK_OUT_S,
-                                                 PILOT_CHUTE_IN_TOW_DRAG_AREA_M2)
+from parafoil_sim_ros.model.malfunctions import (END_CELL_REINFLATION_S, LINE_TWISTS_AREA_FRACTION,
+                                                 LINE_TWISTS_KICK_OUT_S, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2,
+                                                 SLIDER_HANG_UP_AREA_FRACTION)
 from parafoil_sim_ros.model.scenario import parse_scenario
 from parafoil_sim_ros.session import Session
 
@@ -37,14 +38,20 @@ toggles: {toggles}
 """, "emergency.yaml", CONFIG / "scenarios")
 
 
-def fly(scenario, until_s=None):
-    """(CSV columns, [(kind, t_s, detail)] of the events) of a headless flight to touchdown or until_s."""
+def observe(scenario, until_s=None):
+    """([Observation], [(kind, t_s, detail)] of the events) of a headless flight to touchdown or until_s."""
     session = Session(scenario, schedule=scenario.toggles)
     observations, events = [session.start().observation], []
     while not observations[-1].landed and (until_s is None or observations[-1].t_s < until_s):
         frame = session.step()
         observations.append(frame.observation)
         events += [(e.kind, frame.observation.t_s, e.detail) for e in frame.events]
+    return observations, events
+
+
+def fly(scenario, until_s=None):
+    """(CSV columns, events) of observe(scenario, until_s)."""
+    observations, events = observe(scenario, until_s)
     return columns(Flight.of(observations, scenario.dt_s)), events
 
 
@@ -89,6 +96,18 @@ def test_line_twists_turn_the_canopy_and_sink_faster_than_in_brakes_until_kicked
     later = after_hand_over(twisted, LINE_TWISTS_KICK_OUT_S + 20.0, LINE_TWISTS_KICK_OUT_S + 30.0)
     assert set(twisted["malfunction"][later]) == {"none"}
     assert -twisted["vel_up_mps"][later].mean() == pytest.approx(-normal["vel_up_mps"][later].mean(), abs=0.3)
+
+
+def test_a_malfunctioning_canopy_is_observed_and_drawn_at_the_share_of_its_area_that_flies_until_it_clears():
+    # what a viewer draws (markers.py: the canopy at the root of its inflated share) is the model's
+    # own area: the twisted canopy flies 0.7 of it until kicked out, a hung slider holds it at 0.4
+    twisted, _ = observe(malfunction("line_twists"), until_s=40.0)
+    under_twists = [o.inflated_share for o in twisted if o.malfunction == "line_twists" and o.phase == "flying"]
+    assert under_twists and set(under_twists) == {LINE_TWISTS_AREA_FRACTION}
+    kicked_out = [o for o in twisted if o.phase == "flying" and o.malfunction == "none"]
+    assert kicked_out and all(o.inflated_share == 1.0 for o in kicked_out)
+    hung, _ = observe(malfunction("slider_hang_up"), until_s=40.0)
+    assert hung[-1].phase == "deploying" and hung[-1].inflated_share == SLIDER_HANG_UP_AREA_FRACTION
 
 
 def test_a_line_over_spins_the_canopy_for_good_faster_and_lower_than_the_hardest_toggle_turn():

@@ -245,3 +245,15 @@ def test_over_dds_the_nodes_phase_goes_from_freefall_through_deploying_to_flying
     with rh.running_node(params={"scenario": REPO / "test" / "data" / "short_jump.yaml", "real_time_factor": 2.0}):
         visualiser.wait_for("/phase", predicate=lambda m: m.data == "flying", timeout_s=60)
     assert [m.data for _, m in visualiser.get("/phase")][:3] == ["freefall", "deploying", "flying"]
+
+
+def test_closed_form_the_inflated_share_grows_as_the_square_of_time_from_line_stretch_to_one(jump):
+    # opening.py: f = (t / t_inflation)^2 from line stretch (Knacke 1992 ch. 5), what the markers draw
+    observations, t, phases = jump
+    stretch, flying, rows = opening_rows(jump, after_s=1.0)
+    inflation_s = load_scenario(JUMP).jump.inflation_s
+    for o in rows:
+        elapsed = o.t_s - t[stretch]
+        assert o.inflated_share == pytest.approx(min(1.0, (elapsed / inflation_s) ** 2), abs=1e-9)
+    assert observations[stretch].inflated_share < 0.01 and observations[flying].inflated_share == 1.0
+    assert all(o.inflated_share == 1.0 for o in observations[flying:])

@@ -53,7 +53,12 @@ def test_markers_show_the_canopy_lines_payload_trail_ground_and_wind_where_the_s
         assert xyz(parts["canopy"].pose.position)[2] - xyz(parts["payload"].pose.position)[2] > 5.0  # canopy above
         wing_y = [p.y for p in parts["canopy"].points]
         assert max(wing_y) - min(wing_y) == pytest.approx(ra1.geometry.span_m, rel=1e-9)  # sized from the file
-        assert len(parts["lines"].points) == 20  # ten lines, payload to both edges at five stations
+        lines = [position + rotate(q, xyz(p)) for p in parts["lines"].points]  # the c.g.'s FLU axes
+        assert len(lines) == 28  # two risers; twelve lines, from them to both edges at six stations
+        payload_top = xyz(parts["payload"].pose.position)[2] + 0.5 * parts["payload"].scale.z
+        riser_tops = lines[1], lines[3]
+        assert all(top[2] > payload_top for top in riser_tops)  # the lines meet the risers above the head
+        assert all(any(np.allclose(start, top) for top in riser_tops) for start in lines[4::2])
         np.testing.assert_allclose(xyz(parts["trail"].points[-1]), position, atol=1e-9)
         arrow = [xyz(p) for p in parts["wind"].points]
         np.testing.assert_allclose(arrow[0], canopy_at, atol=1e-9)
@@ -67,3 +72,28 @@ def test_markers_show_the_canopy_lines_payload_trail_ground_and_wind_where_the_s
     trail = [xyz(p) for p in arrays[-1].markers[3].points]
     assert len(trail) > 3 and trail[0][2] > trail[-1][2]  # the path so far, descending
     assert math.isfinite(sum(p.sum() for p in trail))
+
+
+def test_an_opening_canopy_is_drawn_at_the_root_of_its_inflated_share_with_its_lines_meeting_it():
+    # area grows as size squared: a canopy a quarter inflated is drawn at half its size about its
+    # centre, and each line ends on the drawn canopy's edge
+    from parafoil_sim_ros.frames import enu_state
+    from parafoil_sim_ros.markers import SceneMarkers
+    from parafoil_sim_ros.model.scenario import load_scenario
+    from parafoil_sim_ros.paths import resolve_config_path
+    scenario = load_scenario(resolve_config_path("scenarios/default.yaml"))
+    simulator = scenario.build_simulator()
+    scene = SceneMarkers({"main": (scenario.canopy, simulator.mass_props)})
+    enu = enu_state(simulator.observation)
+    full, quarter = (scene.markers(enu, 0, (0.0, 0.0), inflated_share=share) for share in (1.0, 0.25))
+    parts = {m.ns: m for m in full.markers}
+    opening = {m.ns: m for m in quarter.markers}
+    assert (parts["canopy"].scale.x, opening["canopy"].scale.x) == (1.0, 0.5)
+    assert opening["canopy"].points == parts["canopy"].points and opening["canopy"].pose == parts["canopy"].pose
+    shape = scene.shapes["main"]
+    for full_end, opening_end in zip(parts["lines"].points[5::2], opening["lines"].points[5::2]):
+        full_xyz = np.array([full_end.x, full_end.y, full_end.z]) - shape.r_canopy_flu
+        opening_xyz = np.array([opening_end.x, opening_end.y, opening_end.z]) - shape.r_canopy_flu
+        assert np.allclose(opening_xyz, 0.5 * full_xyz)
+    assert opening["lines"].points[:4] == parts["lines"].points[:4]  # the risers as they were
+    assert opening["lines"].points[4::2] == parts["lines"].points[4::2]  # the lines still from their tops

@@ -374,4 +374,5 @@ class JumpSimulator:
                            1.0 - opening.attached, v_air, wind_ned, air.rho_kgpm3, air.pressure_pa,
                            air.temperature_k, self.touchdown is not None, self.touchdown, phase=DEPLOYING,
                            canopy=simulator.role, load_factor=load,
-                           malfunction="none" if self.malfunction is None else self.malfunction.kind)
+                           malfunction="none" if self.malfunction is None else self.malfunction.kind,
+                           inflated_share=opening.area_fraction(opening.elapsed_s))

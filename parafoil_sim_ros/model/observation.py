@@ -57,6 +57,7 @@ class Observation:
     canopy: str = "main"           # the canopy overhead: none (freefall), main or reserve
     load_factor: float = 1.0       # |a - g| / g of the c.g. over the last step
     malfunction: str = "none"      # the malfunction in force (malfunctions.py), or none
+    inflated_share: float = 1.0    # the canopy's inflated share of its area: grows over the opening (opening.py)
 
     @property
     def height_m(self):
@@ -92,12 +93,14 @@ class StepBlock:
     malfunction: str
     landed_from: int
     touchdown: Optional[Touchdown] = None
+    inflated_share: float = 1.0    # the canopy's (Observation.inflated_share): a block of more than one step flies
 
     @classmethod
     def of(cls, observation, dt_s):
         """The one-step block of an Observation."""
         return cls(observation.step_index, dt_s, observation.row()[None, :], observation.phase, observation.canopy,
-                   observation.malfunction, 0 if observation.landed else 1, observation.touchdown)
+                   observation.malfunction, 0 if observation.landed else 1, observation.touchdown,
+                   observation.inflated_share)
 
     def __len__(self):
         return len(self.rows)
@@ -117,12 +120,14 @@ class StepBlock:
                            float(row[ROW_STALL_FRACTION]), row[ROW_V_AIR].copy(), row[ROW_WIND].copy(),
                            float(row[ROW_RHO]), float(row[ROW_PRESSURE]), float(row[ROW_TEMPERATURE]), landed,
                            self.touchdown if landed else None, phase=self.phase, canopy=self.canopy,
-                           load_factor=float(row[ROW_LOAD_FACTOR]), malfunction=self.malfunction)
+                           load_factor=float(row[ROW_LOAD_FACTOR]), malfunction=self.malfunction,
+                           inflated_share=self.inflated_share)
 
 
 class Flight:
     """A run's steps in order, from its first state: a sequence of Observations, kept as the
-    blocks' rows (``rows``, ``phase``, ``canopy``, ``malfunction``, ``landed``, ``t_s`` as arrays).
+    blocks' rows (``rows``, ``phase``, ``canopy``, ``malfunction``, ``inflated_share``, ``landed``, ``t_s``
+    as arrays).
     ``landing`` is the run's LandingReport (landing.py) once it has landed."""
 
     def __init__(self, blocks, landing=None):
@@ -132,7 +137,7 @@ class Flight:
         self.t_s = np.concatenate([block.t_s for block in self.blocks])
         self._starts = np.cumsum([0] + [len(block) for block in self.blocks])
         self.landed = np.concatenate([np.arange(len(block)) >= block.landed_from for block in self.blocks])
-        for name in ("phase", "canopy", "malfunction"):
+        for name in ("phase", "canopy", "malfunction", "inflated_share"):
             setattr(self, name, np.concatenate([np.full(len(block), getattr(block, name)) for block in self.blocks]))
 
     @classmethod

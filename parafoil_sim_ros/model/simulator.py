@@ -261,7 +261,7 @@ class ParafoilSimulator:
                                        float(c[CARRY_TOUCHDOWN_DOWN_MPS]), float(c[CARRY_TOUCHDOWN_HORIZONTAL_MPS]))
         block = StepBlock(first, self.dt_s, rows[:taken], FLYING, self.role,
                           "none" if self.malfunction is None else self.malfunction.kind,
-                          taken - 1 if status == TOUCHED_DOWN else taken, self.touchdown)
+                          taken - 1 if status == TOUCHED_DOWN else taken, self.touchdown, self.area_fraction)
         self.observation = block.observation(taken - 1)
         if self.malfunction is not None:
             self._malfunction_after(self.malfunction.after(self.toggles, self.dt_s, self.brakes_stowed))
@@ -294,13 +294,15 @@ class ParafoilSimulator:
                            airspeed, alpha, beta, self.stall.fraction, v_air, wind_ned,
                            air.rho_kgpm3, air.pressure_pa, air.temperature_k, False, None,
                            phase=FLYING, canopy=self.role,
-                           malfunction="none" if self.malfunction is None else self.malfunction.kind)
+                           malfunction="none" if self.malfunction is None else self.malfunction.kind,
+                           inflated_share=self.area_fraction)
 
     def _landed_observation(self):
         previous = self.observation
         return Observation(self.step_index, self.step_index * self.dt_s, previous.x, previous.toggles,
                            0.0, 0.0, 0.0, 0.0, np.zeros(3), previous.wind_ned_mps, previous.rho_kgpm3,
-                           previous.pressure_pa, previous.temperature_k, True, self.touchdown, canopy=self.role)
+                           previous.pressure_pa, previous.temperature_k, True, self.touchdown, canopy=self.role,
+                           inflated_share=previous.inflated_share)
 
 
 # What one step carries to the next besides the state x and the wind (ParafoilSimulator.carried):
