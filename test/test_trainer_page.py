@@ -9,6 +9,7 @@ odometry and phase), never by trusting the page's own state. Screenshots go to b
 import asyncio
 import contextlib
 import io
+import json
 import math
 import re
 import signal
@@ -28,7 +29,7 @@ from test_foxglove_studio import canopy_mask
 
 ARTIFACTS = REPO / "build" / "test-artifacts"
 WIDTH, HEIGHT = 960, 600
-KEY_CODES = {"l": 76, "p": 80, "r": 82, "ArrowUp": 38}
+KEY_CODES = {"g": 71, "l": 76, "p": 80, "r": 82, "ArrowUp": 38}
 
 
 @contextlib.contextmanager
@@ -75,6 +76,21 @@ def colour_shares(png):
             (("sky", sky), ("ground", ground), ("canopy", canopy))}
 
 
+async def hands_up(browser):
+    """space: both toggles up at once."""
+    for kind in ("keyDown", "keyUp"):
+        await browser.send("Input.dispatchKeyEvent", type=kind, key=" ", code="Space", windowsVirtualKeyCode=32)
+
+
+def line_pixels(png):
+    """Pixels of the lines' light grey, outside the HUD (top left) and the VR button (bottom right)."""
+    rgb = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int)
+    low, high = rgb.min(axis=2), rgb.max(axis=2)
+    grey = (low > 170) & (high - low < 40)
+    grey[:140, :640] = grey[400:, 780:] = False
+    return int(grey.sum())
+
+
 def yaw_deg(odom):
     q = odom.pose.pose.orientation
     return math.degrees(math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z)))
@@ -112,6 +128,7 @@ def test_the_page_draws_sky_ground_and_overhead_the_canopy_and_its_right_key_tur
     # looking up: the canopy fills part of the view, with sky around it, and no ground
     assert sum(looking_up["canopy"]) / 3 > 0.03 and looking_up["sky"][0] > 0.2, looking_up
     assert max(looking_up["ground"]) < 0.05, looking_up
+    assert line_pixels(overhead) > 300  # and the lines, from the risers above the head to the canopy
     rights = [m.axes[1] for _, m in applied]
     lefts = [m.axes[0] for _, m in applied]
     assert max(rights) > 0.6 and max(lefts) < 0.05, (max(rights), max(lefts))
@@ -144,6 +161,63 @@ def test_deploy_from_the_page_moves_the_jumps_phase(visualiser):
     assert not errors, errors
     assert phases[0] == "freefall" and "deploying" in phases, phases
     assert answer and "refused" not in answer, answer
+
+
+def test_a_whole_jump_is_flown_from_the_page_exit_pull_turn_flare_and_landing(visualiser):
+    # the newcomer's jump (docs/trainer.md): out of the door with no pull altitude, so only the
+    # page's deploy opens the canopy; the brakes released, a right turn, both toggles down near the
+    # ground; the node's landing report shown on the page. The node runs at 3x to keep the canopy
+    # ride (the RA-1 sinks 1.9 m/s) near half a minute; the flare begins at 20 m, over 3 s of wall
+    # time before contact, so the keys (a full travel a wall second) have the toggles down in time.
+    for topic in ("/phase", "/landing"):
+        visualiser.subscribe(String, topic, rh.LATCHED)
+    visualiser.subscribe(Joy, "/toggles/applied")
+    visualiser.subscribe(Odometry, "/odom")
+    port = free_port()
+    params = {"foxglove_port": port, "foxglove_client_publish": "true", "real_time_factor": 3.0,
+              "scenario": REPO / "test" / "data" / "page_jump.yaml"}
+    hud = "document.getElementById('hud').textContent"
+
+    async def script(url):
+        async with studio_browser.Browser(WIDTH, HEIGHT) as browser:
+            await browser.open(url)
+            await drawing(browser)
+            await hold(browser, "r", 0.1)  # back at the door: the set-up's seconds of freefall undone
+            assert await browser.wait_for(f"{hud}.match(/reset: .*/)?.[0]", 10), await browser.evaluate(hud)
+            await hold(browser, "p", 0.1)
+            assert await browser.wait_for(f"{hud}.includes('phase flying')", 60), await browser.evaluate(hud)
+            await hold(browser, "g", 0.8)  # both toggles well past the stows (0.3): the brakes released
+            await hands_up(browser)
+            await hold(browser, "l", 0.8)
+            await hands_up(browser)
+            low = f"Number(({hud}.match(/altitude (-?\\d+) m/) || [])[1]) < 20"
+            assert await browser.wait_for(low, 120), await browser.evaluate(hud)
+            await hold(browser, "g", 2.5)  # the flare: both toggles down
+            landed = await browser.wait_for(f"{hud}.match(/landed: .*/)?.[0]", 60)
+            await drawing(browser, frames=5)
+            on_ground = await browser.screenshot(ARTIFACTS / "trainer_landed.png")
+            return landed, on_ground, browser.errors
+
+    with rh.running_node(params=params):
+        visualiser.wait_for("/phase", 1, timeout_s=60)
+        with trainer_server(port) as url:
+            landed, on_ground, errors = asyncio.run(script(url))
+        phases = [m.data for _, m in visualiser.get("/phase")]
+        landings = visualiser.get("/landing")
+        applied = visualiser.get("/toggles/applied")
+        odoms = visualiser.get("/odom")
+    assert not errors, errors
+    assert phases[-4:] == ["freefall", "deploying", "flying", "landed"], phases
+    assert landings and landed, (landings, landed)
+    report = json.loads(landings[-1][1].data)
+    assert report["run"] == 1 and report["canopy"] == "main" and report["flare_depth"] > 0.3, report  # after the reset
+    # the brakes released, then the turn under canopy reached the node (the right toggle alone),
+    # then the flare (both)
+    turn_s = next(t for t, m in applied if m.axes[1] > 0.3 and m.axes[0] < 0.05)
+    assert any(min(m.axes[0], m.axes[1]) > 0.3 for t, m in applied if t < turn_s)
+    assert any(min(m.axes[0], m.axes[1]) > 0.5 for t, m in applied if t > turn_s)
+    assert odoms[-1][1].pose.pose.position.z < 2.0  # on the ground
+    assert colour_shares(on_ground)["ground"][2] > 0.8  # and the trainee, standing, sees it below the horizon
 
 
 def test_the_page_says_not_connected_and_reconnects_when_the_node_comes_back():

@@ -8,7 +8,7 @@ import { ViewLink } from "./view_link.js";
 const TOPICS = ["odom", "markers", "phase", "canopy", "malfunction", "toggles/applied", "air_data/wind",
                 "air_data/velocity", "landing"];
 const PULL_RATE_PER_S = 1.0;      // a held key moves its toggle through its whole travel in a second
-const SEND_PERIOD_S = 0.05;       // 20 Hz, as the console and joy_node's autorepeat: toggles are levels
+const SEND_PERIOD_S = 0.05;       // held levels repeated at 20 Hz, as the console and joy_node's autorepeat
 const INTERPOLATION_DELAY_S = 0.05; // drawn this far behind the newest state, between two received ones
 const EYE_ABOVE_PAYLOAD_M = 0.45;
 const LOOK_RATE_RAD_PER_S = 1.5;
@@ -35,7 +35,9 @@ const sun = new THREE.DirectionalLight(0xffffff, 1.4);
 sun.position.set(300, -200, 800);
 scene.add(sun);
 
-const ground = new THREE.Mesh(new THREE.PlaneGeometry(40000, 40000), new THREE.MeshLambertMaterial({ color: 0x5a8c4a }));
+// in 400 m cells: one 40 km quad seen from a standing eye's height (after landing) loses its near
+// part in a software rasteriser's clipping and interpolation, and the ground shows sky
+const ground = new THREE.Mesh(new THREE.PlaneGeometry(40000, 40000, 100, 100), new THREE.MeshLambertMaterial({ color: 0x5a8c4a }));
 scene.add(ground);
 const fields = new THREE.GridHelper(4000, 40, 0x46703a, 0x46703a);  // field edges: motion and height cues
 fields.rotation.x = Math.PI / 2;
@@ -84,7 +86,7 @@ head.quaternion.setFromRotationMatrix(new THREE.Matrix4().makeBasis(
 body.add(head);
 const camera = new THREE.PerspectiveCamera(75, window.innerWidth / window.innerHeight, 0.1, 20000);
 head.add(camera);
-const look = { yaw: 0, pitch: params.get("look") === "up" ? 1.2 : 0 };
+const look = { yaw: 0, pitch: Number(params.get("pitch") || 0) };
 let chase = params.get("camera") === "chase";
 
 // -- what the node says ---------------------------------------------------------------------------
@@ -103,9 +105,10 @@ function onMarkers(array) {
   const cg = vector((canopyOut ? parts.lines : parts.payload).pose.position);
   const inverse = quaternion(parts.payload.pose.orientation).invert();
   const local = (marker) => vector(marker.pose.position).sub(cg).applyQuaternion(inverse);
-  if (canopyOut) {
-    setPoints(canopyMesh, parts.canopy.points);
+  if (canopyOut) {  // drawn at its marker's scale: smaller while it inflates (markers.py)
+    if (canopyMesh.userData.count !== parts.canopy.points.length) setPoints(canopyMesh, parts.canopy.points);
     canopyMesh.position.copy(local(parts.canopy));
+    canopyMesh.scale.set(parts.canopy.scale.x, parts.canopy.scale.y, parts.canopy.scale.z);
     setPoints(lines, parts.lines.points);
   }
   canopyMesh.visible = lines.visible = canopyOut;
@@ -121,7 +124,6 @@ function onMarkers(array) {
 }
 
 function setPoints(object, points) {
-  if (object.userData.count === points.length) return;  // the canopy's shape is fixed: formed once
   const flat = new Float32Array(points.length * 3);
   points.forEach((p, i) => flat.set([p.x, p.y, p.z], 3 * i));
   object.geometry.setAttribute("position", new THREE.BufferAttribute(flat, 3));
@@ -138,7 +140,10 @@ function onMessage(topic, message, stampNs) {
     if (states.length > 64) states.shift();
     newestArrival = performance.now() / 1000;
   } else if (topic === "markers") onMarkers(message);
-  else if (topic === "phase" || topic === "canopy" || topic === "malfunction") shown[topic] = message.data;
+  else if (topic === "phase" || topic === "canopy" || topic === "malfunction") {
+    shown[topic] = message.data;
+    if (topic === "phase" && message.data !== "landed") shown.landing = null;  // a new run: the last one's report goes
+  }
   else if (topic === "toggles/applied") shown.applied = message.axes;
   else if (topic === "air_data/wind") shown.wind = message.vector;
   else if (topic === "air_data/velocity") shown.airspeed = Math.hypot(message.vector.x, message.vector.y, message.vector.z);
@@ -249,14 +254,16 @@ function drawHud(state) {
 
 // -- the frame loop: the display's rate (a headset's own in VR) -------------------------------------
 let lastFrameS = performance.now() / 1000, lastSendS = 0;
+const sent = { left: NaN, right: NaN };
 const chaseOffset = new THREE.Vector3();
 renderer.setAnimationLoop(() => {
   const nowS = performance.now() / 1000, dt = Math.min(0.1, nowS - lastFrameS);
   lastFrameS = nowS;
   readHands(dt);
-  if (nowS - lastSendS >= SEND_PERIOD_S) {
+  // a change goes out in the frame it is made; a level held is repeated at SEND_PERIOD_S
+  if (toggles.left !== sent.left || toggles.right !== sent.right || nowS - lastSendS >= SEND_PERIOD_S) {
     link.sendToggles(toggles.left, toggles.right);
-    lastSendS = nowS;
+    [sent.left, sent.right, lastSendS] = [toggles.left, toggles.right, nowS];
   }
   const state = drawnState(nowS);
   if (state) {
@@ -283,6 +290,10 @@ renderer.setAnimationLoop(() => {
   renderer.render(scene, camera);
   drawHud(state);
   document.body.dataset.frames = String(Number(document.body.dataset.frames || 0) + 1);
+  // for a front-end's tests and benchmarks: what this frame showed, when (performance.now's clock)
+  const heading = new THREE.Euler().setFromQuaternion(body.quaternion, "ZYX").z;
+  dispatchEvent(new CustomEvent("trainer-frame", { detail: { timeS: nowS, toggles: { ...toggles },
+    applied: shown.applied, yawDeg: THREE.MathUtils.radToDeg(heading), phase: shown.phase } }));
 });
 
 addEventListener("resize", () => {

@@ -1,0 +1,101 @@
+"""The trainee's page (parafoil-trainer) against a live node, as a trainee uses it: a key pressed in
+headless Chromium, to (1) the node's applied toggle over DDS (a visualiser process's receive time),
+(2) the first frame the page draws with that applied toggle (the node's answer shown), and (3) the
+first frame whose drawn heading has turned 1 degree right (the view turning, which includes the
+canopy's own response to the toggle, about a second: a flight figure, not a delay of the software).
+
+Each trial: hands up (space) and 2 s to settle, then `l` held 0.3 s. The key's time is when the
+benchmark sent it to the browser (1) or the page's keydown event (2, 3: the page's own clock).
+
+Run: ./dev bench trainer [--trials 30]     (figures to test/benchmarks/results/trainer.json)
+"""
+import argparse
+import asyncio
+import json
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent))
+from common import write_results  # noqa: E402
+import ros_harness as rh  # noqa: E402
+import studio_browser  # noqa: E402
+from conftest import free_port  # noqa: E402
+from test_trainer_page import WIDTH, HEIGHT, drawing, hands_up, hold, trainer_server  # noqa: E402
+
+import numpy as np  # noqa: E402
+import rclpy  # noqa: E402
+from sensor_msgs.msg import Joy  # noqa: E402
+
+PROBE = """window.__probe = {keys: [], frames: []};
+addEventListener('keydown', e => { if (e.key === 'l') __probe.keys.push(e.timeStamp / 1000); }, true);
+addEventListener('trainer-frame', e => __probe.frames.push([e.detail.timeS, e.detail.applied[1], e.detail.yawDeg]));
+true"""
+
+
+def percentiles_ms(samples_s):
+    a = 1e3 * np.asarray(samples_s, dtype=float)
+    return {"p50": float(np.percentile(a, 50)), "p99": float(np.percentile(a, 99)), "max": float(a.max()),
+            "n": int(a.size)} if a.size else {"n": 0}
+
+
+async def trials(url, visualiser, count):
+    to_node, to_shown, to_turned = [], [], []
+    async with studio_browser.Browser(WIDTH, HEIGHT) as browser:
+        await browser.open(url)
+        await drawing(browser)
+        await browser.evaluate(PROBE)
+        for _ in range(count):
+            await hands_up(browser)
+            await asyncio.sleep(2.0)
+            await browser.evaluate("__probe.frames = []; true")
+            visualiser.clear()
+            pressed = time.monotonic()
+            await hold(browser, "l", 0.3)
+            await asyncio.sleep(2.5)
+            applied = [t for t, m in visualiser.get("/toggles/applied") if m.axes[1] > 1e-3]
+            if applied:
+                to_node.append(applied[0] - pressed)
+            key_s = (await browser.evaluate("__probe.keys"))[-1]
+            frames = [f for f in await browser.evaluate("__probe.frames") if f[0] >= key_s]
+            shown = [t for t, right, _ in frames if right is not None and right > 1e-3]
+            if shown:
+                to_shown.append(shown[0] - key_s)
+            if frames:
+                yaw0 = frames[0][2]
+                turned = [t for t, _, yaw in frames if (yaw0 - yaw + 540) % 360 - 180 > 1.0]
+                if turned:
+                    to_turned.append(turned[0] - key_s)
+        errors = browser.errors
+    return to_node, to_shown, to_turned, errors
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--trials", type=int, default=30)
+    args = parser.parse_args()
+    rclpy.init()
+    visualiser = rh.Visualiser("bench_trainer")
+    visualiser.subscribe(Joy, "/toggles/applied")
+    port = free_port()
+    with rh.running_node(params={"foxglove_port": port, "foxglove_client_publish": "true"}):
+        visualiser.wait_for("/toggles/applied", 10, timeout_s=120)
+        with trainer_server(port) as url:
+            to_node, to_shown, to_turned, errors = asyncio.run(trials(url, visualiser, args.trials))
+    visualiser.close()
+    rclpy.shutdown()
+    write_results("trainer", {
+        "trials": args.trials,
+        "key_to_node_applied_toggle_ms": percentiles_ms(to_node),
+        "key_to_page_showing_applied_toggle_ms": percentiles_ms(to_shown),
+        "key_to_view_turned_1deg_ms": percentiles_ms(to_turned),
+        "page_errors": errors,
+        "setup": "default scenario at 100 Hz, foxglove_max_rate_hz 30 (the view's frames at most 33 ms apart), "
+                 "the page drawing at the headless browser's rate (software WebGL) and sending a change in the "
+                 "frame it is made"})
+
+
+if __name__ == "__main__":
+    main()
