@@ -86,11 +86,11 @@ def main(argv=None):
         return 2
     host, port = server.server_address[:2]
     view = args.view or f"ws://{host}:{DEFAULT_VIEW_PORT}"
-    print(f"parafoil-trainer: open http://{host}:{port}/?view={view} "
-          "(the node steers from it with -p foxglove_client_publish:=true)", flush=True)
     thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.1}, daemon=True)
-    with StopRequest() as stop:
+    with StopRequest() as stop:  # before the URL is said: a Ctrl-C from then on ends it cleanly
         thread.start()
+        print(f"parafoil-trainer: open http://{host}:{port}/?view={view} "
+              "(the node steers from it with -p foxglove_client_publish:=true)", flush=True)
         while not stop.requested:
             thread.join(0.1)
     server.shutdown()

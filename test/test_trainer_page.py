@@ -107,7 +107,7 @@ def test_the_page_draws_sky_ground_and_overhead_the_canopy_and_its_right_key_tur
             await browser.open(url)
             await drawing(browser)
             ahead = await browser.screenshot(ARTIFACTS / "trainer_eye_view.png")
-            await hold(browser, "ArrowUp", 1.3)  # the head turns up: the canopy overhead
+            await hold(browser, "ArrowUp", 3.0)  # the head turns up as far as it goes: the canopy overhead
             await drawing(browser, frames=5)
             overhead = await browser.screenshot(ARTIFACTS / "trainer_looking_up.png")
             visualiser.clear()
@@ -147,20 +147,22 @@ def test_deploy_from_the_page_moves_the_jumps_phase(visualiser):
         async with studio_browser.Browser(WIDTH, HEIGHT) as browser:
             await browser.open(url)
             await drawing(browser)
+            falling = await browser.screenshot(ARTIFACTS / "trainer_freefall.png")
             await hold(browser, "p", 0.1)
             answer = await browser.wait_for("document.getElementById('hud').textContent.match(/deploy: .*/)?.[0]", 10)
             await asyncio.sleep(1.0)
             await browser.screenshot(ARTIFACTS / "trainer_deploy.png")
-            return answer, browser.errors
+            return answer, falling, browser.errors
 
     with rh.running_node(params=params):
         visualiser.wait_for("/phase", 1, timeout_s=60)
         with trainer_server(port) as url:
-            answer, errors = asyncio.run(script(url))
+            answer, falling, errors = asyncio.run(script(url))
         phases = [m.data for _, m in visualiser.get("/phase")]
     assert not errors, errors
     assert phases[0] == "freefall" and "deploying" in phases, phases
     assert answer and "refused" not in answer, answer
+    assert colour_shares(falling)["ground"][2] > 0.5  # falling from 4000 m, the ground shows through the haze
 
 
 def test_a_whole_jump_is_flown_from_the_page_exit_pull_turn_flare_and_landing(visualiser):

@@ -29,15 +29,24 @@ document.body.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
 const SKY = new THREE.Color(0x7fb2e5);
 scene.background = SKY;
-scene.fog = new THREE.Fog(SKY, 2000, 9000);
+scene.fog = new THREE.Fog(SKY, 2000, 9000);  // its range grows with the eye's height (fitFog)
 scene.add(new THREE.HemisphereLight(0xdfefff, 0x556633, 1.6));
 const sun = new THREE.DirectionalLight(0xffffff, 1.4);
 sun.position.set(300, -200, 800);
 scene.add(sun);
 
-// in 400 m cells: one 40 km quad seen from a standing eye's height (after landing) loses its near
-// part in a software rasteriser's clipping and interpolation, and the ground shows sky
-const ground = new THREE.Mesh(new THREE.PlaneGeometry(40000, 40000, 100, 100), new THREE.MeshLambertMaterial({ color: 0x5a8c4a }));
+// The ground, kept under the eye in whole cells (fitFog): near the eye 8 km in 400 m cells, and
+// beyond them to 200 km a backdrop drawn first and writing no depth, so the near cells cover it.
+// (Seen from a standing eye's height, one large quad alone shows sky where its near part should be,
+// in Chromium's software rasteriser at least.)
+const GROUND_CELL_M = 400;
+const GROUND_RGB = 0x5a8c4a;
+const ground = new THREE.Group();
+const groundBeyond = new THREE.Mesh(new THREE.PlaneGeometry(200000, 200000),
+  new THREE.MeshLambertMaterial({ color: GROUND_RGB, depthWrite: false }));
+groundBeyond.renderOrder = -1;
+ground.add(groundBeyond, new THREE.Mesh(new THREE.PlaneGeometry(8000, 8000, 20, 20),
+  new THREE.MeshLambertMaterial({ color: GROUND_RGB })));
 scene.add(ground);
 const fields = new THREE.GridHelper(4000, 40, 0x46703a, 0x46703a);  // field edges: motion and height cues
 fields.rotation.x = Math.PI / 2;
@@ -84,7 +93,7 @@ const head = new THREE.Group();
 head.quaternion.setFromRotationMatrix(new THREE.Matrix4().makeBasis(
   new THREE.Vector3(0, -1, 0), new THREE.Vector3(0, 0, 1), new THREE.Vector3(-1, 0, 0)));
 body.add(head);
-const camera = new THREE.PerspectiveCamera(75, window.innerWidth / window.innerHeight, 0.1, 20000);
+const camera = new THREE.PerspectiveCamera(75, window.innerWidth / window.innerHeight, 0.1, 120000);
 head.add(camera);
 const look = { yaw: 0, pitch: Number(params.get("pitch") || 0) };
 let chase = params.get("camera") === "chase";
@@ -287,6 +296,7 @@ renderer.setAnimationLoop(() => {
     camera.position.set(0, 0, 0);
     camera.quaternion.setFromEuler(new THREE.Euler(look.pitch, look.yaw, 0, "YXZ"));
   }
+  fitFog();
   renderer.render(scene, camera);
   drawHud(state);
   document.body.dataset.frames = String(Number(document.body.dataset.frames || 0) + 1);
@@ -295,6 +305,19 @@ renderer.setAnimationLoop(() => {
   dispatchEvent(new CustomEvent("trainer-frame", { detail: { timeS: nowS, toggles: { ...toggles },
     applied: shown.applied, yawDeg: THREE.MathUtils.radToDeg(heading), phase: shown.phase } }));
 });
+
+// Haze as far as a clear day's view from the eye's height: at 1000 m the drop zone is clear and
+// the horizon hazy; from the door at 4000 m the ground shows to the horizon, as it does to a jumper.
+// The ground moves with the eye in whole cells, so its edge stays beyond the haze.
+const eyeWorld = new THREE.Vector3();
+function fitFog() {
+  camera.getWorldPosition(eyeWorld);
+  const heightM = Math.max(0, eyeWorld.z);
+  scene.fog.near = 2000 + 3 * heightM;
+  scene.fog.far = 9000 + 15 * heightM;
+  ground.position.set(Math.round(eyeWorld.x / GROUND_CELL_M) * GROUND_CELL_M,
+                      Math.round(eyeWorld.y / GROUND_CELL_M) * GROUND_CELL_M, 0);
+}
 
 addEventListener("resize", () => {
   camera.aspect = window.innerWidth / window.innerHeight;
