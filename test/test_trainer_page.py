@@ -47,6 +47,15 @@ def trainer_server(view_port):
         process.wait(10)
 
 
+def against_node(visualiser, params, ready, script):
+    """script(url) run to its end (asyncio) with a node of params up, once the visualiser has ready
+    (topic, count), and parafoil-trainer serving the page for the node's view."""
+    with rh.running_node(params=params):
+        visualiser.wait_for(*ready, timeout_s=60)
+        with trainer_server(params["foxglove_port"]) as url:
+            return asyncio.run(script(url))
+
+
 async def hold(browser, key, seconds):
     """A key held down for seconds, as a trainee holds it (one keydown, one keyup)."""
     fields = {"key": key, "code": key if len(key) > 1 else f"Key{key.upper()}",
@@ -115,12 +124,9 @@ def test_the_page_draws_sky_ground_and_overhead_the_canopy_and_its_right_key_tur
             await asyncio.sleep(4.0)
             return ahead, overhead, browser.errors
 
-    with rh.running_node(params=params):
-        visualiser.wait_for("/odom", 10, timeout_s=60)
-        with trainer_server(port) as url:
-            ahead, overhead, errors = asyncio.run(script(url))
-        applied = visualiser.get("/toggles/applied")
-        odoms = visualiser.get("/odom")
+    ahead, overhead, errors = against_node(visualiser, params, ("/odom", 10), script)
+    applied = visualiser.get("/toggles/applied")
+    odoms = visualiser.get("/odom")
     assert not errors, errors
     looking_ahead, looking_up = colour_shares(ahead), colour_shares(overhead)
     # eyes level at 1000 m: sky above the horizon, the ground below it
@@ -154,11 +160,8 @@ def test_deploy_from_the_page_moves_the_jumps_phase(visualiser):
             await browser.screenshot(ARTIFACTS / "trainer_deploy.png")
             return answer, falling, browser.errors
 
-    with rh.running_node(params=params):
-        visualiser.wait_for("/phase", 1, timeout_s=60)
-        with trainer_server(port) as url:
-            answer, falling, errors = asyncio.run(script(url))
-        phases = [m.data for _, m in visualiser.get("/phase")]
+    answer, falling, errors = against_node(visualiser, params, ("/phase", 1), script)
+    phases = [m.data for _, m in visualiser.get("/phase")]
     assert not errors, errors
     assert phases[0] == "freefall" and "deploying" in phases, phases
     assert answer and "refused" not in answer, answer
@@ -200,14 +203,11 @@ def test_a_whole_jump_is_flown_from_the_page_exit_pull_turn_flare_and_landing(vi
             on_ground = await browser.screenshot(ARTIFACTS / "trainer_landed.png")
             return landed, on_ground, browser.errors
 
-    with rh.running_node(params=params):
-        visualiser.wait_for("/phase", 1, timeout_s=60)
-        with trainer_server(port) as url:
-            landed, on_ground, errors = asyncio.run(script(url))
-        phases = [m.data for _, m in visualiser.get("/phase")]
-        landings = visualiser.get("/landing")
-        applied = visualiser.get("/toggles/applied")
-        odoms = visualiser.get("/odom")
+    landed, on_ground, errors = against_node(visualiser, params, ("/phase", 1), script)
+    phases = [m.data for _, m in visualiser.get("/phase")]
+    landings = visualiser.get("/landing")
+    applied = visualiser.get("/toggles/applied")
+    odoms = visualiser.get("/odom")
     assert not errors, errors
     assert phases[-4:] == ["freefall", "deploying", "flying", "landed"], phases
     assert landings and landed, (landings, landed)
@@ -266,11 +266,9 @@ def test_with_client_publish_off_nothing_the_page_sends_reaches_the_node(visuali
             await asyncio.sleep(2.0)
             return answer, browser.errors
 
-    with rh.running_node(params={"foxglove_port": port, "foxglove_client_publish": "false"}):
-        visualiser.wait_for("/toggles/applied", 10, timeout_s=60)
-        with trainer_server(port) as url:
-            answer, errors = asyncio.run(script(url))
-        applied = visualiser.get("/toggles/applied")
+    answer, errors = against_node(visualiser, {"foxglove_port": port, "foxglove_client_publish": "false"},
+                                  ("/toggles/applied", 10), script)
+    applied = visualiser.get("/toggles/applied")
     assert not errors, errors
     assert len(applied) > 100 and max(max(m.axes) for _, m in applied) == 0.0
     assert answer and "refused" in answer, answer
