@@ -293,6 +293,43 @@ def test_a_recorder_that_falls_behind_stops_taking_messages_but_finishes_the_bag
     assert [m.data for _, m in messages["/chatter"]] == [str(i) for i in range(recorder.written)]
 
 
+def test_every_bags_disk_work_is_on_the_one_writer_thread_so_a_reset_opens_no_file_on_the_nodes(tmp_path,
+                                                                                                monkeypatch):
+    # issue 22, finding 8: two runs' bags one after the other through one BagWriter, as a reset does;
+    # every directory made, file opened and fsync is the writer thread's, and both bags are finished
+    import threading
+    from std_msgs.msg import String
+    from parafoil_sim_ros.bags import recorder as recorder_module
+    from parafoil_sim_ros.bags.cdr import to_cdr
+    threads = []
+    real_fsync, real_mkdir, real_open = os.fsync, Path.mkdir, recorder_module.open_writer
+
+    def noted(real):
+        def call(*args, **kwargs):
+            threads.append(threading.current_thread().name)
+            return real(*args, **kwargs)
+        return call
+    monkeypatch.setattr(recorder_module.os, "fsync", noted(real_fsync))
+    monkeypatch.setattr(Path, "mkdir", noted(real_mkdir))
+    monkeypatch.setattr(recorder_module, "open_writer", noted(real_open))
+    writer = recorder_module.BagWriter()
+    recorders = []
+    for run in range(2):
+        if recorders:
+            recorders[-1].finish_later()  # the reset: the last run's bag finished, the next one opened
+        recorders.append(recorder_module.BagRecorder(tmp_path / f"run_{run}", {"run": run}, {}, "test",
+                                                     writer=writer))
+        for i in range(50):
+            recorders[-1].record("/chatter", String, to_cdr(String(data=str(i))), 1_000 + i,
+                                 ("reliable", "volatile", 10))
+    recorders[-1].finish_later()
+    writer.close()
+    assert threads and set(threads) == {"bag-writer"}, threads
+    for run in range(2):
+        messages, _ = rosbags_read(tmp_path / f"run_{run}")
+        assert [m.data for _, m in messages["/chatter"]] == [str(i) for i in range(50)]
+
+
 def own_copy_of_sample(path, age_s=0.0):
     """The sample bag as if this node's recorder had written it (its marker file), finished age_s ago."""
     shutil.copytree(SAMPLE, path)
