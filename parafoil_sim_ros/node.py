@@ -439,7 +439,7 @@ class ParafoilSimNode(Node):
     def _publish_diagnostics(self):
         pacing = {k: f"{v:.3f}" for k, v in self.pacer.stats.summary().items()}
         pacing.update(steps=self.pacer.stats.steps, overruns=self.pacer.stats.overruns, **self._rate_figures(),
-                      toggles_not_recorded=self.toggles_recorded.cut)
+                      real_time_factor_asked=self.pacer.real_time_factor, toggles_not_recorded=self.toggles_recorded.cut)
         level, message, values = simulator_status(self.session.status(), self.recordings.status(), pacing)
         status = DiagnosticStatus(level=LEVELS[level], name=f"{self.get_fully_qualified_name()}: simulator",
                                   hardware_id=self.session.scenario.canopy.name, message=message,

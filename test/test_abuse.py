@@ -100,6 +100,7 @@ def test_a_flood_of_refused_and_valid_toggles_keeps_the_node_stepping_steering_a
 def test_at_real_time_factor_1000_with_max_catch_up_1000_the_node_answers_within_a_second_and_ends_on_ctrl_c(
         visualiser):
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
     node = rh.start_node(params={"real_time_factor": 1000.0, "max_catch_up_steps": 1000})
     try:
         visualiser.wait_for("/clock", 30)
@@ -112,6 +113,9 @@ def test_at_real_time_factor_1000_with_max_catch_up_1000_the_node_answers_within
         assert max(answers_s) < 1.0, answers_s  # before: minutes, and SIGINT ignored
         clock = visualiser.get("/clock")
         assert clock[-1][1].clock.sec > 10  # and it runs far faster than real time
+        # but not at 1000x, and it says so (issue 22, finding 11: a factor the CPU cannot give)
+        status = visualiser.wait_for("/diagnostics", predicate=lambda m: m.status[0].message.startswith("behind"))[-1]
+        assert status.status[0].level == DiagnosticStatus.WARN and "of 1000 asked" in status.status[0].message
     finally:
         start = time.monotonic()
         code, output = rh.stop(node)

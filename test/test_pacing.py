@@ -69,3 +69,13 @@ def test_a_paced_tick_stops_at_its_wall_budget_counts_an_overrun_and_does_not_ca
     assert pacer.stats.overruns == 1
     pacer.tick_period_s = 1.0
     assert pacer.budget_left(0.0, 0.79) and not pacer.budget_left(0.0, 0.81)
+
+
+def test_diagnostics_say_behind_below_nine_tenths_of_the_asked_factor_unless_paused_or_unpaced():
+    from parafoil_sim_ros.diagnostics import OK, WARN, simulator_status
+    running = {"paused": False}
+    level, message, _ = simulator_status(running, {}, {"real_time_factor": "3.100", "real_time_factor_asked": 10.0})
+    assert level == WARN and message.startswith("behind: real-time factor 3.10 of 10 asked")
+    assert simulator_status(running, {}, {"real_time_factor": "9.500", "real_time_factor_asked": 10.0})[0] == OK
+    assert simulator_status({"paused": True}, {}, {"real_time_factor": "0.000", "real_time_factor_asked": 1.0})[0] == OK
+    assert simulator_status(running, {}, {"real_time_factor": "23.0", "real_time_factor_asked": 0.0})[0] == OK  # as fast as it can
