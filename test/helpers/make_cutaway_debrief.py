@@ -1,4 +1,4 @@
-"""The README's debrief of a cutaway and reserve ride, docs/images/debrief_cutaway.png:
+"""The debrief of a cutaway and reserve ride that docs/flight_model.md shows, docs/images/debrief_cutaway.png:
 
     ./dev run python test/helpers/make_cutaway_debrief.py
 

@@ -1,4 +1,4 @@
-"""Re-record bags/sample_toggles, the short run the tests and the README use:
+"""Re-record bags/sample_toggles, the short run the tests and the docs use:
 
     ./dev run python test/helpers/make_sample_bag.py
 

@@ -1,4 +1,4 @@
-"""Render the last scene of a recorded bag's /markers as the README's picture of what the live
+"""Render the last scene of a recorded bag's /markers as the docs' picture (docs/interface.md) of what the live
 view and RViz draw (a screenshot of Foxglove cannot be taken on a headless machine):
 
     ./dev run python test/helpers/render_markers.py bags/sample_toggles docs/images/markers.png

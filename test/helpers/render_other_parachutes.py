@@ -1,4 +1,4 @@
-"""The README's pictures of the source papers' other parachutes (docs/images/):
+"""The pictures (docs/flight_model.md) of the source papers' other parachutes (docs/images/):
 g12_riser_glide.png, cargo_drogue_froude.png, derivative_canopies.png and identify_ra1.png.
 
 usage: ./dev run python test/helpers/render_other_parachutes.py
