@@ -80,8 +80,10 @@ class FoxgloveClient:
             {"id": subscription_id, "channelId": self.channels[topic]["id"]}]}))
 
 
-async def view(port, script, wait_s=20.0):
-    """Connect (the node may still be starting: retry until wait_s), run script, return the client."""
+async def view(port, script, wait_s=20.0, channels=("/odom", "/phase")):
+    """Connect (the node may still be starting: retry until wait_s), wait until channels are
+    advertised (a server may advertise its channels over several messages), run script, return
+    the client."""
     from websockets.asyncio.client import connect
     loop = asyncio.get_running_loop()
     deadline = loop.time() + wait_s
@@ -95,7 +97,7 @@ async def view(port, script, wait_s=20.0):
             await asyncio.sleep(0.2)
     async with websocket:
         client = FoxgloveClient(websocket)
-        await client.read(10.0, until=lambda: client.info and "/odom" in client.channels and "/phase" in client.channels)
+        await client.read(10.0, until=lambda: client.info and all(topic in client.channels for topic in channels))
         await script(client)
         return client
 
@@ -247,7 +249,7 @@ def test_the_live_view_sends_each_channel_at_no_more_than_foxglove_max_rate_hz_a
         await client.read(3.0)
 
     with rh.running_node(params={"foxglove_port": port}):  # the default cap, 30 Hz
-        client = asyncio.run(view(port, script))
+        client = asyncio.run(view(port, script, channels=("/odom", "/markers", "/pose")))
     odom_s = [t / 1e9 for t, _ in client.messages[1]]
     rate_hz = (len(odom_s) - 1) / (odom_s[-1] - odom_s[0])  # sim time runs at wall time here
     assert 20.0 <= rate_hz <= 31.0  # 100 Hz on DDS, capped for the viewer

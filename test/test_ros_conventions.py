@@ -54,8 +54,8 @@ def test_ctrl_c_always_ends_cleanly_with_the_bag_closed(tmp_path, visualiser):
         bag_dir = tmp_path / f"attempt{attempt}"
         process = rh.start_node(params={"record": "true", "bag_dir": bag_dir, "real_time_factor": "0.0"})
         visualiser.clear()
-        visualiser.wait_for("/pose", 20)
-        time.sleep(0.2 + 0.3 * attempt)
+        visualiser.wait_for("/pose", 120)  # over a hundred steps taken, however busy the machine
+        time.sleep(0.3 * attempt)
         code, output = rh.stop(process)
         assert code == 0, output
         assert not any(word in output for word in CRASH_WORDS), output
