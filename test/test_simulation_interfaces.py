@@ -117,6 +117,7 @@ def test_stop_resets_into_a_paused_run_and_reset_simulation_starts_a_new_one(vis
     with rh.running_node():
         visualiser.wait_for("/pose", 200)
         assert abs(visualiser.get("/pose")[-1][1].pose.position.x) > 1.0  # it has flown from the origin
+        visualiser.clear()  # only what follows the stop: the run's own first steps also start above 999.5 m
         assert set_state(visualiser, SimulationState.STATE_STOPPED).result == OK
         assert state(visualiser) == SimulationState.STATE_STOPPED
         start = visualiser.wait_for("/pose", predicate=lambda m: m.pose.position.z > 999.5, timeout_s=5)
