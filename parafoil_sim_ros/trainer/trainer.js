@@ -95,7 +95,7 @@ head.quaternion.setFromRotationMatrix(new THREE.Matrix4().makeBasis(
 body.add(head);
 const camera = new THREE.PerspectiveCamera(75, window.innerWidth / window.innerHeight, 0.1, 120000);
 head.add(camera);
-const look = { yaw: 0, pitch: Number(params.get("pitch") || 0) };
+const look = { yaw: 0, pitch: params.get("look") === "up" ? 1.2 : 0 };
 let chase = params.get("camera") === "chase";
 
 // -- what the node says ---------------------------------------------------------------------------
