@@ -156,14 +156,21 @@ def test_replay_delivers_the_recorded_messages_in_order_with_the_recorded_spacin
     stamps_ns = np.array([stamp_ns(m.header.stamp) for _, m in received])
     assert list(stamps_ns) == sorted(stamps_ns) and len(stamps_ns) == len(recorded["/pose"])
     # Messages were written on the recorded schedule (the replayer's own write times against the
-    # recorded log times), with no drift over the run. How closely each one keeps it on a busy machine
-    # is the replay benchmark's figure (its spacing percentiles), not this test's.
+    # recorded log times) and kept to it: a replayer that slept each gap after the last write would
+    # fall behind by its wake-up latency at every message (about 0.1 ms, 90 ms over this bag), so its
+    # error over the last second would stand well above that over the first. A constant latency (the
+    # first write goes out at once, the others after a sleep) moves both alike. How closely each
+    # message keeps the schedule on a busy machine is the replay benchmark's figure (its spacing
+    # percentiles), not this test's.
     written_s = np.array([t for t, _ in received])
-    logged_ns = np.array([t for t, _ in recorded["/pose"]])
-    schedule_error_ms = ((written_s - written_s[0]) - (logged_ns - logged_ns[0]) * 1e-9) * 1e3
+    logged_s = np.array([t for t, _ in recorded["/pose"]]) * 1e-9
+    schedule_error_ms = ((written_s - written_s[0]) - (logged_s - logged_s[0])) * 1e3
+    first_second = logged_s - logged_s[0] < 1.0
+    last_second = logged_s[-1] - logged_s < 1.0
     assert np.median(np.diff(written_s)) * 1e3 == pytest.approx(10.0, abs=0.5)
-    assert np.median(np.abs(schedule_error_ms)) < 1.0
-    assert written_s[-1] - written_s[0] == pytest.approx((logged_ns[-1] - logged_ns[0]) * 1e-9, rel=0.02)
+    drift_ms = np.median(schedule_error_ms[last_second]) - np.median(schedule_error_ms[first_second])
+    assert abs(drift_ms) < 5.0, f"the replay drifted {drift_ms:.1f} ms from its schedule over the bag"
+    assert written_s[-1] - written_s[0] == pytest.approx(logged_s[-1] - logged_s[0], rel=0.02)
     assert clock_count > 0.9 * len(recorded["/clock"])
 
 
