@@ -13,7 +13,7 @@ setup(
     name=package_name,
     version=version,
     packages=find_packages(exclude=["test", "test.*"]),
-    package_data={package_name: ["trainer/*.html", "trainer/*.js"]},  # the trainee's page (parafoil-trainer)
+    package_data={package_name: ["stations/trainer/*.html", "stations/trainer/*.js"]},  # the trainee's page (parafoil-trainer)
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -32,18 +32,18 @@ setup(
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
-            "parafoil-sim = parafoil_sim_ros.cli:sim",
-            "parafoil-sim-run = parafoil_sim_ros.cli:sim_run",
-            "parafoil-sim-batch = parafoil_sim_ros.cli:sim_batch",
-            "parafoil-console = parafoil_sim_ros.cli:console",
-            "parafoil-instructor = parafoil_sim_ros.cli:instructor",
-            "parafoil-report = parafoil_sim_ros.cli:report",
-            "parafoil-bag-recover = parafoil_sim_ros.cli:bag_recover",
-            "parafoil-replay = parafoil_sim_ros.cli:replay",
-            "parafoil-resim = parafoil_sim_ros.cli:resim",
-            "parafoil-plot = parafoil_sim_ros.cli:plot",
-            "parafoil-identify = parafoil_sim_ros.cli:identify",
-            "parafoil-trainer = parafoil_sim_ros.cli:trainer",
+            "parafoil-sim = parafoil_sim_ros.launchers:sim",
+            "parafoil-sim-run = parafoil_sim_ros.launchers:sim_run",
+            "parafoil-sim-batch = parafoil_sim_ros.launchers:sim_batch",
+            "parafoil-console = parafoil_sim_ros.launchers:console",
+            "parafoil-instructor = parafoil_sim_ros.launchers:instructor",
+            "parafoil-report = parafoil_sim_ros.launchers:report",
+            "parafoil-bag-recover = parafoil_sim_ros.launchers:bag_recover",
+            "parafoil-replay = parafoil_sim_ros.launchers:replay",
+            "parafoil-resim = parafoil_sim_ros.launchers:resim",
+            "parafoil-plot = parafoil_sim_ros.launchers:plot",
+            "parafoil-identify = parafoil_sim_ros.launchers:identify",
+            "parafoil-trainer = parafoil_sim_ros.launchers:trainer",
         ],
     },
 )

@@ -2,6 +2,7 @@
 process is the visualiser. Everything stays on loopback in a domain of its own."""
 import contextlib
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -32,14 +33,24 @@ def command(name):
     return str(Path(sys.executable).parent / name)
 
 
-def start_node(*ros_args, namespace=None, params=None, log=None, preexec_fn=None, env=None):
+def release_command(name, checkout):
+    """A console script as an earlier release's checkout defines it (its setup.py's entry point, its
+    modules found through PYTHONPATH): the installed script imports this release's module layout."""
+    target = re.search(rf'"{re.escape(name)} = ([\w.]+):(\w+)"', (Path(checkout) / "setup.py").read_text())
+    module, function = target[1], target[2]
+    return [sys.executable, "-c", f"import sys; from {module} import {function}; sys.exit({function}())"]
+
+
+def start_node(*ros_args, namespace=None, params=None, log=None, preexec_fn=None, env=None, checkout=None):
     """The simulator node as a separate process (recording and the Foxglove live view off unless
     params say otherwise: tests run nodes side by side, and a port is one machine's); env adds to
-    its environment (a benchmark's PYTHONPATH to an earlier release).
+    its environment; checkout runs an earlier release's node instead (a benchmark's, whose
+    PYTHONPATH env puts that checkout first).
 
     Its output goes to a pipe that stop() reads, so keep runs short or pass a log file.
     """
-    args = [command("parafoil-sim"), "--ros-args", "-p", "record:=false", "-p", "foxglove_port:=0"]
+    node = release_command("parafoil-sim", checkout) if checkout else [command("parafoil-sim")]
+    args = [*node, "--ros-args", "-p", "record:=false", "-p", "foxglove_port:=0"]
     for name, value in (params or {}).items():
         args += ["-p", f"{name}:={value}"]
     if namespace:

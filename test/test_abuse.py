@@ -30,7 +30,7 @@ from parafoil_sim_ros.bags.bag_files import mcap_file, messages_of, recover
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.bags.runs import StepInputCap
-from parafoil_sim_ros.log_limits import CauseLog
+from parafoil_sim_ros.node.log_limits import CauseLog
 from terminal import Terminal
 
 SAMPLE = REPO / "bags" / "sample_toggles"

@@ -170,7 +170,7 @@ def test_recorded_cdr_is_exactly_as_long_as_its_content():
     from rosbags.typesys import Stores, get_typestore
     from sensor_msgs.msg import Joy
 
-    from parafoil_sim_ros.bags.cdr import cdr_length
+    from msg_adapters.cdr import cdr_length
     for msg in (Joy(axes=[0.1, 0.2], buttons=[1]), Odometry(child_frame_id="base_link"),
                 DiagnosticArray(status=[DiagnosticStatus(name="a", values=[KeyValue(key="k", value="v")])])):
         assert cdr_length(msg) == len(serialize_message(msg)), type(msg)  # agrees where rclpy is exact

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from conftest import CONFIG
-from parafoil_sim_ros.flight_log import read_csv
+from parafoil_sim_ros.core.flight_log import read_csv
 from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
 from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned

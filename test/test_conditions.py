@@ -10,12 +10,12 @@ from rclpy.parameter import Parameter
 
 import ros_harness as rh
 from conftest import CONFIG, REPO
+from msg_adapters.state import ground_velocity_enu
 from parafoil_sim_ros.bags.resim import resimulate
-from parafoil_sim_ros.conditions import Conditions, scenario_conditions
+from parafoil_sim_ros.core.conditions import Conditions, scenario_conditions
+from parafoil_sim_ros.core.session import Session
 from parafoil_sim_ros.model.scenario import load_scenario, parse_scenario
 from parafoil_sim_ros.model.wind import MEAN_CHANGE_S, WindField, wind_at
-from parafoil_sim_ros.ros_messages import ground_velocity_enu
-from parafoil_sim_ros.session import Session
 
 CALM = REPO / "test" / "data" / "calm_glide.yaml"
 DT_S = 0.01

@@ -15,8 +15,8 @@ import pytest
 import ros_harness as rh
 from conftest import CONFIG, REPO
 from helpers.fuzz_bag_tools import BOMB as ALIAS_BOMB
-from parafoil_sim_ros import input_limits
 from parafoil_sim_ros.bags.schema import message_class
+from parafoil_sim_ros.common import input_limits
 from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy
 from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
 
@@ -165,7 +165,7 @@ def run_main(main, argv, capsys):
 
 
 def test_identify_ends_every_damaged_flight_csv_with_one_line(tmp_path, capsys):
-    from parafoil_sim_ros import identify
+    from parafoil_sim_ros.tools import identify
     from test_batch import scenario
     flight = tmp_path / "flight.csv"
     run = subprocess.run([rh.command("parafoil-sim-run"), str(scenario(tmp_path, turbulence=False)), "--out", flight],
@@ -210,7 +210,7 @@ def test_identify_ends_every_damaged_flight_csv_with_one_line(tmp_path, capsys):
 
 @pytest.mark.parametrize("case", sorted(HOSTILE_YAML))
 def test_a_hostile_sweep_file_ends_the_batch_with_one_line_and_nothing_written(case, tmp_path, capsys):
-    from parafoil_sim_ros import batch
+    from parafoil_sim_ros.tools import batch
     text, expected = HOSTILE_YAML[case]
     path = tmp_path / "sweep.yaml"
     path.write_text(text)
@@ -227,7 +227,7 @@ def test_extreme_canopy_values_end_the_runner_with_one_line_never_a_traceback(ca
     exception from inside a compiled step (ZeroDivisionError was, before numpy's error model)."""
     import random
     import yaml
-    from parafoil_sim_ros import run_scenario
+    from parafoil_sim_ros.tools import run_scenario
     text = (CONFIG / "canopies" / canopy_file).read_text()
     keys = yaml.safe_load(text)
     numbers = [(section, key) for section in ("aerodynamics", "geometry", "mass") for key, value in

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import CONFIG, assert_edit_refused_naming_the_key
-from parafoil_sim_ros.flight_log import read_csv
+from parafoil_sim_ros.core.flight_log import read_csv
 from parafoil_sim_ros.model.aerodynamics import aero_parameters
 from parafoil_sim_ros.model.canopy import load_canopy
 from parafoil_sim_ros.model.equations_of_motion import state_derivative, step_inputs

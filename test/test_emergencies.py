@@ -11,16 +11,16 @@ from std_srvs.srv import Trigger
 import ros_harness as rh
 from conftest import CONFIG, REPO
 from parafoil_sim_ros.bags.resim import resimulate
-from parafoil_sim_ros.flight_log import columns
+from parafoil_sim_ros.core.flight_log import columns
+from parafoil_sim_ros.core.session import Session
 from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
 from parafoil_sim_ros.model.jump import AAD_DESCENT_MPS
-from parafoil_sim_ros.model.observation import Flight
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 from parafoil_sim_ros.model.malfunctions import (END_CELL_REINFLATION_S, LINE_TWISTS_AREA_FRACTION,
                                                  LINE_TWISTS_KICK_OUT_S, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2,
                                                  SLIDER_HANG_UP_AREA_FRACTION)
+from parafoil_sim_ros.model.observation import Flight
+from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 from parafoil_sim_ros.model.scenario import parse_scenario
-from parafoil_sim_ros.session import Session
 
 SEA_LEVEL = AirState(*air_values(UNIFORM_SEA_LEVEL, 0.0))
 HANDS_UP_SINK_MPS = 1.93   # the RA-1's trimmed glide at 80 kg near sea level (docs/model.md section 7)

@@ -1,10 +1,10 @@
-"""parafoil_sim_ros.frames: NED/FRD model state to REP-103 ENU/FLU."""
+"""parafoil_sim_ros.core.frames: NED/FRD model state to REP-103 ENU/FLU."""
 import math
 
 import numpy as np
 import pytest
 
-from parafoil_sim_ros.frames import enu_state, q_flu_to_enu
+from parafoil_sim_ros.core.frames import enu_state, q_flu_to_enu
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned, quaternion_from_euler
 from parafoil_sim_ros.model.simulator import ParafoilSimulator
 

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from parafoil_sim_ros.common.paths import resolve_config_path
 from parafoil_sim_ros.model.mass_properties import body_to_canopy
 from parafoil_sim_ros.model.scenario import load_scenario
 from parafoil_sim_ros.model.simulator import trim_glide
-from parafoil_sim_ros.paths import resolve_config_path
 
 RHO, G = 1.225, 9.80665
 # The source's parameters, in its own form: its polar is against the body angle of attack.

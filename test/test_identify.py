@@ -101,7 +101,7 @@ def test_a_flight_whose_toggles_only_ramp_is_refused_not_fitted(tmp_path):
 
 
 def test_the_halves_check_moves_a_value_the_halves_disagree_on_to_not_determined():
-    from parafoil_sim_ros.identify import checked_by_halves, least_squares
+    from parafoil_sim_ros.tools.identify import checked_by_halves, least_squares
     rng = np.random.default_rng(3)
     a, b = rng.normal(size=(2, 600))
     x = np.column_stack([a, b])

@@ -8,11 +8,11 @@ from std_msgs.msg import String
 
 import ros_harness as rh
 from conftest import CONFIG, REPO
-from parafoil_sim_ros.flight_log import read_csv
+from parafoil_sim_ros.core.flight_log import read_csv
+from parafoil_sim_ros.core.session import run_scenario
 from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values, isa_1976
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
-from parafoil_sim_ros.session import run_scenario
 from test_scenario_runner import run
 
 G = 9.80665
@@ -172,7 +172,7 @@ def test_behaviour_the_canopy_opens_in_brakes_and_flies_at_the_stowed_setting_un
 def test_the_brakes_release_when_the_toggles_are_first_pulled_to_the_stowed_setting():
     # Released by a pull to the stowed setting (here at 80 s, under the canopy): then hands up flies
     # the hands-up glide, faster than in brakes; the session reports the release as an event.
-    from parafoil_sim_ros.session import Session
+    from parafoil_sim_ros.core.session import Session
     text = jump_text(**{"toggles: [[0, 0, 0]]": "toggles: [[0, 0, 0], [80, 0, 0], [80.5, 0.35, 0.35], [81, 0, 0]]"})
     released = scenario(text)
     session = Session(released, schedule=released.toggles)

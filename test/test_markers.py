@@ -1,5 +1,5 @@
 """The scene markers over DDS: every part present and placed where the state says or the scenario puts it
-(parafoil_sim_ros/markers.py), at 10 Hz of sim time; and a replayed bag draws them again."""
+(msg_adapters/markers.py), at 10 Hz of sim time; and a replayed bag draws them again."""
 import math
 
 import numpy as np
@@ -9,9 +9,8 @@ from nav_msgs.msg import Odometry
 from visualization_msgs.msg import MarkerArray
 
 import ros_harness as rh
-from parafoil_sim_ros.markers import rotate
+from msg_adapters.state import rotate, stamp_ns
 from parafoil_sim_ros.model.mass_properties import system_mass_properties
-from parafoil_sim_ros.ros_messages import stamp_ns
 
 PARTS = {"canopy", "lines", "payload", "trail", "ground", "wind", "target"}
 
@@ -77,13 +76,13 @@ def test_markers_show_the_canopy_lines_payload_trail_ground_and_wind_where_the_s
 def test_an_opening_canopy_is_drawn_at_the_root_of_its_inflated_share_with_its_lines_meeting_it():
     # area grows as size squared: a canopy a quarter inflated is drawn at half its size about its
     # centre, and each line ends on the drawn canopy's edge
-    from parafoil_sim_ros.frames import enu_state
-    from parafoil_sim_ros.markers import SceneMarkers
+    from msg_adapters.markers import SceneMarkers
+    from parafoil_sim_ros.common.paths import resolve_config_path
+    from parafoil_sim_ros.core.frames import enu_state, offsets_flu
     from parafoil_sim_ros.model.scenario import load_scenario
-    from parafoil_sim_ros.paths import resolve_config_path
     scenario = load_scenario(resolve_config_path("scenarios/default.yaml"))
     simulator = scenario.build_simulator()
-    scene = SceneMarkers({"main": (scenario.canopy, simulator.mass_props)})
+    scene = SceneMarkers({"main": (scenario.canopy, *offsets_flu(simulator.mass_props))})
     enu = enu_state(simulator.observation)
     full, quarter = (scene.markers(enu, 0, (0.0, 0.0), inflated_share=share) for share in (1.0, 0.25))
     parts = {m.ns: m for m in full.markers}

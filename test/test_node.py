@@ -12,7 +12,7 @@ from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
 import ros_harness as rh
-from parafoil_sim_ros.ros_messages import stamp_ns
+from msg_adapters.state import stamp_ns
 from parafoil_sim_ros.model.rotation import dcm_body_to_ned
 
 pytestmark = pytest.mark.usefixtures("ros")

@@ -1,7 +1,7 @@
 """Pacing (no ROS): the wall clock decides how many fixed steps are due, never their size."""
 import pytest
 
-from parafoil_sim_ros.pacing import Pacer
+from parafoil_sim_ros.node.pacing import Pacer
 
 
 def run_ticks(pacer, tick_times):
@@ -72,7 +72,7 @@ def test_a_paced_tick_stops_at_its_wall_budget_counts_an_overrun_and_does_not_ca
 
 
 def test_diagnostics_say_behind_below_nine_tenths_of_the_asked_factor_unless_paused_or_unpaced():
-    from parafoil_sim_ros.diagnostics import OK, WARN, simulator_status
+    from parafoil_sim_ros.node.diagnostics import OK, WARN, simulator_status
     running = {"paused": False}
     level, message, _ = simulator_status(running, {}, {"real_time_factor": "3.100", "real_time_factor_asked": 10.0})
     assert level == WARN and message.startswith("behind: real-time factor 3.10 of 10 asked")

@@ -1,4 +1,5 @@
-"""Packaging: package.xml resolves with rosdep, and the package has one version."""
+"""Packaging: package.xml resolves with rosdep, the package has one version, and its rooms import downward."""
+import ast
 import re
 from pathlib import Path
 import xml.etree.ElementTree as ET
@@ -55,3 +56,61 @@ def test_a_colcon_install_carries_every_config_file(monkeypatch):
     assert len(config_files) > 20
     missing = [name for name in config_files if f"share/parafoil_sim_ros/{name}" not in installed]
     assert not missing, f"not installed by setup.py: {missing}"
+    # and every package directory with its page files: the adapters beside parafoil_sim_ros, each room
+    packages = {p.parent.relative_to(REPO).as_posix().replace("/", ".") for p in REPO.glob("*/**/__init__.py")
+                if not p.relative_to(REPO).parts[0].startswith((".", "build", "test"))}
+    assert {"msg_adapters", "parafoil_sim_ros.node", "parafoil_sim_ros.model"} <= packages
+    assert sorted(captured["packages"]) == sorted(packages)
+    page_files = [f for pattern in captured["package_data"]["parafoil_sim_ros"]
+                  for f in (REPO / "parafoil_sim_ros").glob(pattern)]
+    assert {f.name for f in page_files} >= {"index.html", "trainer.js"}
+
+
+# Each room of parafoil_sim_ros and the rooms it may import from: the model above what every layer
+# shares, the run core above the model, recording above the core, and the node, the tools and the
+# stations at the top, none importing another (docs/architecture.md). The package's own __init__
+# (its version) any may read.
+ROOM_IMPORTS = {
+    "common": set(),
+    "model": {"common"},
+    "core": {"common", "model"},
+    "bags": {"common", "model", "core", "msg_adapters"},
+    "node": {"common", "model", "core", "bags", "msg_adapters"},
+    "tools": {"common", "model", "core", "bags", "msg_adapters"},
+    "stations": {"common", "model", "core", "msg_adapters"},
+}
+
+
+def imported_rooms(path, package_parts):
+    """The rooms (second name of parafoil_sim_ros.X, or msg_adapters) a module imports, lazily too."""
+    rooms = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            base = package_parts[:len(package_parts) - node.level + 1] if node.level else []
+            names = [".".join(base + ([node.module] if node.module else []))]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        else:
+            continue
+        for parts in (name.split(".") for name in names):
+            if parts[0] == "msg_adapters":
+                rooms.add("msg_adapters")
+            elif parts[0] == "parafoil_sim_ros" and len(parts) > 1:
+                rooms.add(parts[1])
+    return rooms
+
+
+def test_each_room_imports_only_the_rooms_below_it():
+    package = REPO / "parafoil_sim_ros"
+    rooms = {p.name for p in package.iterdir() if (p / "__init__.py").is_file()}
+    assert rooms == set(ROOM_IMPORTS)  # a new room says where it stands
+    upward = []
+    for path in package.rglob("*.py"):
+        parts = list(path.relative_to(REPO).with_suffix("").parts)
+        if len(parts) < 3:
+            continue  # __init__ (the version) and launchers.py, which import every tool by name when run
+        package_parts = parts[:-1]
+        wrong = imported_rooms(path, package_parts) - ROOM_IMPORTS[parts[1]] - {parts[1]}
+        upward += [f"{path.relative_to(REPO)} imports {room}" for room in sorted(wrong)]
+    assert not upward, upward
+

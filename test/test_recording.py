@@ -25,7 +25,7 @@ from visualization_msgs.msg import MarkerArray
 
 import ros_harness as rh
 from conftest import REPO
-from parafoil_sim_ros.ros_messages import stamp_ns
+from msg_adapters.state import stamp_ns
 from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, read_records, sealed_setup
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
@@ -288,7 +288,7 @@ def test_a_recorder_that_falls_behind_stops_taking_messages_but_finishes_the_bag
     from std_msgs.msg import String
     from parafoil_sim_ros.bags import recorder as recorder_module
     monkeypatch.setattr(recorder_module, "MAX_QUEUED", 10)
-    from parafoil_sim_ros.bags.cdr import to_cdr
+    from msg_adapters.cdr import to_cdr
     recorder = recorder_module.BagRecorder(tmp_path / "run", {"k": "v"}, {}, "test")
     for i in range(2000):
         recorder.record("/chatter", String, to_cdr(String(data=str(i))), 1_000 + i, ("reliable", "volatile", 10))
@@ -306,8 +306,8 @@ def test_every_bags_disk_work_is_on_the_one_writer_thread_so_a_reset_opens_no_fi
     # every directory made, file opened and fsync is the writer thread's, and both bags are finished
     import threading
     from std_msgs.msg import String
+    from msg_adapters.cdr import to_cdr
     from parafoil_sim_ros.bags import recorder as recorder_module
-    from parafoil_sim_ros.bags.cdr import to_cdr
     threads = []
     real_fsync, real_mkdir, real_open = os.fsync, Path.mkdir, recorder_module.open_writer
 

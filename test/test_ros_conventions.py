@@ -18,9 +18,9 @@ from sensor_msgs.msg import Joy
 
 import ros_harness as rh
 from conftest import REPO
+from msg_adapters.state import stamp_ns
 from parafoil_sim_ros.bags.bag_files import mcap_file
 from parafoil_sim_ros.bags.resim import resimulate
-from parafoil_sim_ros.ros_messages import stamp_ns
 from terminal import Terminal
 
 pytestmark = pytest.mark.usefixtures("ros")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import CONFIG, assert_edit_refused_naming_the_key
-from parafoil_sim_ros.flight_log import read_csv
+from parafoil_sim_ros.core.flight_log import read_csv
 from parafoil_sim_ros.model.aerodynamics import aero_parameters
 from parafoil_sim_ros.model.atmosphere import isa_1976
 from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy

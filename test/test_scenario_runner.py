@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import CONFIG, REPO
-from parafoil_sim_ros.flight_log import read_csv
+from parafoil_sim_ros.core.flight_log import read_csv
 from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
 
 REQUIRED = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad", "vel_east_mps",

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from conftest import CONFIG
-from parafoil_sim_ros.commands import BadToggleMessage, CommandSettings
-from parafoil_sim_ros.model.scenario import load_scenario
+from parafoil_sim_ros.core.commands import BadToggleMessage, CommandSettings
+from parafoil_sim_ros.core.session import LANDED, Session, run_scenario
 from parafoil_sim_ros.model.observation import FLYING
-from parafoil_sim_ros.session import LANDED, Session, run_scenario
+from parafoil_sim_ros.model.scenario import load_scenario
 
 DT_NS = 10_000_000
 

@@ -5,12 +5,12 @@ import math
 import numpy as np
 import pytest
 
+from parafoil_sim_ros.common.paths import resolve_config_path
 from parafoil_sim_ros.model.aerodynamics import aero_parameters
 from parafoil_sim_ros.model.canopy import load_canopy
 from parafoil_sim_ros.model.mass_properties import system_mass_properties
 from parafoil_sim_ros.model.simulator import ParafoilSimulator, trim_glide
 from parafoil_sim_ros.model.toggles import TogglePositions, rate_limited
-from parafoil_sim_ros.paths import resolve_config_path
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,8 @@ import dataclasses
 import numpy as np
 import pytest
 
+from parafoil_sim_ros.common.paths import resolve_config_path
 from parafoil_sim_ros.model.scenario import load_scenario
-from parafoil_sim_ros.paths import resolve_config_path
 
 SEEDS = (1, 2, 3, 4, 5)
 

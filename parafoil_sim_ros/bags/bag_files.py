@@ -15,7 +15,7 @@ from mcap.records import Attachment, Channel, Chunk, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import CompressionType, IndexType, Writer
 
-from ..input_limits import load_yaml
+from ..common.input_limits import load_yaml
 from .schema import type_hash
 
 METADATA_FILE = "metadata.yaml"
@@ -303,6 +303,7 @@ class BagMessage:
         """The message as msg_class, or BagDamaged if it was recorded as another type or its CDR
         does not decode (a forged or foreign bag: the chunk's CRC held)."""
         from rclpy.serialization import deserialize_message
+
         from .schema import type_name
         where = f"{self.topic} at log time {self.log_time_ns / 1e9:.3f} s"
         expected = type_name(msg_class)

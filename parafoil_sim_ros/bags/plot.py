@@ -5,8 +5,8 @@ import sys
 
 import numpy as np
 
-from ..cli import parse_own_args
-from ..flight_log import plot_flight
+from ..common.cli import parse_own_args
+from ..core.flight_log import plot_flight
 from ..model.atmosphere import atmosphere_by_name
 from .bag_files import messages_of, setup_of
 from .resim import recorded_scenario
@@ -21,8 +21,9 @@ def bag_columns(bag, recorded=None):
     from sensor_msgs.msg import Joy
     from std_msgs.msg import String
 
-    from ..frames import euler_from_quaternion
-    from ..ros_messages import ground_velocity_enu, stamp_ns
+    from msg_adapters.state import ground_velocity_enu, stamp_ns
+
+    from ..core.frames import euler_from_quaternion
 
     recorded = messages_of(bag) if recorded is None else recorded
 

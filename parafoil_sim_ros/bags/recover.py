@@ -3,7 +3,7 @@ every intact chunk and the original beside it (NAME.mcap.damaged)."""
 import argparse
 import sys
 
-from ..cli import parse_own_args
+from ..common.cli import parse_own_args
 from .bag_files import recover
 
 

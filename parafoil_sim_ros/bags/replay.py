@@ -13,7 +13,7 @@ import time
 
 import yaml
 
-from ..input_limits import load_yaml
+from ..common.input_limits import load_yaml
 from .bag_files import messages_of
 from .schema import message_class
 
@@ -77,7 +77,7 @@ def parser():
 
 
 def main(argv=None):
-    from ..cli import StopRequest, split_ros_args
+    from ..common.cli import StopRequest, split_ros_args
 
     own, ros_args = split_ros_args(sys.argv[1:] if argv is None else argv)
     cli = parser()
@@ -109,8 +109,9 @@ def play(args, ros_args, messages, classes, profiles, stop):
     import rclpy
     from rosgraph_msgs.msg import Clock
 
-    from ..cli import init_rclpy
-    from ..ros_messages import stamp
+    from msg_adapters.state import stamp
+
+    from ..common.cli import init_rclpy
 
     if stop.requested:
         return 0

@@ -9,13 +9,13 @@ import argparse
 import sys
 
 from .. import __version__
-from ..cli import parse_own_args
-from ..commands import BadToggleMessage, CommandSettings
-from ..conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
+from ..common.cli import parse_own_args
+from ..common.input_limits import load_json
+from ..core.commands import BadToggleMessage, CommandSettings
+from ..core.conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
+from ..core.landing import LandingReport
 from ..model.canopy import parse_canopy
 from ..model.scenario import parse_scenario
-from ..input_limits import load_json
-from ..landing import LandingReport
 from .bag_files import PARAMETER_EVENTS_TOPIC, BagDamaged, messages_of, setup_of
 
 
@@ -29,7 +29,7 @@ def recorded_scenario(setup):
 
 def recorded_session(setup):
     """A Session of the run a bag's set-up describes, and the node's parameters at its start."""
-    from ..session import Session
+    from ..core.session import Session
     scenario = recorded_scenario(setup)
     # the conditions' parameters default to the scenario's own (bags of nodes that had none)
     try:
@@ -72,7 +72,9 @@ def resimulate(bag):
     from sensor_msgs.msg import Joy
     from std_msgs.msg import String
 
-    from ..ros_messages import StateMessages, stamp_ns
+    from msg_adapters.state import StateMessages, stamp_ns
+
+    from ..core.frames import enu_state
 
     setup = setup_of(bag)
     reason = cannot_resimulate(setup)
@@ -114,7 +116,7 @@ def resimulate(bag):
         """None if the frame's state is the recorded one, else what differs."""
         if frame.clock_ns not in poses:
             return None
-        expected = StateMessages(frame.observation, frame.clock_ns, session.origin_enu_m)
+        expected = StateMessages(enu_state(frame.observation, session.origin_enu_m), frame.observation, frame.clock_ns)
         recorded_twist = twists.get(frame.clock_ns)
         if expected.pose.pose != poses[frame.clock_ns].pose or (
                 recorded_twist is not None and expected.twist.twist != recorded_twist.twist):

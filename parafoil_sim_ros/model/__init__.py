@@ -9,7 +9,7 @@ by the user is kept.
 
 numba is then imported here with Ctrl-C held until it is in: an interrupt that lands inside the
 initialisation of numba's compiled modules is printed by numba as a traceback and turned into an
-ImportError. The held interrupt is delivered again once the import is done (cli.py's launchers
+ImportError. The held interrupt is delivered again once the import is done (launchers.py
 end a tool quietly on it).
 """
 import hashlib

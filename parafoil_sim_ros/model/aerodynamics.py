@@ -50,9 +50,9 @@ from collections import namedtuple
 from typing import NamedTuple
 
 import numpy as np
-from .compiled import compiled
 
 from .canopy import Aerodynamics, RoundAerodynamics, StabilityDerivatives
+from .compiled import compiled
 from .rotation import cross
 
 # Below this airspeed no aerodynamic force is formed: angles are undefined at zero airspeed.

@@ -46,10 +46,10 @@ heave from rest (docs/model.md section 2).
 from typing import NamedTuple
 
 import numpy as np
-from .compiled import compiled
 
 from .aerodynamics import DERIVATIVES, ROUND, air_angles, canopy_air_velocity, canopy_loads, payload_loads
 from .atmosphere import G0_MPS2
+from .compiled import compiled
 from .rotation import cross, dcm_body_to_ned, matvec, matvec_transposed, quaternion_rate, skew
 from .round_canopy import round_canopy_loads
 from .stability_derivatives import angle_rate_row, derivative_canopy_loads, solve_with_angle_rates

@@ -8,8 +8,8 @@ section II.1 (classic RK4: Table 1.2, left).
 from typing import NamedTuple
 
 import numpy as np
-from .compiled import compiled
 
+from .compiled import compiled
 from .equations_of_motion import state_derivative
 
 

@@ -49,9 +49,9 @@ from .aerodynamics import air_angles
 from .atmosphere import G0_MPS2
 from .integrator import CLASSIC_RK4, runge_kutta_step
 from .malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
+from .observation import DEPLOYING, FREEFALL, Observation, StepBlock, Touchdown
 from .opening import Opening, WingTrim
 from .rotation import dcm_body_to_ned, heading_rad, quaternion_from_euler
-from .observation import DEPLOYING, FREEFALL, Observation, StepBlock, Touchdown
 from .simulator import load_factor
 from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import TogglePositions, check_toggle

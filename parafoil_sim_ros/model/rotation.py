@@ -11,6 +11,7 @@ eqs. 1.8-13 (DCM from quaternion) and 1.8-15 (quaternion kinematics).
 import math
 
 import numpy as np
+
 from .compiled import compiled
 
 

@@ -37,9 +37,9 @@ enclosed_air_volume_m3) moves with it as a solid hemisphere of that volume would
 import math
 
 import numpy as np
-from .compiled import compiled
 
 from .aerodynamics import MIN_AIRSPEED_MPS
+from .compiled import compiled
 from .rotation import cross
 
 

@@ -33,9 +33,9 @@ import numpy as np
 from pydantic import Field, field_validator, model_validator
 
 from .canopy import CanopyFileError, load_canopy, symmetric_positive_semidefinite
+from .files import FileSection, Integer, Number, Vector3, bounded, read_text, validate, yaml_mapping
 from .jump import ACTIONS, JumpSettings, JumpSimulator, MalfunctionSettings
 from .malfunctions import KINDS, SIDES
-from .files import FileSection, Integer, Number, Vector3, bounded, read_text, validate, yaml_mapping
 from .simulator import DEFAULT_STEP_S, ParafoilSimulator
 from .wind import W20_KT, DrydenTurbulence, WindField, WindShear
 

@@ -23,6 +23,7 @@ The generalized mass is inverted in Python between calls, when rho has moved (MA
 import math
 
 import numpy as np
+
 from .compiled import compiled
 from scipy.optimize import fsolve
 

@@ -33,6 +33,7 @@ from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
+
 from .compiled import compiled
 
 FT_M = 0.3048

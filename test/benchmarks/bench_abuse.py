@@ -49,7 +49,7 @@ def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=F
         env = {"PYTHONPATH": str(checkout)} if checkout else None
         port = free_port()
         view = {"foxglove_port": port, "foxglove_client_publish": "true"} if through_view else {}
-        with rh.running_node(params={"record": "true", "bag_dir": bag_dir, **view}, env=env) as node:
+        with rh.running_node(params={"record": "true", "bag_dir": bag_dir, **view}, env=env, checkout=checkout) as node:
             visualiser.wait_for("/clock", 10, timeout_s=120)
             time.sleep(2.0)
             flooder = [str(FLOOD_VIEW), str(port)] if through_view else [str(FLOOD), "/toggles"]

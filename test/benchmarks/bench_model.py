@@ -11,8 +11,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import percentiles_us, write_results  # noqa: E402
 
+from parafoil_sim_ros.core.session import run_scenario  # noqa: E402
 from parafoil_sim_ros.model.scenario import load_scenario  # noqa: E402
-from parafoil_sim_ros.session import run_scenario  # noqa: E402
 
 CONFIG = Path(__file__).resolve().parents[2] / "config"
 REPEATS = 5

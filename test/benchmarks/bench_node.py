@@ -32,7 +32,7 @@ from geometry_msgs.msg import PoseStamped  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import Joy  # noqa: E402
 
-from parafoil_sim_ros.ros_messages import stamp_ns  # noqa: E402
+from msg_adapters.state import stamp_ns  # noqa: E402
 
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 LAYOUT = HERE.parents[1] / "config" / "foxglove" / "parafoil_sim.json"  # what the viewer shows
@@ -199,7 +199,8 @@ def releases_side_by_side(pairs, bag_dir, extra, checkout, duration_s=20.0):
         with contextlib.ExitStack() as stack:
             nodes = {which: stack.enter_context(rh.running_node(
                 namespace=namespace, params={"record": "true", "bag_dir": bag_dir, "publish_clock": "false", **extra},
-                env=earlier_env if which == "earlier" else None)) for which, namespace in namespaces.items()}
+                env=earlier_env if which == "earlier" else None, checkout=checkout if which == "earlier" else None))
+                for which, namespace in namespaces.items()}
             for namespace in namespaces.values():  # an earlier release may compile its model first
                 visualiser.wait_for(f"{namespace}/pose", 100, timeout_s=120)
             time.sleep(2.0)

@@ -23,7 +23,7 @@ import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from geometry_msgs.msg import PoseStamped  # noqa: E402
 
-from parafoil_sim_ros.ros_messages import stamp_ns  # noqa: E402
+from msg_adapters.state import stamp_ns  # noqa: E402
 
 SAMPLE = HERE.parents[1] / "bags" / "sample_toggles"
 

@@ -28,7 +28,7 @@ from mcap.writer import CompressionType, Writer
 from parafoil_sim_ros.bags import plot, recover, replay, report, resim
 from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, sealed_setup
 from parafoil_sim_ros.bags.schema import schema_text
-from parafoil_sim_ros import identify
+from parafoil_sim_ros.tools import identify
 
 RUN_TIMEOUT_S = 60
 PREFIX_S = 3.0  # the source bag's first seconds: every tool reads all of a bag, and these runs are many

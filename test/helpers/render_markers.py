@@ -14,8 +14,8 @@ from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection  # noq
 from rclpy.serialization import deserialize_message  # noqa: E402
 from visualization_msgs.msg import MarkerArray  # noqa: E402
 
+from msg_adapters.state import rotate  # noqa: E402
 from parafoil_sim_ros.bags.bag_files import messages_of  # noqa: E402
-from parafoil_sim_ros.markers import rotate  # noqa: E402
 
 
 def xyz(p):

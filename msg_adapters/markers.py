@@ -18,8 +18,7 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from .frames import frd_to_flu
-from .ros_messages import WORLD_FRAME, stamp
+from .state import WORLD_FRAME, rotate, stamp
 
 MARKER_PERIOD_S = 0.1          # 10 Hz of sim time
 TRAIL_S = 60.0
@@ -36,13 +35,6 @@ TARGET_RGBA = (0.9, 0.1, 0.1, 1.0)
 PAYLOAD_SIZE_M = (0.4, 0.5, 1.2)   # a jumper's chest depth, shoulder width and height, FLU
 RISER_LENGTH_M = 0.55              # a sport rig's risers: the lines meet them above the jumper's head
 SHOULDER_BELOW_TOP_M = 0.2         # the risers' harness ends, below the payload box's top
-
-
-def rotate(q_wxyz, v):
-    """v rotated by the unit quaternion q (w, x, y, z)."""
-    w, x, y, z = q_wxyz
-    u = np.array([x, y, z])
-    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
 
 
 def arched_wing_flu(span_m, chord_m, arc_height_m, segments=SPAN_SEGMENTS):
@@ -78,7 +70,9 @@ def dome_flu(diameter_m, rings=6, segments=SPAN_SEGMENTS):
 
 
 def canopy_shape_flu(canopy):
-    """(triangles, line attachment points) of the canopy in its FLU axes about its centre."""
+    """(triangles, line attachment points) of the canopy in its FLU axes about its centre. canopy
+    has a canopy file's fields: canopy_type ("ram_air" or "round") and geometry (span_m, chord_m,
+    arc_height_m of a wing; projected_diameter_m of a round canopy)."""
     if canopy.canopy_type == "round":
         return dome_flu(canopy.geometry.projected_diameter_m)
     leading, trailing = arched_wing_flu(canopy.geometry.span_m, canopy.geometry.chord_m, canopy.geometry.arc_height_m)
@@ -103,12 +97,13 @@ def _pose(position, q_wxyz=(1.0, 0.0, 0.0, 0.0)):
 
 
 class CanopyShape:
-    """One canopy's drawn parts in the body's FLU axes about the system's c.g.; the payload a box of
-    payload_size_m (FLU) whose shoulders carry the risers."""
+    """One canopy's drawn parts in the body's FLU axes about the system's c.g. (canopy as
+    canopy_shape_flu takes it; r_canopy_flu and r_payload_flu its centre's and the payload's offsets
+    from the c.g. [m]); the payload a box of payload_size_m (FLU) whose shoulders carry the risers."""
 
-    def __init__(self, canopy, mass_props, payload_size_m):
-        self.r_canopy_flu = frd_to_flu(mass_props.r_canopy_from_cg_m)
-        self.r_payload_flu = frd_to_flu(mass_props.r_payload_from_cg_m)
+    def __init__(self, canopy, r_canopy_flu, r_payload_flu, payload_size_m):
+        self.r_canopy_flu = np.asarray(r_canopy_flu, dtype=float)
+        self.r_payload_flu = np.asarray(r_payload_flu, dtype=float)
         triangles, self._attachments = canopy_shape_flu(canopy)
         self.triangles = [_point(p) for p in triangles]
         _, width_m, height_m = payload_size_m
@@ -130,13 +125,14 @@ class SceneMarkers:
     """Builds the MarkerArray of a run's present state; keeps the trail between calls.
 
     canopies maps the Observation's canopy names (main, and reserve for a jump that has one) to
-    (canopy file, system mass properties) pairs."""
+    CanopyShape's (canopy, r_canopy_flu, r_payload_flu); a round canopy's payload is a cube of
+    canopy.payload.drag_area_m2."""
 
     def __init__(self, canopies):
         canopy = canopies["main"][0]
         self.payload_size_m = (PAYLOAD_SIZE_M if canopy.canopy_type == "ram_air"
                                else (math.sqrt(canopy.payload.drag_area_m2),) * 3)
-        self.shapes = {name: CanopyShape(*pair, self.payload_size_m) for name, pair in canopies.items()}
+        self.shapes = {name: CanopyShape(*parts, self.payload_size_m) for name, parts in canopies.items()}
         self.trail = collections.deque(maxlen=int(round(TRAIL_S / TRAIL_PERIOD_S)))
         self._last_trail_ns = None
 

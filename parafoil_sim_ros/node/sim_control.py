@@ -27,8 +27,7 @@ from simulation_interfaces.msg import Result, SimulationState, SimulatorFeatures
 from simulation_interfaces.srv import (GetEntities, GetEntityState, GetSimulationState, GetSimulatorFeatures,
                                        ResetSimulation, SetSimulationState, StepSimulation)
 
-from .markers import rotate
-from .ros_messages import WORLD_FRAME, stamp
+from msg_adapters.state import WORLD_FRAME, rotate, stamp
 
 FEATURES = (SimulatorFeatures.SIMULATION_RESET, SimulatorFeatures.SIMULATION_RESET_STATE,
             SimulatorFeatures.SIMULATION_STATE_GETTING, SimulatorFeatures.SIMULATION_STATE_SETTING,
@@ -47,7 +46,7 @@ def result(code=Result.RESULT_OK, message=""):
 
 
 class SimulationControl:
-    """Serves simulation_interfaces on ``node`` (node.py's ParafoilSimNode), which keeps the run core,
+    """Serves simulation_interfaces on ``node`` (sim_node.py's ParafoilSimNode), which keeps the run core,
     the pacer and the outputs; ``run_action_steps`` is called by the node's tick while paused."""
 
     def __init__(self, node):

@@ -9,8 +9,8 @@ from dataclasses import dataclass, field
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
-from .commands import CommandSettings
-from .conditions import CONDITION_PARAMETERS, Conditions
+from ..core.commands import CommandSettings
+from ..core.conditions import CONDITION_PARAMETERS, Conditions
 
 COMMAND_PARAMETERS = ("toggle_axes", "toggle_input_range", "command_timeout_s")
 

@@ -1,8 +1,8 @@
 """``parafoil-sim [--ros-args ...]``: the live 100 Hz backend node (node name ``parafoil_sim``).
 
-ROS wiring only. The run core (session.py) holds the commands, the sim clock, the steps and the
+ROS wiring only. The run core (core/session.py) holds the commands, the sim clock, the steps and the
 events; pacing.py decides how many fixed steps a timer tick owes; each frame goes out as messages
-(ros_messages.py) and into the run's bag (bags/runs.py). Parameters (parameters.py) apply live or
+(msg_adapters/state.py) and into the run's bag (bags/runs.py). Parameters (parameters.py) apply live or
 are refused with a reason. Every topic name is relative except /clock, /diagnostics, /tf and
 /parameter_events, so ``--ros-args -r __ns:=/jumper1`` runs another trainee beside the first.
 """
@@ -28,26 +28,27 @@ from std_srvs.srv import SetBool, Trigger
 from tf2_msgs.msg import TFMessage  # built from its definition at set-up (interfaces/)
 from visualization_msgs.msg import MarkerArray
 
-from . import __version__
-from .bags.bag_files import PARAMETER_EVENTS_TOPIC
-from .bags.cdr import to_cdr
-from .bags.runs import RunRecordings, StepInputCap
-from .commands import BadToggleMessage, CommandSettings
-from .conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
+from msg_adapters.cdr import to_cdr
+from msg_adapters.markers import MARKER_PERIOD_S, SceneMarkers
+from msg_adapters.state import StateMessages, stamp
+
+from .. import __version__
+from ..bags.bag_files import PARAMETER_EVENTS_TOPIC
+from ..bags.runs import RunRecordings, StepInputCap
+from ..common.cli import StopRequest, split_ros_args, start_rclpy
+from ..common.paths import resolve_config_path
+from ..core.commands import BadToggleMessage, CommandSettings
+from ..core.conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
+from ..core.frames import enu_state, offsets_flu
+from ..core.session import Session
+from ..model.canopy import CanopyFileError
+from ..model.jump import ACTIONS as JUMP_ACTIONS
+from ..model.scenario import ScenarioFileError, load_scenario
 from .diagnostics import simulator_status
-from .frames import enu_state
 from .log_limits import CauseLog
-from .model.canopy import CanopyFileError
-from .model.jump import ACTIONS as JUMP_ACTIONS
-from .model.scenario import ScenarioFileError, load_scenario
 from .pacing import Pacer
 from .parameters import COMMAND_PARAMETERS, PARAMETERS, SIM_TIME_REFUSAL, refusal
-from .paths import resolve_config_path
-from .markers import MARKER_PERIOD_S, SceneMarkers
-from .ros_messages import StateMessages, stamp
-from .session import Session
 from .sim_control import JUMPER, SimulationControl
-from .cli import StopRequest, split_ros_args, start_rclpy
 
 STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 # Best effort on the subscription matches both reliable and best-effort publishers.
@@ -117,8 +118,8 @@ class ParafoilSimNode(Node):
         self.pub_jump_actions = self._publisher(String, "jump_actions", STATE_QOS)
         self.pub_markers = self._publisher(MarkerArray, "markers", STATE_QOS)
         simulator = self.session.simulator
-        self.scene = SceneMarkers({"main": (scenario.canopy, simulator.mass_props),
-                                   **({"reserve": (scenario.reserve_canopy, simulator.reserve.mass_props)}
+        self.scene = SceneMarkers({"main": (scenario.canopy, *offsets_flu(simulator.mass_props)),
+                                   **({"reserve": (scenario.reserve_canopy, *offsets_flu(simulator.reserve.mass_props))}
                                       if scenario.reserve_canopy is not None else {})})
         self._markers_due_ns = None
         self.pub_clock = self._publisher(Clock, "/clock", STATE_QOS) if p["publish_clock"] else None
@@ -238,7 +239,7 @@ class ParafoilSimNode(Node):
     def _output(self, frame):
         """Publish and record one frame, then act on its events."""
         self._record_toggles(self.toggles_recorded.due(frame.clock_ns))  # the last step's last valid toggles
-        m = StateMessages(frame.observation, frame.clock_ns, self.session.origin_enu_m)
+        m = StateMessages(enu_state(frame.observation, self.session.origin_enu_m), frame.observation, frame.clock_ns)
         outputs = [(self.pub_pose, m.pose), (self.pub_twist, m.twist), (self.pub_odom, m.odom),
                    (self.pub_air_velocity, m.air_velocity), (self.pub_wind, m.wind),
                    (self.pub_pressure, m.static_pressure), (self.pub_temperature, m.temperature),

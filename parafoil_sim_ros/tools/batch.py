@@ -40,9 +40,9 @@ import numpy as np
 import yaml
 from pydantic import Field
 
-from .cli import parse_own_args
-from .model.files import FileSection, Integer, Number, read_text, validate, yaml_mapping
-from .plain_data import csv_cell, json_text
+from ..common.cli import parse_own_args
+from ..common.plain_data import csv_cell, json_text
+from ..model.files import FileSection, Integer, Number, read_text, validate, yaml_mapping
 
 RUN_COLUMNS = ["run", "landed", "touchdown_east_m", "touchdown_north_m", "vertical_speed_mps",
                "horizontal_speed_mps", "flight_time_s", "steps"]
@@ -91,7 +91,7 @@ class Sweep:
         self.path = path
         self.runs, self.seed, self.turbulence_seed = keys.runs, keys.seed, keys.turbulence_seed
         self.scenario_path = (path.parent / keys.scenario).resolve()
-        from .model.scenario import ScenarioFileError
+        from ..model.scenario import ScenarioFileError
         try:
             self.base = yaml_mapping(read_text(self.scenario_path, "scenario file", ScenarioFileError),
                                      self.scenario_path, ScenarioFileError)
@@ -158,9 +158,9 @@ def assign(keys, dotted_key, value):
 
 def fly_run(run, text):
     """One run of the sweep (in a worker): its CSV row, by the headless runner's own code."""
-    from .model.scenario import parse_scenario
-    from .model.simulator import SimulationDiverged
-    from .session import run_scenario
+    from ..core.session import run_scenario
+    from ..model.scenario import parse_scenario
+    from ..model.simulator import SimulationDiverged
 
     scenario = parse_scenario(text, f"run {run}")
     try:
@@ -300,7 +300,7 @@ def drawn_scenarios(sweep):
     """[(run, resolved scenario text)] and [varied values] of every run, each validated as the runner
     will read it (the canopies read once): a draw that makes any run invalid is named before anything
     is written or flown."""
-    from .model.scenario import ScenarioFileError, parse_scenario
+    from ..model.scenario import ScenarioFileError, parse_scenario
     jobs, varied = [], []
     canopies = {}
     for run in range(sweep.runs):
@@ -357,8 +357,8 @@ def main(argv=None):
         print(f"parafoil-sim-batch: --scheduler-wait must be a finite number of seconds > 0, got {args.scheduler_wait}",
               file=sys.stderr)
         return 2
-    from .model.canopy import CanopyFileError
-    from .model.scenario import ScenarioFileError
+    from ..model.canopy import CanopyFileError
+    from ..model.scenario import ScenarioFileError
     try:
         summary = run_sweep(args.sweep, args.out, args.workers, args.scheduler, scheduler_wait_s=args.scheduler_wait)
     except (SweepFileError, ScenarioFileError, CanopyFileError, SchedulerError) as error:

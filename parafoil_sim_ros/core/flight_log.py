@@ -7,10 +7,10 @@ import io
 
 import numpy as np
 
-from parafoil_sim_ros import input_limits
-from parafoil_sim_ros.frames import enu_states
-from parafoil_sim_ros.model.observation import (ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_RHO,
+from ..common import input_limits
+from ..model.observation import (ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_RHO,
                                                 ROW_STALL_FRACTION, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT)
+from .frames import enu_states
 
 COLUMNS = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad",
            "vel_east_mps", "vel_north_mps", "vel_up_mps", "p_radps", "q_radps", "r_radps",

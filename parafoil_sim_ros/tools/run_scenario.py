@@ -4,13 +4,13 @@ import argparse
 import sys
 import time
 
-from .cli import parse_own_args
-from .flight_log import columns, plot_flight, write_csv
-from .model.canopy import CanopyFileError
-from .model.scenario import ScenarioFileError, load_scenario
-from .session import landing_summary, run_scenario
-from .model.simulator import SimulationDiverged
-from .plain_data import json_text
+from ..common.cli import parse_own_args
+from ..common.plain_data import json_text
+from ..core.flight_log import columns, plot_flight, write_csv
+from ..core.session import landing_summary, run_scenario
+from ..model.canopy import CanopyFileError
+from ..model.scenario import ScenarioFileError, load_scenario
+from ..model.simulator import SimulationDiverged
 
 
 def summary(scenario, flight, wall_s):

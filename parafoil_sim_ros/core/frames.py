@@ -11,10 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model.compiled import compiled
-from .model.rotation import euler_angles, euler_from_quaternion, quaternion_multiply, quaternion_product
+from ..model.compiled import compiled
+from ..model.rotation import euler_angles, euler_from_quaternion, quaternion_multiply, quaternion_product
 
-__all__ = ["EnuState", "enu_state", "enu_states", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "q_flu_to_enu"]
+__all__ = ["EnuState", "enu_state", "enu_states", "euler_from_quaternion", "frd_to_flu", "ned_to_enu", "offsets_flu",
+           "q_flu_to_enu"]
 
 SQRT_HALF = math.sqrt(0.5)
 Q_NED_TO_ENU = np.array([0.0, SQRT_HALF, SQRT_HALF, 0.0])
@@ -50,6 +51,12 @@ def frd_to_flu(v_frd):
 def q_flu_to_enu(q_b2n):
     """Attitude of the FLU body in the ENU world (w, x, y, z), from the model's q_b2n."""
     return _q_flu_to_enu(np.asarray(q_b2n, dtype=float))
+
+
+def offsets_flu(mass_props):
+    """(canopy centre, payload) offsets from the system c.g. in the body's FLU axes [m], of a model
+    MassProperties (whose offsets are FRD)."""
+    return frd_to_flu(mass_props.r_canopy_from_cg_m), frd_to_flu(mass_props.r_payload_from_cg_m)
 
 
 def q_b2n_from_flu_enu(q_flu2enu):

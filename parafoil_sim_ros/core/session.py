@@ -19,13 +19,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..model.jump import ActionRefused
+from ..model.observation import ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, Flight, StepBlock
+from ..model.simulator import SimulationDiverged
+from ..model.wind import MEAN_CHANGE_S, DrydenTurbulence
 from .commands import CommandSettings, ToggleCommands
 from .conditions import NO_TURBULENCE
 from .landing import LandingJudge
-from .model.jump import ActionRefused
-from .model.observation import ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, Flight, StepBlock
-from .model.simulator import SimulationDiverged
-from .model.wind import MEAN_CHANGE_S, DrydenTurbulence
 
 LANDED = "landed"
 # A run's recording ends one sim second after touchdown: the landed state is then on record.

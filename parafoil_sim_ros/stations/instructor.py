@@ -30,10 +30,10 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
-from .cli import draw, terminal_main
-from .conditions import NO_MALFUNCTION, NO_TURBULENCE
-from .model.malfunctions import KINDS
-from .model.wind import W20_KT
+from ..common.cli import draw, terminal_main
+from ..core.conditions import NO_MALFUNCTION, NO_TURBULENCE
+from ..model.malfunctions import KINDS
+from ..model.wind import W20_KT
 
 NODE_NAME = "parafoil_sim"
 CONDITIONS = ("wind_enu_mps", "turbulence", "malfunction")

@@ -24,7 +24,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import Joy
 from std_srvs.srv import Trigger
 
-from .bags.schema import schema_text, service_texts, type_name
+from ..bags.schema import schema_text, service_texts, type_name
 from .origin_gate import OriginGate
 
 SCHEMA_ENCODING = "ros2msg"

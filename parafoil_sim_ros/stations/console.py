@@ -26,9 +26,10 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from geometry_msgs.msg import Vector3Stamped
 
-from .frames import euler_from_quaternion
-from .ros_messages import compass_heading_deg, ground_velocity_enu
-from .cli import draw, terminal_main
+from msg_adapters.state import compass_heading_deg, ground_velocity_enu
+
+from ..common.cli import draw, terminal_main
+from ..core.frames import euler_from_quaternion
 
 JOY_FRAME = "joy"  # joy_node's default frame_id
 

@@ -1,9 +1,12 @@
-"""Model observations to ROS 2 messages (the simulator's outputs, in REP-103 frames).
+"""The simulator's state as ROS 2 messages, in REP-103 frames.
 
 Frames follow REP-103/105: world ``map`` is ENU with its origin on the ground at the scenario's
-initial east/north, body ``base_link`` is FLU at the system c.g. Every stamp is sim time.
+initial east/north, body ``base_link`` is FLU at the system c.g. Every stamp is sim time. The caller
+hands the state already in these frames (parafoil_sim_ros/core/frames.py converts the model's).
 """
 import math
+
+import numpy as np
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import (Point, PoseStamped, Quaternion, TransformStamped, TwistStamped, Vector3,
@@ -12,9 +15,6 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, Joy, Temperature
 
-from .model.rotation import dcm_body_to_ned
-
-from .frames import enu_state
 
 WORLD_FRAME = "map"
 BODY_FRAME = "base_link"
@@ -30,15 +30,28 @@ def stamp_ns(time_msg):
     return time_msg.sec * 1_000_000_000 + time_msg.nanosec
 
 
+def rotate(q_wxyz, v):
+    """v rotated by the unit quaternion q (w, x, y, z)."""
+    w, x, y, z = q_wxyz
+    u = np.array([x, y, z])
+    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
+
+
 def _vector(v):
     return Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
 
 
 class StateMessages:
-    """The messages of one model observation, built once and published on every topic."""
+    """The messages of one step, built once and published on every topic.
 
-    def __init__(self, observation, clock_ns, origin_enu_m):
-        s = self.enu = enu_state(observation, origin_enu_m)
+    enu: the state in REP-103 frames, with the fields of parafoil_sim_ros.core.frames.EnuState
+    (position_enu_m, q_flu2enu (w, x, y, z), velocity_flu_mps, omega_flu_radps, v_air_flu_mps,
+    wind_enu_mps); air: the step's pressure_pa, temperature_k and toggles (.left, .right in [0, 1]),
+    as a model Observation has them; clock_ns: its sim time.
+    """
+
+    def __init__(self, enu, air, clock_ns):
+        s = self.enu = enu
         header_stamp = stamp(clock_ns)
         self.clock = Clock(clock=header_stamp)
         position = Point(x=float(s.position_enu_m[0]), y=float(s.position_enu_m[1]), z=float(s.position_enu_m[2]))
@@ -72,14 +85,14 @@ class StateMessages:
         self.wind.header.frame_id = WORLD_FRAME
         self.wind.vector = _vector(s.wind_enu_mps)
 
-        self.static_pressure = FluidPressure(fluid_pressure=float(observation.pressure_pa), variance=0.0)
+        self.static_pressure = FluidPressure(fluid_pressure=float(air.pressure_pa), variance=0.0)
         self.static_pressure.header.stamp = header_stamp
         self.static_pressure.header.frame_id = BODY_FRAME
-        self.temperature = Temperature(temperature=float(observation.temperature_k - KELVIN_OFFSET), variance=0.0)
+        self.temperature = Temperature(temperature=float(air.temperature_k - KELVIN_OFFSET), variance=0.0)
         self.temperature.header.stamp = header_stamp
         self.temperature.header.frame_id = BODY_FRAME
 
-        self.toggles = Joy(axes=[float(observation.toggles.left), float(observation.toggles.right)])
+        self.toggles = Joy(axes=[float(air.toggles.left), float(air.toggles.right)])
         self.toggles.header.stamp = header_stamp
         self.toggles.header.frame_id = BODY_FRAME
 
@@ -94,7 +107,7 @@ def ground_velocity_enu(odom):
     """World-frame (ENU) ground velocity of a nav_msgs/Odometry: its FLU twist rotated by its pose."""
     q = odom.pose.pose.orientation
     v = odom.twist.twist.linear
-    return dcm_body_to_ned((q.w, q.x, q.y, q.z)) @ (v.x, v.y, v.z)
+    return rotate((q.w, q.x, q.y, q.z), np.array([v.x, v.y, v.z]))
 
 
 def compass_heading_deg(yaw_enu_rad):

@@ -34,16 +34,16 @@ from dataclasses import dataclass
 import numpy as np
 import yaml
 
-from .cli import parse_own_args
-from .model.aerodynamics import DERIVATIVES, ROUND, aero_parameters
-from .model.canopy import CanopyFileError, load_canopy
-from .model.equations_of_motion import canopy_generalized_loads, state_derivative, step_inputs
-from .model.mass_properties import body_to_canopy, system_mass_properties
-from .model.rotation import dcm_body_to_ned, quaternion_from_euler
-from .model.simulator import trim_glide
-from .model.stability_derivatives import angle_rate_row, moment_reference_from_cg
-from .model.toggles import TogglePositions, deflections
-from .model.wind import WindStep
+from ..common.cli import parse_own_args
+from ..model.aerodynamics import DERIVATIVES, ROUND, aero_parameters
+from ..model.canopy import CanopyFileError, load_canopy
+from ..model.equations_of_motion import canopy_generalized_loads, state_derivative, step_inputs
+from ..model.mass_properties import body_to_canopy, system_mass_properties
+from ..model.rotation import dcm_body_to_ned, quaternion_from_euler
+from ..model.simulator import trim_glide
+from ..model.stability_derivatives import angle_rate_row, moment_reference_from_cg
+from ..model.toggles import TogglePositions, deflections
+from ..model.wind import WindStep
 
 # Keys of an aerodynamics section that are geometry or switches, not coefficients of the loads.
 NOT_COEFFICIENTS = {"form", "coefficient_source", "trailing_edge_deflection_full_rad",
@@ -371,7 +371,7 @@ def flight_samples(canopy, payload_mass_kg, cols):
 
 
 def _q_b2n(roll, pitch, yaw):
-    from .frames import q_b2n_from_flu_enu
+    from ..core.frames import q_b2n_from_flu_enu
     return q_b2n_from_flu_enu(quaternion_from_euler(roll, pitch, yaw))
 
 
@@ -405,14 +405,14 @@ def read_flight(source):
 
     path = Path(source)
     if path.is_dir():
-        from .bags.bag_files import setup_of
-        from .bags.plot import bag_columns
-        from .bags.resim import recorded_scenario
+        from ..bags.bag_files import setup_of
+        from ..bags.plot import bag_columns
+        from ..bags.resim import recorded_scenario
         if recorded_scenario(setup_of(path)).turbulence:
             raise IdentifyError(f"{source}: the run flew in turbulence, whose gust loads a recording does not "
                                 "hold: identify needs a run without it")
         return bag_columns(path)
-    from .flight_log import read_csv
+    from ..core.flight_log import read_csv
     try:
         cols = read_csv(path)
     except (OSError, ValueError) as error:

@@ -30,10 +30,10 @@ from typing import Optional
 
 import numpy as np
 
-from .input_limits import load_json
-from .model.observation import DEPLOYING
-from .model.state import POSITION
-from .plain_data import json_text
+from ..common.input_limits import load_json
+from ..common.plain_data import json_text
+from ..model.observation import DEPLOYING
+from ..model.state import POSITION
 
 FLARE_TOGGLE = 0.5            # both toggles at least this far down: the jumper is flaring
 SOFT_VERTICAL_MPS = 2.1       # Whitting et al. 2007, the lowest trial speed: full touchdown marks

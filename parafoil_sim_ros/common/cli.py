@@ -6,14 +6,13 @@ tool's own argparse; split here rather than with rclpy's remove_ros_args, which 
 
 Stops: Ctrl-C and SIGTERM ask to stop, and the loop stops. Before an executable has installed its
 handlers (while it imports rclpy, numba and the model), Ctrl-C ends it quietly: the console scripts
-are the launchers below, which import the tool's module only when they run.
+are parafoil_sim_ros/launchers.py's, which import the tool's module only when they run.
 
 rclpy's own handlers shut the context down from inside the signal, so a publish that is under way
 at that moment fails ("publisher's context is invalid") with a traceback. Each executable here
 instead inits rclpy with its signal handlers off and installs these, which only set a flag: the
 main loop sees it between callbacks, closes what it has open (the bag) and then shuts rclpy down.
 """
-import importlib
 import signal
 import sys
 
@@ -110,44 +109,3 @@ def draw(screen, lines, whole=False):
     for row, text in enumerate(lines[: rows - 1]):
         screen.addnstr(row, 0, text, max(1, columns - 1))
     screen.refresh()
-
-
-def _launcher(module):
-    def run():
-        # Ctrl-C during start-up, before StopRequest, has nothing to close yet. It is raised as usual,
-        # and remembered: landing inside a compiled extension's initialisation, it surfaces as that
-        # import's ImportError, which then ends as quietly as the interrupt (numba's own import is
-        # guarded in model/__init__.py, since numba also prints it).
-        interrupted = []
-
-        def on_interrupt(_signum, _frame):
-            interrupted.append(True)
-            raise KeyboardInterrupt
-
-        previous = signal.signal(signal.SIGINT, on_interrupt)
-        try:
-            return importlib.import_module(module).main()
-        except KeyboardInterrupt:
-            return 130
-        except ImportError:
-            if interrupted:
-                return 130
-            raise
-        finally:
-            signal.signal(signal.SIGINT, previous)
-    run.__doc__ = f"The console script of {module}."
-    return run
-
-
-sim = _launcher("parafoil_sim_ros.node")
-sim_run = _launcher("parafoil_sim_ros.run_scenario")
-sim_batch = _launcher("parafoil_sim_ros.batch")
-console = _launcher("parafoil_sim_ros.console")
-instructor = _launcher("parafoil_sim_ros.instructor")
-report = _launcher("parafoil_sim_ros.bags.report")
-bag_recover = _launcher("parafoil_sim_ros.bags.recover")
-replay = _launcher("parafoil_sim_ros.bags.replay")
-resim = _launcher("parafoil_sim_ros.bags.resim")
-plot = _launcher("parafoil_sim_ros.bags.plot")
-identify = _launcher("parafoil_sim_ros.identify")
-trainer = _launcher("parafoil_sim_ros.trainer_server")

@@ -1,7 +1,7 @@
 """Where the package's config files are: the source tree, or the colcon install's share/."""
 from pathlib import Path
 
-SOURCE_CONFIG = Path(__file__).resolve().parents[1] / "config"
+SOURCE_CONFIG = Path(__file__).resolve().parents[2] / "config"
 
 
 def config_dir():

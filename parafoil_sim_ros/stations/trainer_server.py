@@ -4,7 +4,7 @@ on 127.0.0.1 and says its URL. The page needs no ROS: it talks to the node's liv
 WebSocket (``ws://HOST:8765``, given to the page in its URL), so a trainee's machine needs only a
 browser. Steering needs the node's ``foxglove_client_publish:=true``.
 
-The page is parafoil_sim_ros/trainer/ and three.js, which ``./dev trainer`` installs from the npm
+The page is parafoil_sim_ros/stations/trainer/ and three.js, which ``./dev trainer`` installs from the npm
 registry into web/trainer/ (pinned in its package-lock.json). Only those files are served, so
 nothing else on this machine is reachable through the server. It is not a ROS node; ``--ros-args``
 blocks are accepted and ignored, as every executable here takes them.
@@ -15,10 +15,10 @@ import sys
 import threading
 from pathlib import Path
 
-from .cli import StopRequest, split_ros_args
+from ..common.cli import StopRequest, split_ros_args
 
 PAGE_DIR = Path(__file__).resolve().parent / "trainer"
-THREE_BUILD = Path(__file__).resolve().parents[1] / "web" / "trainer" / "node_modules" / "three" / "build"
+THREE_BUILD = Path(__file__).resolve().parents[2] / "web" / "trainer" / "node_modules" / "three" / "build"
 DEFAULT_PORT = 8080
 DEFAULT_VIEW_PORT = 8765  # the node's foxglove_port default
 CONTENT_TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8"}
