@@ -92,12 +92,52 @@ def test_a_flight_with_toggles_changed_every_10_to_40_s_recovers_ra1_checked_by_
     assert "checked against the two halves" in found["data"]
 
 
+def test_a_flight_with_3_s_strokes_reports_only_values_within_5_percent_of_the_file(tmp_path):
+    """The same settings reached by 3 s strokes: a quasi-steady flight, whose pitch-rate column is weak.
+    The fit leaves out a direction these data hardly fix (drag polar and pitching moment together);
+    at 0.11 its share leaked into Cm_q (17 % low) and Cm_delta_s (9 % high), both halves agreeing.
+    Every value reported is the file's (the flight is this model's own: code against itself), and the
+    leaked ones are said to be not determined."""
+    flight, out = tmp_path / "flight.csv", tmp_path / "ra1.yaml"
+    assert run_scenario(REPO / "test" / "data" / "ra1_slow_strokes.yaml", "--out", flight).returncode == 0
+    result = identify(CONFIG / "canopies" / "ra1.yaml", "--payload-mass-kg", 80, "--out", out, "--from", flight)
+    assert result.returncode == 0, result.stderr
+    found = estimates(out)
+    assert len(found["derivatives"]) >= 10  # the lift, the side force and the lateral moments
+    for name, entry in [*found["derivatives"].items(), *found["combinations"].items()]:
+        assert abs(entry["value"] - entry["canopy_file_value"]) <= 0.05 * abs(entry["canopy_file_value"]), name
+    for name in ("Cm_q", "Cm_delta_s"):
+        assert name in found["not_identifiable"]
+
+
 def test_a_flight_whose_toggles_only_ramp_is_refused_not_fitted(tmp_path):
     flight, out = tmp_path / "flight.csv", tmp_path / "ra1.yaml"
     assert run_scenario(REPO / "test" / "data" / "ra1_ramped_toggles.yaml", "--out", flight).returncode == 0
     result = identify(CONFIG / "canopies" / "ra1.yaml", "--payload-mass-kg", 80, "--out", out, "--from", flight)
     assert result.returncode == 2 and "usable samples" in result.stderr and "toggles moving" in result.stderr
     assert not out.exists()
+
+
+def test_the_files_own_coefficients_explain_a_ramping_flight_to_its_differencing_error(tmp_path, monkeypatch):
+    """A flight flown by this model is its canopy file's loads exactly; what the regression's data
+    leave over with the file's values is the flight's own differencing error. With the toggles
+    moving (every sample admitted), that holds only if each sample's deflection is the one acting at
+    its instant: a row's toggles are the step's into it, so the centred derivative sees the mean of
+    that row's and the next (without it the normal-force rows are left 5e-5 in CL, linear in the
+    toggle rate)."""
+    from parafoil_sim_ros.model.canopy import load_canopy
+    from parafoil_sim_ros.tools import identify as tool
+    flight = tmp_path / "flight.csv"
+    assert run_scenario(REPO / "test" / "data" / "ra1_ramped_toggles.yaml", "--out", flight).returncode == 0
+    canopy = load_canopy(CONFIG / "canopies" / "ra1.yaml")
+    monkeypatch.setattr(tool, "HELD_TOGGLE_RATE_PER_S", float("inf"))
+    samples, loads, _ = tool.flight_samples(canopy, 80.0, tool.read_flight(flight))
+    aero, names = tool.aero_parameters(canopy), tool.coefficient_names(canopy)
+    x, scales = tool.design_matrix(aero, names, samples)
+    y = np.concatenate([load * w for load, w in zip(loads, scales)])
+    left_over = (y - x @ np.array([getattr(aero, name) for name in names])).reshape(-1, 6)
+    assert len(samples) > 29_000
+    assert np.sqrt((left_over ** 2).mean(axis=0)).max() < 3e-6
 
 
 def test_the_halves_check_moves_a_value_the_halves_disagree_on_to_not_determined():

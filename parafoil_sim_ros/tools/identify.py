@@ -67,10 +67,8 @@ PIVOT_FLOOR = 1e-3
 STALL_MARGIN_RAD = math.radians(1.0)
 # Toggles moving slower than this (full travel a second) count as held: an actuator with a lag
 # (controls.toggle_lag_s) approaches a new setting exponentially and never stops exactly, and its
-# tail falls below this within about seven lags. Moving toggles are left out, and not for the
-# differencing alone: flights whose toggles ramp slowly between settings (0.02-0.2 of travel a
-# second) give consistently biased estimates (Cm_q 16 % low, Cm_delta_s 8 % high, with both halves
-# agreeing), a model-data mismatch this regression does not explain yet.
+# tail falls below this within about seven lags. Moving toggles are left out: what the tests show
+# right is the fit of held-toggle samples (a flight that only ramps is refused).
 HELD_TOGGLE_RATE_PER_S = 0.001
 # The flight_log columns a flight's samples are made of.
 FLIGHT_COLUMNS = ("north_m", "east_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad", "vel_east_mps", "vel_north_mps",
@@ -188,9 +186,14 @@ def least_squares(x, y, names):
     sigma2 = float(residual @ residual) / max(len(y) - int(kept.sum()), 1)
     covariance = (sigma2 * (vt[kept].T / singular[kept] ** 2) @ vt[kept]) / np.outer(norms[keep], norms[keep])
     # A coefficient is identified alone only if the left-out directions hardly involve it: its
-    # estimate moves by its share of them times their (unknown) size.
+    # estimate moves by its share of them times their (unknown) size. A small share is not enough
+    # when the coefficient's own column is weak (Cm_q in a quasi-steady glide): the left-out
+    # directions' size as the whole fit gives it (their coordinates u'y / s) then moves it by more
+    # than HALVES_AGREE of itself, though the halves, leaving out the same directions, agree.
     dropped = vt[~kept]
     grouped = {j for j in range(len(keep)) if np.linalg.norm(dropped[:, j]) > LEAK}
+    left_out = dropped.T @ ((u[:, ~kept].T @ y) / singular[~kept]) / norms[keep]
+    grouped |= {j for j in range(len(keep)) if abs(left_out[j]) > HALVES_AGREE * abs(theta[j])}
     for direction in reduced_row_echelon(dropped):
         group = [j for j in np.flatnonzero(np.abs(direction) > LEAK * np.abs(direction).max())]
         first = group[0]
@@ -342,7 +345,9 @@ def flight_samples(canopy, payload_mass_kg, cols):
         if i < 3 or i + 4 > len(toggles) or np.abs(np.diff(toggles[i - 3:i + 4], axis=0)).max() > held_step:
             skipped["toggles moving"] += 1
             continue
-        left, right = toggles[i]
+        # A row's toggles are those of the step into it (held over that step); the centred derivative
+        # at the row spans that step and the next, so the deflection acting at its instant is their mean.
+        left, right = 0.5 * (toggles[i] + toggles[i + 1])
         delta_s, delta_a = deflections(TogglePositions(left, right), canopy.controls.brake_mapping)
         c_b2n = dcm_body_to_ned(q_b2n[i])
         v_air = v_body[i] - c_b2n.T @ wind_ned[i]
