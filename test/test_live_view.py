@@ -218,7 +218,7 @@ def test_a_viewer_resets_and_acts_through_the_protocols_services_only_while_allo
 def test_a_catch_up_burst_sends_no_frame_closer_than_the_cap_in_the_viewers_time(monkeypatch):
     # The node steps at 100 Hz of sim time; after a late tick it takes the steps it owes at once. The
     # frames that go out stay 1 / max_rate_hz apart in wall time and (within a step) in sim stamps.
-    from parafoil_sim_ros.node.sim_node import live_view
+    from parafoil_sim_ros.node import live_view
     wall = [0.0]
     monkeypatch.setattr(live_view.time, "monotonic", lambda: wall[0])
     view = live_view.LiveView("127.0.0.1", free_port(), "/toggles", max_rate_hz=30.0)
