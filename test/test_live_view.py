@@ -221,7 +221,9 @@ def test_a_catch_up_burst_sends_no_frame_closer_than_the_cap_in_the_viewers_time
     from parafoil_sim_ros.node import live_view
     wall = [0.0]
     monkeypatch.setattr(live_view.time, "monotonic", lambda: wall[0])
-    view = live_view.LiveView("127.0.0.1", free_port(), "/toggles", max_rate_hz=30.0)
+    # port 0: the kernel's own choice at bind; a port found free beforehand can be taken in between
+    # (a full run once found 37923 in use at the bind)
+    view = live_view.LiveView("127.0.0.1", 0, "/toggles", max_rate_hz=30.0)
     try:
         sent, step_ns = [], 10_000_000
         for k in range(1, 400):
