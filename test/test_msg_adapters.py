@@ -8,6 +8,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from conftest import REPO
 
 ADAPTERS = REPO / "msg_adapters"
@@ -50,7 +52,9 @@ print(json.dumps({
 '''
 
 
+@pytest.fixture(scope="module")
 def adapters_run():
+    """SCRIPT's figures, from one interpreter shared by this module's tests."""
     result = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, timeout=60, cwd=REPO)
     assert result.returncode == 0, result.stderr
     return json.loads(result.stdout)
@@ -68,17 +72,17 @@ def test_no_msg_adapters_module_imports_parafoil_sim_ros():
     assert not [name for name, roots in imported.items() if "parafoil_sim_ros" in roots]
 
 
-def test_the_adapters_build_every_message_without_the_model_loaded():
-    out = adapters_run()
+def test_the_adapters_build_every_message_without_the_model_loaded(adapters_run):
+    out = adapters_run
     assert out["loaded"] == []  # neither the package nor numba (which only the model compiles with)
     assert out["stamp"] == [1, 500_000_001, 1_500_000_001]
     assert out["frames"] == ["map", "base_link", "base_link", "map", "base_link", "map"]
     assert out["cdr_pose"] == [1200.0, "map"]  # the one-time CDR bytes read back by rclpy's deserializer
 
 
-def test_the_adapters_rotate_by_the_closed_form_of_a_quarter_turn_about_up():
+def test_the_adapters_rotate_by_the_closed_form_of_a_quarter_turn_about_up(adapters_run):
     # FLU -> ENU a quarter turn about z: forward is north, left is west; a compass reads 0 for north
-    out = adapters_run()
+    out = adapters_run
     assert all(abs(a - b) < 1e-12 for a, b in zip(out["rotate_x"], [0.0, 1.0, 0.0]))
     assert all(abs(a - b) < 1e-12 for a, b in zip(out["ground_velocity_enu"], [0.0, 10.0, -2.0]))
     assert out["heading_deg"] == 0.0
