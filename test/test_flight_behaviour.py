@@ -191,7 +191,7 @@ def test_the_brake_pitching_moment_is_cm_delta_s_times_q_s_c(research_2kg):
     force_braked, moment_braked = canopy_loads(aero, r, v, omega, rho, 1.0, 0.0, 0.0)
     q_s = 0.5 * rho * float(v @ v) * aero.area_m2
     np.testing.assert_allclose(force_braked, force_up, atol=1e-12)
-    np.testing.assert_allclose(moment_braked - moment_up, [0.0, q_s * aero.chord_m * -0.05, 0.0], atol=1e-9)
+    np.testing.assert_allclose(np.subtract(moment_braked, moment_up), [0.0, q_s * aero.chord_m * -0.05, 0.0], atol=1e-9)
 
 
 def test_a_rigged_canopys_rate_damping_acts_about_its_own_axes(research_2kg):
@@ -208,7 +208,7 @@ def test_a_rigged_canopys_rate_damping_acts_about_its_own_axes(research_2kg):
     p_c, r_c = p_radps * math.cos(mu), p_radps * math.sin(mu)
     roll_c, yaw_c = k * (aero.Cl_p * p_c + aero.Cl_r * r_c), k * (aero.Cn_p * p_c + aero.Cn_r * r_c)
     expected = [math.cos(mu) * roll_c + math.sin(mu) * yaw_c, 0.0, -math.sin(mu) * roll_c + math.cos(mu) * yaw_c]
-    np.testing.assert_allclose(rolling - still, expected, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(np.subtract(rolling, still), expected, rtol=1e-12, atol=1e-12)
 
 
 def test_regression_against_set_a_source_code_glide_4_82_and_1_515_mps(research_2kg):

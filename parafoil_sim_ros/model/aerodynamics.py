@@ -53,7 +53,7 @@ import numpy as np
 
 from .canopy import Aerodynamics, RoundAerodynamics, StabilityDerivatives
 from .compiled import compiled
-from .rotation import cross
+from .rotation import add, cross, scale
 
 # Below this airspeed no aerodynamic force is formed: angles are undefined at zero airspeed.
 MIN_AIRSPEED_MPS = 1e-6
@@ -148,8 +148,9 @@ def air_angles(v_air_frd):
 
 @compiled
 def canopy_air_velocity(r_canopy_from_cg_m, v_air_cg_frd, omega_frd):
-    """Air-relative velocity of the canopy's aerodynamic centre (its angles drive the polar and the stall)."""
-    return v_air_cg_frd + cross(omega_frd, r_canopy_from_cg_m)
+    """Air-relative velocity of the canopy's aerodynamic centre (its angles drive the polar and the
+    stall), a tuple."""
+    return add(v_air_cg_frd, cross(omega_frd, r_canopy_from_cg_m))
 
 
 @compiled
@@ -191,21 +192,20 @@ def lift_drag(aero, alpha_c, delta_s):
 
 @compiled
 def lift_direction(v_canopy):
-    """Unit lift direction, normal to the air velocity in the body x-z plane (zero when edge-on)."""
+    """Unit lift direction, normal to the air velocity in the body x-z plane (zero when edge-on), a tuple."""
     u, w = v_canopy[0], v_canopy[2]
     uw = math.hypot(u, w)
     if uw <= MIN_AIRSPEED_MPS:
-        return np.zeros(3)
-    return np.array([w / uw, 0.0, -u / uw])
+        return (0.0, 0.0, 0.0)
+    return (w / uw, 0.0, -u / uw)
 
 
 @compiled
 def wind_axes_force(v_canopy, airspeed, q_s, cl, cd, cy):
     """Force [N], FRD: lift q_s CL normal to the air velocity in the body x-z plane, drag q_s CD
-    opposite to it, side force q_s CY along body y."""
-    force = -(q_s * cd / airspeed) * v_canopy + (q_s * cl) * lift_direction(v_canopy)
-    force[1] += q_s * cy
-    return force
+    opposite to it, side force q_s CY along body y (a tuple)."""
+    drag, lift = scale(-(q_s * cd / airspeed), v_canopy), scale(q_s * cl, lift_direction(v_canopy))
+    return (drag[0] + lift[0], drag[1] + lift[1] + q_s * cy, drag[2] + lift[2])
 
 
 @compiled
@@ -218,14 +218,14 @@ def canopy_axis_rates(rigging_angle_rad, omega_frd):
 
 @compiled
 def canopy_moment_to_body(rigging_angle_rad, roll, pitch, yaw):
-    """T(mu)^T of a canopy-axis moment (roll, pitch, yaw) [N m]: its body components."""
+    """T(mu)^T of a canopy-axis moment (roll, pitch, yaw) [N m]: its body components, a tuple."""
     cos_mu, sin_mu = math.cos(rigging_angle_rad), math.sin(rigging_angle_rad)
-    return np.array([cos_mu * roll + sin_mu * yaw, pitch, -sin_mu * roll + cos_mu * yaw])
+    return (cos_mu * roll + sin_mu * yaw, pitch, -sin_mu * roll + cos_mu * yaw)
 
 
 @compiled
 def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, delta_s, delta_a, sigma):
-    """Canopy force [N] and moment [N m] about the c.g., FRD.
+    """Canopy force [N] and moment [N m] about the c.g., FRD, tuples.
 
     v_air_cg_frd : array (3,), c.g. velocity relative to the air at the canopy [m/s]
     omega_frd : array (3,), body rate relative to the air [rad/s]
@@ -234,7 +234,7 @@ def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, d
     v_canopy = canopy_air_velocity(r_canopy_from_cg_m, v_air_cg_frd, omega_frd)
     airspeed, alpha, beta = air_angles(v_canopy)
     if airspeed < MIN_AIRSPEED_MPS:
-        return np.zeros(3), np.zeros(3)
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
     alpha_c = alpha + aero.rigging_angle_rad
     cl, cd = lift_drag(aero, alpha_c, delta_s)
     alpha_stall = stall_angle(aero.alpha_stall_rad, aero.alpha_stall_drop_full_brake_rad, delta_s)
@@ -254,14 +254,14 @@ def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, d
     yaw = (q_s * b * (aero.Cn_beta * beta + aero.Cn_delta_a * delta_a)
            + rate_scale * b * b * (aero.Cn_p * p + aero.Cn_r * r))
     moment = canopy_moment_to_body(aero.rigging_angle_rad, roll, pitch, yaw)
-    return force, moment + cross(r_canopy_from_cg_m, force)
+    return force, add(moment, cross(r_canopy_from_cg_m, force))
 
 
 @compiled
 def payload_loads(aero, r_payload_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3):
-    """Payload drag force [N] and its moment about the c.g. [N m], FRD; v_air_cg_frd is the c.g.
-    velocity relative to the air at the payload."""
-    v_payload = v_air_cg_frd + cross(omega_frd, r_payload_from_cg_m)
+    """Payload drag force [N] and its moment about the c.g. [N m], FRD, tuples; v_air_cg_frd is the
+    c.g. velocity relative to the air at the payload."""
+    v_payload = add(v_air_cg_frd, cross(omega_frd, r_payload_from_cg_m))
     drag_scale = 0.5 * rho_kgpm3 * aero.payload_drag_coefficient * aero.payload_drag_area_m2
-    force = -drag_scale * math.sqrt(v_payload[0] ** 2 + v_payload[1] ** 2 + v_payload[2] ** 2) * v_payload
+    force = scale(-drag_scale * math.sqrt(v_payload[0] ** 2 + v_payload[1] ** 2 + v_payload[2] ** 2), v_payload)
     return force, cross(r_payload_from_cg_m, force)

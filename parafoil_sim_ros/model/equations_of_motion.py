@@ -50,7 +50,7 @@ import numpy as np
 from .aerodynamics import DERIVATIVES, ROUND, air_angles, canopy_air_velocity, canopy_loads, payload_loads
 from .atmosphere import G0_MPS2
 from .compiled import compiled
-from .rotation import cross, dcm_body_to_ned, matvec, matvec_transposed, quaternion_rate, skew
+from .rotation import add, cross, dcm_body_to_ned, dcm_rows, matvec, matvec_transposed, quaternion_rate, scale, skew, sub
 from .round_canopy import round_canopy_loads
 from .stability_derivatives import angle_rate_row, derivative_canopy_loads, solve_with_angle_rates
 from .wind import steady_wind, wind_at
@@ -108,9 +108,9 @@ def step_inputs(mass_props, rho_kgpm3, wind, delta_s=0.0, delta_a=0.0, stall_fra
 
 @compiled
 def point_wind(x, c_b2n, v_ned, omega, r_from_cg_m, wind, tau_s):
-    """(wind NED, its rate along the path) at the body point r_from_cg_m (FRD) of state x."""
+    """(wind NED, its rate along the path) at the body point r_from_cg_m (FRD) of state x, tuples."""
     offset_ned = matvec(c_b2n, r_from_cg_m)
-    point_velocity_ned = v_ned + matvec(c_b2n, cross(omega, r_from_cg_m))
+    point_velocity_ned = add(v_ned, matvec(c_b2n, cross(omega, r_from_cg_m)))
     return wind_at(wind, -(x[2] + offset_ned[2]), -point_velocity_ned[2], tau_s)
 
 
@@ -118,20 +118,20 @@ def point_wind(x, c_b2n, v_ned, omega, r_from_cg_m, wind, tau_s):
 def air_data(x, mass_props, wind, tau_s):
     """What an observation reports of the air, in one compiled call: (wind at the canopy NED [m/s],
     c.g. velocity relative to it FRD [m/s], (airspeed, alpha, beta) there, and the canopy's own
-    (airspeed, alpha), by which the stall is judged)."""
-    c_b2n = dcm_body_to_ned(x[3:7])
+    (airspeed, alpha), by which the stall is judged); the vectors are tuples."""
+    c_b2n = dcm_rows(x[3:7])
     omega = x[10:13]
     r_am = mass_props.r_canopy_from_cg_m
     wind_canopy, _ = point_wind(x, c_b2n, matvec(c_b2n, x[7:10]), omega, r_am, wind, tau_s)
-    v_air = x[7:10] - matvec_transposed(c_b2n, wind_canopy)
+    v_air = sub(x[7:10], matvec_transposed(c_b2n, wind_canopy))
     canopy_airspeed, canopy_alpha, _ = air_angles(canopy_air_velocity(r_am, v_air, omega))
     return wind_canopy, v_air, air_angles(v_air), (canopy_airspeed, canopy_alpha)
 
 
 @compiled
 def canopy_generalized_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction):
-    """Any canopy type's (force [N], moment [N m]) about the c.g., FRD, and a derivative canopy's
-    angle-rate terms (g_alpha, g_beta, n_alpha, n_beta, r_ref; empty arrays for the other types)."""
+    """Any canopy type's (force [N], moment [N m]) about the c.g., FRD, tuples, and a derivative
+    canopy's angle-rate terms (g_alpha, g_beta, n_alpha, n_beta, r_ref; empty arrays for the other types)."""
     if aero.form == DERIVATIVES:
         return derivative_canopy_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction)
     none = np.empty(0)
@@ -146,56 +146,62 @@ def canopy_generalized_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, d
 def state_derivative(x, tau_s, mass_props, aero, inputs):
     """dx/dt, shape (13,), of the module docstring, tau_s into the step; pure: no caches, no
     mutation of x. The slices are state.py's layout, written out because compiled code takes
-    literal slices.
+    literal slices. Its vectors are tuples (rotation.py): x_dot is its one array, but for a
+    derivative canopy's angle-rate terms.
     """
     q_b2n = x[3:7]
     v = x[7:10]
     omega = x[10:13]
-    c_b2n = dcm_body_to_ned(q_b2n)
+    c_b2n = dcm_rows(q_b2n)
     v_ned = matvec(c_b2n, v)
     r_am = mass_props.r_canopy_from_cg_m
     r_payload = mass_props.r_payload_from_cg_m
     wind_canopy, wind_rate_canopy = point_wind(x, c_b2n, v_ned, omega, r_am, inputs.wind, tau_s)
     wind_payload, _ = point_wind(x, c_b2n, v_ned, omega, r_payload, inputs.wind, tau_s)
     wind_frd = matvec_transposed(c_b2n, wind_canopy)
-    v_air = v - wind_frd
+    v_air = sub(v, wind_frd)
 
     m = mass_props.mass_kg
-    force = (m * inputs.gravity_mps2) * c_b2n[2] + inputs.prescribed_force_frd  # C_b2n' [0,0,g]
-    moment = inputs.prescribed_moment_frd.copy()
+    force = add(scale(m * inputs.gravity_mps2, c_b2n[2]), inputs.prescribed_force_frd)  # C_b2n' [0,0,g]
+    moment = (inputs.prescribed_moment_frd[0], inputs.prescribed_moment_frd[1], inputs.prescribed_moment_frd[2])
     # g_w: the rate of the canopy's wind in body axes, less: dv_a/dt = dv/dt + g_w (module docstring)
-    g_w = cross(omega, wind_frd) - matvec_transposed(c_b2n, wind_rate_canopy)
+    g_w = sub(cross(omega, wind_frd), matvec_transposed(c_b2n, wind_rate_canopy))
     if inputs.aerodynamics_on:
-        omega_air = omega - inputs.wind.gust_rotation_frd_radps
+        omega_air = sub(omega, inputs.wind.gust_rotation_frd_radps)
         force_c, moment_c, g_alpha, g_beta, n_alpha, n_beta, r_ref = canopy_generalized_loads(
             aero, r_am, v_air, omega_air, inputs.rho_kgpm3, inputs.delta_s, inputs.delta_a, inputs.stall_fraction)
-        force_p, moment_p = payload_loads(aero, r_payload, v - matvec_transposed(c_b2n, wind_payload),
+        force_p, moment_p = payload_loads(aero, r_payload, sub(v, matvec_transposed(c_b2n, wind_payload)),
                                           omega_air, inputs.rho_kgpm3)
-        force += force_c + force_p
-        moment += moment_c + moment_p
+        force = add(force, add(force_c, force_p))
+        moment = add(moment, add(moment_c, moment_p))
     else:
         g_alpha = g_beta = n_alpha = n_beta = r_ref = np.empty(0)
 
-    u_am = v_air + cross(omega, r_am)
+    u_am = add(v_air, cross(omega, r_am))
     impulse_p = matvec(inputs.fluid_mass_kg, u_am)
-    impulse_h = matvec(inputs.fluid_inertia_kgm2, omega) + cross(r_am, impulse_p)
+    impulse_h = add(matvec(inputs.fluid_inertia_kgm2, omega), cross(r_am, impulse_p))
     wind_term = matvec(inputs.fluid_mass_kg, g_w)
-    munk_arm = v_air - u_am if aero.coefficients_hold_steady_munk_moment else v_air
-    rhs = np.empty(6)
-    rhs[:3] = force - cross(omega, m * v + impulse_p) - wind_term
-    rhs[3:] = (moment - cross(omega, matvec(mass_props.inertia_kgm2, omega) + impulse_h)
-               - cross(munk_arm, impulse_p) - cross(r_am, wind_term))
-    if g_alpha.size:  # a derivative canopy's alpha_dot and beta_dot loads, on the left (stability_derivatives.py)
-        rhs += g_alpha * (n_alpha @ g_w) + g_beta * (n_beta @ g_w)
-        accel = solve_with_angle_rates(inputs.mass_matrix_inverse, rhs, g_alpha, g_beta,
-                                       angle_rate_row(n_alpha, r_ref), angle_rate_row(n_beta, r_ref))
-    else:
-        accel = matvec(inputs.mass_matrix_inverse, rhs)
+    munk_arm = sub(v_air, u_am) if aero.coefficients_hold_steady_munk_moment else v_air
+    rhs_force = sub(sub(force, cross(omega, add(scale(m, v), impulse_p))), wind_term)
+    rhs_moment = sub(sub(sub(moment, cross(omega, add(matvec(mass_props.inertia_kgm2, omega), impulse_h))),
+                         cross(munk_arm, impulse_p)), cross(r_am, wind_term))
+    rhs = (rhs_force[0], rhs_force[1], rhs_force[2], rhs_moment[0], rhs_moment[1], rhs_moment[2])
 
     x_dot = np.empty(13)
-    x_dot[0:3] = v_ned
-    x_dot[3:7] = quaternion_rate(q_b2n, omega)
-    x_dot[7:13] = accel
+    x_dot[0], x_dot[1], x_dot[2] = v_ned
+    x_dot[3], x_dot[4], x_dot[5], x_dot[6] = quaternion_rate(q_b2n, omega)
+    if g_alpha.size:  # a derivative canopy's alpha_dot and beta_dot loads, on the left (stability_derivatives.py)
+        g_w_array = np.array(g_w)
+        x_dot[7:13] = solve_with_angle_rates(
+            inputs.mass_matrix_inverse, np.array(rhs) + (g_alpha * (n_alpha @ g_w_array) + g_beta * (n_beta @ g_w_array)),
+            g_alpha, g_beta, angle_rate_row(n_alpha, r_ref), angle_rate_row(n_beta, r_ref))
+    else:
+        inverse = inputs.mass_matrix_inverse
+        for i in range(6):  # M^-1 rhs, each row summed in order from 0.0
+            accel = 0.0
+            for j in range(6):
+                accel += inverse[i, j] * rhs[j]
+            x_dot[7 + i] = accel
     return x_dot
 
 

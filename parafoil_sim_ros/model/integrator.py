@@ -40,17 +40,28 @@ def propagate(x, h, table, mass_props, aero, inputs):
     one unit with no Python dispatch between the stages.
     """
     a, b, c = table.a, table.b, table.c
-    stages = np.empty((b.shape[0], x.shape[0]))
+    n = x.shape[0]
+    stages = np.empty((b.shape[0], n))
+    x_stage = np.empty(n)
     for i in range(b.shape[0]):
-        x_stage = x.copy()
+        x_stage[:] = x
         for j in range(i):
             if a[i, j] != 0.0:
-                x_stage += (h * a[i, j]) * stages[j]
+                weight = h * a[i, j]
+                for m in range(n):  # element by element: an array expression would allocate its result
+                    x_stage[m] += weight * stages[j, m]
         stages[i] = state_derivative(x_stage, c[i] * h, mass_props, aero, inputs)
     x_next = x.copy()
     for i in range(b.shape[0]):
-        x_next += (h * b[i]) * stages[i]
-    x_next[3:7] /= np.sqrt(np.sum(x_next[3:7] ** 2))
+        weight = h * b[i]
+        for m in range(n):
+            x_next[m] += weight * stages[i, m]
+    norm_squared = 0.0
+    for m in range(3, 7):
+        norm_squared += x_next[m] ** 2
+    norm = np.sqrt(norm_squared)
+    for m in range(3, 7):
+        x_next[m] /= norm
     return x_next
 
 

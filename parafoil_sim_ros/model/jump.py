@@ -55,7 +55,7 @@ from .rotation import dcm_body_to_ned, heading_rad, quaternion_from_euler
 from .simulator import load_factor
 from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import TogglePositions, check_toggle
-from .wind import wind_at
+from .wind import wind_ned_at
 
 AAD_DESCENT_MPS = 35.0   # Cypres 2 Expert: fires below its altitude when descending faster than 35 m/s
 ACTIONS = ("deploy", "cutaway", "deploy_reserve")
@@ -123,7 +123,7 @@ class JumpSimulator:
         self.touchdown = None
         self.events = []             # (kind, detail) since the session last took them
         self.position_ned_m = np.array([north_m, east_m, -altitude_m])
-        wind_ned, _ = wind_at(self.wind.now(), altitude_m, 0.0, 0.0)
+        wind_ned = wind_ned_at(self.wind.now(), altitude_m, 0.0, 0.0)
         airspeed = self.settings.exit_airspeed_mps
         self.velocity_ned_mps = airspeed * np.array([math.cos(heading), math.sin(heading), 0.0]) + wind_ned
         self.observation = self._freefall_observation(self.wind.now(), 0.0, 1.0)
@@ -330,7 +330,7 @@ class JumpSimulator:
 
         def derivative(tau_s, y):
             position, velocity = y[:3], y[3:]
-            wind_ned, _ = wind_at(wind, -position[2], -velocity[2], tau_s)
+            wind_ned = wind_ned_at(wind, -position[2], -velocity[2], tau_s)
             v_air = velocity - wind_ned
             return np.concatenate((velocity, np.array([0.0, 0.0, G0_MPS2]) - drag_per_speed * np.linalg.norm(v_air)
                                    * v_air))
@@ -346,7 +346,7 @@ class JumpSimulator:
         sim = self.main
         height = -self.position_ned_m[2]
         air = sim.atmosphere(height + sim.ground_elevation_m)
-        wind_ned, _ = wind_at(wind, height, -self.velocity_ned_mps[2], tau_s)
+        wind_ned = wind_ned_at(wind, height, -self.velocity_ned_mps[2], tau_s)
         q_level = self._q_level()
         c_b2n = dcm_body_to_ned(q_level)
         v_air = c_b2n.T @ (self.velocity_ned_mps - wind_ned)
@@ -364,7 +364,7 @@ class JumpSimulator:
         opening, simulator = self.opening, self.opening.simulator
         air = simulator.atmosphere(opening.height_m + simulator.ground_elevation_m)
         velocity = np.zeros(3) if self.touchdown is not None else opening.velocity_ned_mps
-        wind_ned, _ = wind_at(wind, opening.height_m, -velocity[2], tau_s)
+        wind_ned = wind_ned_at(wind, opening.height_m, -velocity[2], tau_s)
         q_b2n = opening.attitude()
         c_b2n = dcm_body_to_ned(q_b2n)
         v_air = c_b2n.T @ (velocity - wind_ned)

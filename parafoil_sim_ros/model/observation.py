@@ -66,7 +66,7 @@ class Observation:
     @property
     def velocity_ned_mps(self):
         """The c.g.'s velocity over the ground, NED, as the compiled stepper forms it (ROW_VELOCITY_NED)."""
-        return matvec(dcm_body_to_ned(self.x[QUATERNION]), self.x[VELOCITY])
+        return np.array(matvec(dcm_body_to_ned(self.x[QUATERNION]), self.x[VELOCITY]))
 
     @property
     def euler_ned_rad(self):

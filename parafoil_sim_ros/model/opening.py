@@ -43,7 +43,7 @@ from .atmosphere import G0_MPS2
 from .integrator import CLASSIC_RK4, runge_kutta_step
 from .rotation import dcm_body_to_ned, quaternion_from_euler
 from .simulator import load_factor, trim_glide
-from .wind import wind_at
+from .wind import wind_ned_at
 
 HANDOVER_ATTACHED = 0.95   # attached share of the flow at which the wing model takes over
 MIN_LAG_AIRSPEED_MPS = 0.5  # the lag's c / V at no less than this, as the stall model's
@@ -182,7 +182,7 @@ class Opening:
             position, impulse = y[:3], y[3:]
             fraction = self.area_fraction(start_s + tau_s)
             # the climb rate in the wind's shear term: of the c.g. as the step began (held)
-            wind_ned, _ = wind_at(wind, -position[2], -self.velocity_ned_mps[2], tau_s)
+            wind_ned = wind_ned_at(wind, -position[2], -self.velocity_ned_mps[2], tau_s)
             velocity = self._velocity(impulse, wind_ned, rho_kgpm3, fraction)
             return np.concatenate((velocity, gravity + self.aerodynamic_force_ned(velocity - wind_ned, rho_kgpm3,
                                                                                   fraction)))
@@ -191,7 +191,7 @@ class Opening:
         y = runge_kutta_step(derivative, np.concatenate((self.position_ned_m, self.impulse_ned)), dt_s, CLASSIC_RK4)
         self.position_ned_m, self.impulse_ned = y[:3], y[3:]
         self.elapsed_s = start_s + dt_s
-        wind_ned, _ = wind_at(wind, self.height_m, -v_before[2], dt_s)
+        wind_ned = wind_ned_at(wind, self.height_m, -v_before[2], dt_s)
         self.wind_ned_mps = wind_ned
         self.velocity_ned_mps = self._velocity(self.impulse_ned, wind_ned, rho_kgpm3,
                                                self.area_fraction(self.elapsed_s))

@@ -16,27 +16,28 @@ from .compiled import compiled
 
 
 @compiled
+def dcm_rows(q_b2n):
+    """Direction-cosine matrix C_b2n of a unit quaternion (4,), as a tuple of its three rows: the
+    compiled step's form, which lives on the stack (Stevens & Lewis eq. 1.8-13)."""
+    w, x, y, z = q_b2n[0], q_b2n[1], q_b2n[2], q_b2n[3]
+    return ((1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)),
+            (2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)),
+            (2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)))
+
+
+@compiled
 def dcm_body_to_ned(q_b2n):
-    """Direction-cosine matrix C_b2n, shape (3, 3), from a unit quaternion, shape (4,)."""
-    w, x, y, z = q_b2n
-    return np.array([
-        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
-        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
-        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
-    ])
+    """C_b2n as an array, shape (3, 3) (dcm_rows)."""
+    return np.array(dcm_rows(q_b2n))
 
 
 @compiled
 def quaternion_rate(q_b2n, omega_b2n_frd):
-    """dq/dt = 0.5 * q (x) [0, omega], shape (4,) [1/s] (Stevens & Lewis eq. 1.8-15)."""
-    w, x, y, z = q_b2n
-    p, q, r = omega_b2n_frd
-    return 0.5 * np.array([
-        -x * p - y * q - z * r,
-        w * p + y * r - z * q,
-        w * q - x * r + z * p,
-        w * r + x * q - y * p,
-    ])
+    """dq/dt = 0.5 * q (x) [0, omega], a 4-tuple [1/s] (Stevens & Lewis eq. 1.8-15)."""
+    w, x, y, z = q_b2n[0], q_b2n[1], q_b2n[2], q_b2n[3]
+    p, q, r = omega_b2n_frd[0], omega_b2n_frd[1], omega_b2n_frd[2]
+    return (0.5 * (-x * p - y * q - z * r), 0.5 * (w * p + y * r - z * q), 0.5 * (w * q - x * r + z * p),
+            0.5 * (w * r + x * q - y * p))
 
 
 def quaternion_from_euler(roll_rad, pitch_rad, yaw_rad):
@@ -111,27 +112,48 @@ def skew(r):
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
 
+# Three-vectors in the compiled step are tuples, which live on the stack: an array would be a heap
+# allocation each (a step made 343 of them, a third or more of its time; docs/benchmarks.md). The
+# helpers take tuples or arrays alike and keep numpy's order of operations element by element, so
+# results are the same floats as the array arithmetic they replace.
+
+
+@compiled
+def add(a, b):
+    """a + b of 3-vectors, a tuple."""
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+@compiled
+def sub(a, b):
+    """a - b of 3-vectors, a tuple."""
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+@compiled
+def scale(s, a):
+    """s a of a scalar and a 3-vector, a tuple."""
+    return (s * a[0], s * a[1], s * a[2])
+
+
 @compiled
 def cross(a, b):
-    """a x b for 3-vectors."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    """a x b of 3-vectors, a tuple."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 @compiled
 def matvec(a, v):
-    """a @ v for a small dense matrix (no BLAS call; a 3x3 or 6x6 product is cheaper inline)."""
-    out = np.zeros(a.shape[0])
-    for i in range(a.shape[0]):
-        for j in range(a.shape[1]):
-            out[i] += a[i, j] * v[j]
-    return out
+    """a @ v of a 3x3 matrix (rows of a tuple or an array) and a 3-vector, a tuple; each row's sum
+    is taken in order from 0.0, as a loop accumulating into zeros does."""
+    return (0.0 + a[0][0] * v[0] + a[0][1] * v[1] + a[0][2] * v[2],
+            0.0 + a[1][0] * v[0] + a[1][1] * v[1] + a[1][2] * v[2],
+            0.0 + a[2][0] * v[0] + a[2][1] * v[1] + a[2][2] * v[2])
 
 
 @compiled
 def matvec_transposed(a, v):
-    """a.T @ v for a small dense matrix, e.g. C_b2n' v_ned = v_frd."""
-    out = np.zeros(a.shape[1])
-    for i in range(a.shape[0]):
-        for j in range(a.shape[1]):
-            out[j] += a[i, j] * v[i]
-    return out
+    """a.T @ v of a 3x3 matrix and a 3-vector, a tuple, e.g. C_b2n' v_ned = v_frd."""
+    return (0.0 + a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
+            0.0 + a[0][1] * v[0] + a[1][1] * v[1] + a[2][1] * v[2],
+            0.0 + a[0][2] * v[0] + a[1][2] * v[1] + a[2][2] * v[2])

@@ -40,7 +40,7 @@ import numpy as np
 
 from .aerodynamics import MIN_AIRSPEED_MPS
 from .compiled import compiled
-from .rotation import cross
+from .rotation import add, cross, scale, sub
 
 
 def apparent_mass_per_rho(geometry):
@@ -61,38 +61,39 @@ def enclosed_air_per_rho(geometry, volume_m3):
 
 @compiled
 def apex_direction(riser_tilt_full_rad, delta_a):
-    """Unit vector a of the canopy's axis toward the apex, FRD (module docstring)."""
+    """Unit vector a of the canopy's axis toward the apex, FRD (module docstring), a tuple."""
     tilt = riser_tilt_full_rad * delta_a
-    return np.array([0.0, math.sin(tilt), -math.cos(tilt)])
+    return (0.0, math.sin(tilt), -math.cos(tilt))
 
 
 @compiled
 def round_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, delta_a):
-    """Round canopy force [N] and moment [N m] about the c.g., FRD (module docstring).
+    """Round canopy force [N] and moment [N m] about the c.g., FRD, tuples (module docstring).
 
     v_air_cg_frd : array (3,), c.g. velocity relative to the air at the canopy [m/s]
     omega_frd : array (3,), body rate relative to the air [rad/s]
     """
-    v = v_air_cg_frd + cross(omega_frd, r_canopy_from_cg_m)
+    v = add(v_air_cg_frd, cross(omega_frd, r_canopy_from_cg_m))
     speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
     if speed < MIN_AIRSPEED_MPS:
-        return np.zeros(3), np.zeros(3)
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
     apex = apex_direction(aero.riser_tilt_full_rad, delta_a)
     v_axial = -(v[0] * apex[0] + v[1] * apex[1] + v[2] * apex[2])
-    v_across = v + v_axial * apex
+    v_across = add(v, scale(v_axial, apex))
     across_speed = math.sqrt(v_across[0] ** 2 + v_across[1] ** 2 + v_across[2] ** 2)
     half_rho_s = 0.5 * rho_kgpm3 * aero.area_m2
-    force = half_rho_s * (aero.CT0 * v_axial * abs(v_axial) * apex
-                          - (aero.CN_alpha * v_axial + aero.CN_crossflow * across_speed) * v_across)
+    force = scale(half_rho_s, sub(scale(aero.CT0 * v_axial * abs(v_axial), apex),
+                                  scale(aero.CN_alpha * v_axial + aero.CN_crossflow * across_speed, v_across)))
     omega_along = omega_frd[0] * apex[0] + omega_frd[1] * apex[1] + omega_frd[2] * apex[2]
     damping = 0.25 * rho_kgpm3 * aero.area_m2 * aero.nominal_diameter_m ** 2 * speed * aero.Cm_q
-    moment = damping * (omega_frd - omega_along * apex)
-    return force, moment + cross(r_canopy_from_cg_m, force)
+    moment = scale(damping, sub(omega_frd, scale(omega_along, apex)))
+    return force, add(moment, cross(r_canopy_from_cg_m, force))
 
 
 def total_angle_of_attack_rad(v_canopy_air_frd, riser_tilt_full_rad=0.0, delta_a=0.0):
     """alpha_t [rad] in [0, pi] between the canopy's motion through the air and its axis."""
     apex = apex_direction(riser_tilt_full_rad, delta_a)
+    apex = np.array(apex)
     v = np.asarray(v_canopy_air_frd, dtype=float)
     v_axial = -float(v @ apex)
     return math.atan2(float(np.linalg.norm(v + v_axial * apex)), v_axial)

@@ -35,7 +35,7 @@ from .mass_properties import system_mass_properties
 from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
                           ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_WIDTH,
                           ROW_X, Observation, StepBlock, Touchdown)
-from .rotation import dcm_body_to_ned, heading_of, matvec, point_down_m, quaternion_from_euler
+from .rotation import dcm_body_to_ned, dcm_rows, heading_of, matvec, point_down_m, quaternion_from_euler
 from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
 from .wind import WindField, advance_wind
@@ -292,7 +292,7 @@ class ParafoilSimulator:
         self.carried[CARRY_AIRSPEED] = airspeed
         self.carried[CARRY_CANOPY_AIRSPEED], self.carried[CARRY_CANOPY_ALPHA] = canopy
         return Observation(self.step_index, self.step_index * self.dt_s, self.x.copy(), self.toggles,
-                           airspeed, alpha, beta, self.stall.fraction, v_air, wind_ned,
+                           airspeed, alpha, beta, self.stall.fraction, np.array(v_air), np.array(wind_ned),
                            air.rho_kgpm3, air.pressure_pa, air.temperature_k, False, None,
                            phase=FLYING, canopy=self.role,
                            malfunction="none" if self.malfunction is None else self.malfunction.kind,
@@ -328,9 +328,9 @@ ZERO_3 = np.zeros(3)
 @compiled
 def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s):
     """|a - g| / g over a step: the specific force the payload feels, in g (1 in steady flight)."""
-    accel = (v_after_ned_mps - v_before_ned_mps) / dt_s
-    accel[2] -= G0_MPS2
-    return math.sqrt(accel[0] ** 2 + accel[1] ** 2 + accel[2] ** 2) / G0_MPS2
+    north, east = (v_after_ned_mps[0] - v_before_ned_mps[0]) / dt_s, (v_after_ned_mps[1] - v_before_ned_mps[1]) / dt_s
+    down = (v_after_ned_mps[2] - v_before_ned_mps[2]) / dt_s - G0_MPS2
+    return math.sqrt(north ** 2 + east ** 2 + down ** 2) / G0_MPS2
 
 
 @compiled
@@ -381,8 +381,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
         if not np.isfinite(np.sum(x_next)):  # a sum is finite only when every entry is
             rows[k, 0:13] = x_next
             return k, DIVERGED
-        load = load_factor(matvec(dcm_body_to_ned(x[3:7]), x[7:10]),
-                           matvec(dcm_body_to_ned(x_next[3:7]), x_next[7:10]), dt_s)
+        load = load_factor(matvec(dcm_rows(x[3:7]), x[7:10]), matvec(dcm_rows(x_next[3:7]), x_next[7:10]), dt_s)
         down_before, down_after = point_down_m(x, r_payload), point_down_m(x_next, r_payload)
         touched_down = down_after >= 0.0
         if touched_down:
@@ -390,7 +389,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
             fraction = down_before / (down_before - down_after)
             x[:] = x + fraction * (x_next - x)
             x[3:7] /= np.sqrt(np.sum(x[3:7] ** 2))
-            v_ned = matvec(dcm_body_to_ned(x[3:7]), x[7:10])
+            v_ned = matvec(dcm_rows(x[3:7]), x[7:10])
             carried[CARRY_TOUCHDOWN_FRACTION] = fraction
             carried[CARRY_TOUCHDOWN_DOWN_MPS] = v_ned[2]
             carried[CARRY_TOUCHDOWN_HORIZONTAL_MPS] = math.hypot(v_ned[0], v_ned[1])
@@ -409,7 +408,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
         row[22:25] = wind_ned
         row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature
         row[ROW_LOAD_FACTOR] = load
-        row[29:32] = matvec(dcm_body_to_ned(x[3:7]), x[7:10])
+        row[29:32] = matvec(dcm_rows(x[3:7]), x[7:10])
         if touched_down:
             return k + 1, TOUCHED_DOWN
         if released:

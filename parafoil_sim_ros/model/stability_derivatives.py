@@ -36,7 +36,7 @@ import numpy as np
 from .aerodynamics import (MIN_AIRSPEED_MPS, air_angles, canopy_axis_rates, canopy_moment_to_body, lift_direction,
                            separated_blend, stall_angle, wind_axes_force)
 from .compiled import compiled
-from .rotation import cross
+from .rotation import add, cross, scale
 
 
 @compiled
@@ -71,16 +71,16 @@ def attached_lift_drag(aero, alpha, q_hat, edges_sum):
 
 @compiled
 def derivative_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, delta_s, delta_a, sigma):
-    """(force [N], moment [N m]) about the c.g. with the angle rates at zero, FRD, and the rate terms:
+    """(force [N], moment [N m]) about the c.g. with the angle rates at zero, FRD, tuples, and the rate terms:
     (g_alpha_dot, g_beta_dot) the generalized loads [force; moment] per unit alpha_dot and beta_dot
     [N s, N m s], and (n_alpha, n_beta, r_ref) to form the rates (module docstring)."""
     r_ref = moment_reference_from_cg(aero, r_canopy_from_cg_m)
-    v_ref = v_air_cg_frd + cross(omega_frd, r_ref)
+    v_ref = add(v_air_cg_frd, cross(omega_frd, r_ref))
     airspeed, alpha_body, beta = air_angles(v_ref)
     g_alpha, g_beta = np.zeros(6), np.zeros(6)
     n_alpha, n_beta = angle_rate_rows(v_ref)
     if airspeed < MIN_AIRSPEED_MPS:
-        return np.zeros(3), np.zeros(3), g_alpha, g_beta, n_alpha, n_beta, r_ref
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), g_alpha, g_beta, n_alpha, n_beta, r_ref
     alpha = alpha_body + aero.rigging_angle_rad
     b, c = aero.span_m, aero.chord_m
     p, q, r = canopy_axis_rates(aero.rigging_angle_rad, omega_frd)
@@ -102,18 +102,18 @@ def derivative_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, r
     # Per unit alpha_dot: lift and pitching moment of the attached flow, q S C (c / 2V).
     attached = 1.0 - sigma
     per_alpha_dot = attached * q_s * c / (2.0 * airspeed)
-    f_alpha = (per_alpha_dot * aero.CL_alpha_dot) * lift_direction(v_ref)
+    f_alpha = scale(per_alpha_dot * aero.CL_alpha_dot, lift_direction(v_ref))
     m_alpha = canopy_moment_to_body(aero.rigging_angle_rad, 0.0, per_alpha_dot * c * aero.Cm_alpha_dot, 0.0)
     g_alpha[:3] = f_alpha
-    g_alpha[3:] = m_alpha + cross(r_ref, f_alpha)
+    g_alpha[3:] = add(m_alpha, cross(r_ref, f_alpha))
     # Per unit beta_dot: side force, roll and yaw, q S C (b / 2V).
     per_beta_dot = q_s * b / (2.0 * airspeed)
-    f_beta = np.array([0.0, per_beta_dot * aero.CY_beta_dot, 0.0])
+    f_beta = (0.0, per_beta_dot * aero.CY_beta_dot, 0.0)
     m_beta = canopy_moment_to_body(aero.rigging_angle_rad, per_beta_dot * b * aero.Cl_beta_dot, 0.0,
                                    per_beta_dot * b * aero.Cn_beta_dot)
     g_beta[:3] = f_beta
-    g_beta[3:] = m_beta + cross(r_ref, f_beta)
-    return force, moment + cross(r_ref, force), g_alpha, g_beta, n_alpha, n_beta, r_ref
+    g_beta[3:] = add(m_beta, cross(r_ref, f_beta))
+    return force, add(moment, cross(r_ref, force)), g_alpha, g_beta, n_alpha, n_beta, r_ref
 
 
 @compiled

@@ -111,17 +111,19 @@ def shear_factor(shear, height_m):
 
 @compiled
 def wind_at(wind, height_m, climb_rate_mps, tau_s):
-    """(wind NED [m/s], its rate of change along the point's path [m/s^2]) for a point at
+    """(wind NED [m/s], its rate of change along the point's path [m/s^2]), tuples, for a point at
     height_m above ground climbing at climb_rate_mps, tau_s seconds into the step."""
     factor, slope = shear_factor_and_slope(wind.roughness_length_m, wind.reference_height_m, height_m)
-    mean = wind.mean_ned_mps
-    value = wind.gust_ned_mps + tau_s * wind.gust_rate_ned_mps2
-    rate = wind.gust_rate_ned_mps2.copy()
-    for i in range(2):
-        value[i] += factor * mean[i]
-        rate[i] += slope * climb_rate_mps * mean[i]
-    value[2] += mean[2]
-    return value, rate
+    mean, gust, gust_rate = wind.mean_ned_mps, wind.gust_ned_mps, wind.gust_rate_ned_mps2
+    shear_rate = slope * climb_rate_mps
+    return ((gust[0] + tau_s * gust_rate[0] + factor * mean[0], gust[1] + tau_s * gust_rate[1] + factor * mean[1],
+             gust[2] + tau_s * gust_rate[2] + mean[2]),
+            (gust_rate[0] + shear_rate * mean[0], gust_rate[1] + shear_rate * mean[1], gust_rate[2]))
+
+
+def wind_ned_at(wind, height_m, climb_rate_mps, tau_s):
+    """The wind NED [m/s] of wind_at, as an array (for the jump's Python-stepped phases)."""
+    return np.array(wind_at(wind, height_m, climb_rate_mps, tau_s)[0])
 
 
 class DrydenParameters(NamedTuple):
