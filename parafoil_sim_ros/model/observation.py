@@ -112,16 +112,16 @@ class StepBlock:
     def observation(self, i):
         """The Observation of row i."""
         row = self.rows[i]
+        values = row.tolist()  # Python floats at once: a live step makes one of these each (simulator.step)
         step_index = self.first_step_index + i
         landed = i >= self.landed_from
         return Observation(step_index, step_index * self.dt_s, row[ROW_X].copy(),
-                           TogglePositions(float(row[ROW_TOGGLE_LEFT]), float(row[ROW_TOGGLE_RIGHT])),
-                           float(row[ROW_AIRSPEED]), float(row[ROW_ALPHA]), float(row[ROW_BETA]),
-                           float(row[ROW_STALL_FRACTION]), row[ROW_V_AIR].copy(), row[ROW_WIND].copy(),
-                           float(row[ROW_RHO]), float(row[ROW_PRESSURE]), float(row[ROW_TEMPERATURE]), landed,
-                           self.touchdown if landed else None, phase=self.phase, canopy=self.canopy,
-                           load_factor=float(row[ROW_LOAD_FACTOR]), malfunction=self.malfunction,
-                           inflated_share=self.inflated_share)
+                           TogglePositions(values[ROW_TOGGLE_LEFT], values[ROW_TOGGLE_RIGHT]),
+                           values[ROW_AIRSPEED], values[ROW_ALPHA], values[ROW_BETA],
+                           values[ROW_STALL_FRACTION], row[ROW_V_AIR].copy(), row[ROW_WIND].copy(),
+                           values[ROW_RHO], values[ROW_PRESSURE], values[ROW_TEMPERATURE], landed,
+                           self.touchdown if landed else None, self.phase, self.canopy,
+                           values[ROW_LOAD_FACTOR], self.malfunction, self.inflated_share)
 
 
 class Flight:

@@ -27,11 +27,11 @@ import numpy as np
 from .compiled import compiled
 from scipy.optimize import fsolve
 
-from .aerodynamics import ATTACHED, ROUND, StallState, aero_parameters, stall_law, stall_step
+from .aerodynamics import ATTACHED, ROUND, AeroParameters, StallState, aero_parameters, stall_law, stall_step
 from .atmosphere import G0_MPS2, AirState, air_values, atmosphere_law
 from .equations_of_motion import StepInputs, air_data, generalized_mass, state_derivative, step_inputs
-from .integrator import CLASSIC_RK4, propagate
-from .mass_properties import system_mass_properties
+from .integrator import CLASSIC_RK4, ButcherTable, propagate
+from .mass_properties import MassProperties, system_mass_properties
 from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
                           ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_WIDTH,
                           ROW_X, Observation, StepBlock, Touchdown)
@@ -235,9 +235,9 @@ class ParafoilSimulator:
             wind_state, noise = self.wind.kernel_state()
             steps, status = advance_canopy(
                 self.x, self.carried, commands[taken:wanted], rows[taken:], wind_state, noise,
-                self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m, self.flown_mass_props,
-                self.flown_aero, self._mass, self._mass_rho, self.table, self.kernel_controls, self.kernel_stall,
-                self._kernel_edges(), self.dt_s)
+                self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m,
+                tuple(self.flown_mass_props), tuple(self.flown_aero), self._mass, self._mass_rho, tuple(self.table),
+                self.kernel_controls, self.kernel_stall, self._kernel_edges(), self.dt_s)
             self.wind.used_noise(steps)
             taken += steps
             if status == MASS_STALE:
@@ -335,15 +335,19 @@ def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s):
 
 @compiled
 def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m,
-                   mass_props, aero, mass, mass_rho_kgpm3, table, controls, stall, edges, dt_s):
+                   mass_values, aero_values, mass, mass_rho_kgpm3, table_values, controls, stall, edges, dt_s):
     """The frame, compiled: up to len(commands) steps of the models in order (module docstring),
     advancing x, carried and the wind state in place and writing row k (ROW_*) of step k; returns
     (steps taken, how it ended: RAN, MASS_STALE, NOISE_USED, TOUCHED_DOWN or DIVERGED).
 
+    mass_values, aero_values and table_values are the MassProperties, AeroParameters and ButcherTable
+    as plain tuples: numba types a namedtuple argument in Python, field by field (5 us a call for the
+    canopy's 70), a plain tuple in C, and the kernel names the fields again at no cost.
     mass is the generalized mass (M_a, I_a, inverse) formed at mass_rho_kgpm3; controls are (toggle
     rate limit [1/s], toggle lag [s], brake mapping, span [m]); stall is (has a stall model,
     aerodynamics.stall_law); edges are a malfunction's (_kernel_edges).
     """
+    mass_props, aero, table = MassProperties(*mass_values), AeroParameters(*aero_values), ButcherTable(*table_values)
     rate_limit_per_s, lag_s, brake_mapping, span_m = controls
     has_stall, law = stall
     held_left, held_right, toggles_act = edges

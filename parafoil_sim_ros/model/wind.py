@@ -397,7 +397,7 @@ class WindField:
             filters, parameters, noise = turbulence.filters, turbulence.parameters, turbulence.noise_ahead()
         return (self.mean_ned_mps, self.change_ned_mps, self.change_rate_ned_mps2, self.gust_ned_mps,
                 shear.roughness_length_m, shear.reference_height_m, self.gust_axes_rad, turbulence is not None,
-                filters, parameters), noise
+                filters, tuple(parameters)), noise
 
     def used_noise(self, steps):
         """Count steps' noise rows as used (after advance_wind has taken them)."""
@@ -422,7 +422,8 @@ def advance_wind(state, noise, height_m, airspeed_mps, heading_rad, span_m, dt_s
     one step: the turbulence (with this step's unit normal noise (4,)) and a mean-wind change
     still to come, reached linearly at its rate (zero once the change would overshoot)."""
     (mean_ned, change_ned, change_rate_ned, gust_ned, roughness_length_m, reference_height_m, gust_axes_rad,
-     turbulent, filters, parameters) = state
+     turbulent, filters, parameter_values) = state
+    parameters = DrydenParameters(*parameter_values)  # a plain tuple across the call (simulator.advance_canopy)
     remaining = change_ned.copy()
     after, change_rate = remaining.copy(), np.zeros(3)
     if remaining[0] != 0.0 or remaining[1] != 0.0 or remaining[2] != 0.0:
