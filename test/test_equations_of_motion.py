@@ -120,6 +120,18 @@ def test_enclosed_air_being_isotropic_leaves_the_steady_glide_unchanged(ra1):
     assert trims[0][1] == pytest.approx(trims[1][1], abs=1e-9)
 
 
+def test_the_steady_state_solver_finds_a_closed_form_root_to_round_off_and_names_a_missing_one():
+    # Closed form: x^2 = 2, x y = 3, z = x + y has the root (sqrt 2, 3 / sqrt 2, sqrt 2 + 3 / sqrt 2);
+    # x^2 + 1 = 0 has none, which the solver must say rather than return.
+    from parafoil_sim_ros.model.simulator import solve_steady
+    root = solve_steady(lambda u: np.array([u[0] ** 2 - 2.0, u[0] * u[1] - 3.0, u[2] - u[0] - u[1]]), [1.0, 1.0, 0.0],
+                        1e-12)
+    np.testing.assert_allclose(root, [math.sqrt(2.0), 3.0 / math.sqrt(2.0), math.sqrt(2.0) + 3.0 / math.sqrt(2.0)],
+                               rtol=1e-15)
+    with pytest.raises(ArithmeticError, match="residual of 1"):
+        solve_steady(lambda u: np.array([u[0] ** 2 + 1.0]), [0.3], 1e-9)
+
+
 def body_and_fluid_invariants(x, props, inputs):
     """Kinetic energy and earth-frame impulse (linear, angular about the origin) of body + fluid."""
     c_b2n = dcm_body_to_ned(x[3:7])

@@ -50,7 +50,8 @@ import numpy as np
 from .aerodynamics import DERIVATIVES, ROUND, air_angles, canopy_air_velocity, canopy_loads, payload_loads
 from .atmosphere import G0_MPS2
 from .compiled import compiled
-from .rotation import add, cross, dcm_body_to_ned, dcm_rows, matvec, matvec_transposed, quaternion_rate, scale, skew, sub
+from .rotation import (add, cross, dcm_body_to_ned, dcm_rows, dot, matvec, matvec_into, matvec_transposed,
+                       quaternion_rate, scale, skew, sub)
 from .round_canopy import round_canopy_loads
 from .stability_derivatives import angle_rate_row, derivative_canopy_loads, solve_with_angle_rates
 from .wind import steady_wind, wind_at
@@ -191,17 +192,11 @@ def state_derivative(x, tau_s, mass_props, aero, inputs):
     x_dot[0], x_dot[1], x_dot[2] = v_ned
     x_dot[3], x_dot[4], x_dot[5], x_dot[6] = quaternion_rate(q_b2n, omega)
     if g_alpha.size:  # a derivative canopy's alpha_dot and beta_dot loads, on the left (stability_derivatives.py)
-        g_w_array = np.array(g_w)
         x_dot[7:13] = solve_with_angle_rates(
-            inputs.mass_matrix_inverse, np.array(rhs) + (g_alpha * (n_alpha @ g_w_array) + g_beta * (n_beta @ g_w_array)),
+            inputs.mass_matrix_inverse, np.array(rhs) + (g_alpha * dot(n_alpha, g_w) + g_beta * dot(n_beta, g_w)),
             g_alpha, g_beta, angle_rate_row(n_alpha, r_ref), angle_rate_row(n_beta, r_ref))
     else:
-        inverse = inputs.mass_matrix_inverse
-        for i in range(6):  # M^-1 rhs, each row summed in order from 0.0
-            accel = 0.0
-            for j in range(6):
-                accel += inverse[i, j] * rhs[j]
-            x_dot[7 + i] = accel
+        matvec_into(x_dot, 7, inputs.mass_matrix_inverse, rhs)
     return x_dot
 
 

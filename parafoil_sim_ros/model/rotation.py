@@ -157,3 +157,24 @@ def matvec_transposed(a, v):
     return (0.0 + a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
             0.0 + a[0][1] * v[0] + a[1][1] * v[1] + a[2][1] * v[2],
             0.0 + a[0][2] * v[0] + a[1][2] * v[1] + a[2][2] * v[2])
+
+
+@compiled
+def dot(a, b):
+    """a . b of two vectors of one length (tuples or arrays), summed in order from 0.0. Compiled code
+    here calls no BLAS: numba's BLAS is scipy's, whose import was a quarter of every tool's start-up."""
+    total = 0.0
+    for i in range(len(a)):
+        total += a[i] * b[i]
+    return total
+
+
+@compiled
+def matvec_into(out, start, a, v):
+    """out[start + i] = (a @ v)[i] for a small dense matrix a (n, m) and a vector v (m,), each row
+    summed in order from 0.0."""
+    for i in range(a.shape[0]):
+        total = 0.0
+        for j in range(a.shape[1]):
+            total += a[i, j] * v[j]
+        out[start + i] = total

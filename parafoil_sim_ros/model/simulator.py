@@ -25,7 +25,6 @@ import math
 import numpy as np
 
 from .compiled import compiled
-from scipy.optimize import fsolve
 
 from .aerodynamics import ATTACHED, ROUND, AeroParameters, StallState, aero_parameters, stall_law, stall_step
 from .atmosphere import G0_MPS2, AirState, air_values, atmosphere_law
@@ -424,7 +423,7 @@ def trim_glide(aero, mass_props, rho_kgpm3, delta_s=0.0):
     """Steady straight glide in still air: (v_air_frd [m/s], pitch [rad]).
 
     Solves du/dt = dw/dt = dq/dt = 0 for body u, w and pitch with wings level and no rates
-    (scipy fsolve), starting from the lift-equals-weight speed at CL 0.5 for a wing, and from
+    (solve_steady), starting from the lift-equals-weight speed at CL 0.5 for a wing, and from
     the drag-equals-weight vertical descent for a round canopy.
     """
     weight = mass_props.mass_kg * G0_MPS2
@@ -434,15 +433,55 @@ def trim_glide(aero, mass_props, rho_kgpm3, delta_s=0.0):
         u, w, pitch = unknowns
         x = make_state(np.zeros(3), quaternion_from_euler(0.0, pitch, 0.0), np.array([u, 0.0, w]), np.zeros(3))
         x_dot = state_derivative(x, 0.0, mass_props, aero, inputs)
-        return [x_dot[7], x_dot[9], x_dot[11]]
+        return np.array([x_dot[7], x_dot[9], x_dot[11]])
 
     if aero.form == ROUND:
         guess = [0.0, math.sqrt(2.0 * weight / (rho_kgpm3 * aero.area_m2 * aero.CT0)), 0.0]
     else:
         speed = math.sqrt(2.0 * weight / (rho_kgpm3 * aero.area_m2 * 0.5))
         guess = [speed, 0.1 * speed, -0.15]
-    solution, info, status, message = fsolve(residual, guess, full_output=True, xtol=1e-12)
-    if status != 1 or max(abs(r) for r in info["fvec"]) > TRIM_TOLERANCE * max(1.0, weight):
-        raise NoSteadyGlide(f"no steady glide found (delta_s {delta_s}): {' '.join(message.split())}")
-    u, w, pitch = solution
+    try:
+        u, w, pitch = solve_steady(residual, guess, TRIM_TOLERANCE * max(1.0, weight))
+    except ArithmeticError as error:
+        raise NoSteadyGlide(f"no steady glide found (delta_s {delta_s}): {error}") from None
     return np.array([u, 0.0, w]), float(pitch)
+
+
+TRIM_ITERATIONS = 60
+
+
+def solve_steady(residual, guess, tolerance):
+    """The root of residual (a few unknowns) near guess, by Newton's method with a forward-difference
+    Jacobian and a step halved until |residual| falls (Dennis & Schnabel, *Numerical Methods for
+    Unconstrained Optimization and Nonlinear Equations*, 1983, algorithms 5.4.1 and 6.3.5): iterated
+    until the step no longer changes the unknowns. ArithmeticError, saying why, when no root within
+    tolerance is found. A solver of its own rather than scipy's: importing scipy.optimize was 0.3 s
+    of every tool's start-up, for this one solve."""
+    unknowns = np.array(guess, dtype=float)
+    value = residual(unknowns)
+    for _ in range(TRIM_ITERATIONS):
+        jacobian = np.empty((len(unknowns), len(unknowns)))
+        for i in range(len(unknowns)):
+            nudged = unknowns.copy()
+            nudged[i] += 1e-7 * max(abs(unknowns[i]), 1.0)
+            jacobian[:, i] = (residual(nudged) - value) / (nudged[i] - unknowns[i])
+        try:
+            step = np.linalg.solve(jacobian, -value)
+        except np.linalg.LinAlgError:
+            raise ArithmeticError("the steady-state equations are singular there") from None
+        fraction = 1.0
+        while True:
+            trial = unknowns + fraction * step
+            trial_value = residual(trial)
+            if np.all(np.isfinite(trial_value)) and np.sum(trial_value ** 2) < np.sum(value ** 2):
+                break
+            fraction *= 0.5
+            if fraction < 1e-6:
+                break
+        if fraction < 1e-6 or np.array_equal(trial, unknowns):  # no step lowers |residual| any more
+            break
+        unknowns, value = trial, trial_value
+    if not np.max(np.abs(value)) <= tolerance:
+        raise ArithmeticError(f"Newton's method ended at a residual of {np.max(np.abs(value)):.3g}, above "
+                              f"{tolerance:.3g}")
+    return unknowns

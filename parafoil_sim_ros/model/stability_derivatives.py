@@ -36,7 +36,7 @@ import numpy as np
 from .aerodynamics import (MIN_AIRSPEED_MPS, air_angles, canopy_axis_rates, canopy_moment_to_body, lift_direction,
                            separated_blend, stall_angle, wind_axes_force)
 from .compiled import compiled
-from .rotation import add, cross, scale
+from .rotation import add, cross, dot, matvec_into, scale
 
 
 @compiled
@@ -119,13 +119,15 @@ def derivative_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, r
 @compiled
 def solve_with_angle_rates(mass_matrix_inverse, rhs, g_alpha, g_beta, h_alpha, h_beta):
     """a of (M - g_alpha h_alpha' - g_beta h_beta') a = rhs by the Woodbury identity, from M^-1."""
-    y = mass_matrix_inverse @ rhs
-    z_alpha = mass_matrix_inverse @ g_alpha
-    z_beta = mass_matrix_inverse @ g_beta
+    n = rhs.shape[0]
+    y, z_alpha, z_beta = np.empty(n), np.empty(n), np.empty(n)
+    matvec_into(y, 0, mass_matrix_inverse, rhs)
+    matvec_into(z_alpha, 0, mass_matrix_inverse, g_alpha)
+    matvec_into(z_beta, 0, mass_matrix_inverse, g_beta)
     # (I - V' Z) t = V' y with V = [h_alpha h_beta], Z = [z_alpha z_beta]; then a = y + Z t
-    a11, a12 = 1.0 - h_alpha @ z_alpha, -(h_alpha @ z_beta)
-    a21, a22 = -(h_beta @ z_alpha), 1.0 - h_beta @ z_beta
-    b1, b2 = h_alpha @ y, h_beta @ y
+    a11, a12 = 1.0 - dot(h_alpha, z_alpha), -dot(h_alpha, z_beta)
+    a21, a22 = -dot(h_beta, z_alpha), 1.0 - dot(h_beta, z_beta)
+    b1, b2 = dot(h_alpha, y), dot(h_beta, y)
     determinant = a11 * a22 - a12 * a21
     t1 = (b1 * a22 - a12 * b2) / determinant
     t2 = (a11 * b2 - a21 * b1) / determinant
