@@ -120,6 +120,26 @@ def test_enclosed_air_being_isotropic_leaves_the_steady_glide_unchanged(ra1):
     assert trims[0][1] == pytest.approx(trims[1][1], abs=1e-9)
 
 
+def test_the_generalized_mass_and_its_inverse_match_the_block_formula_inverted_by_lapack(ra1):
+    # The module docstring's left-hand matrix written as numpy blocks, inverted by numpy's LAPACK,
+    # against the stepper's own assembly and Gauss-Jordan inverse, for a canopy centre off every axis.
+    from parafoil_sim_ros.model.equations_of_motion import generalized_mass
+    props = system_mass_properties(ra1, 80.0)._replace(r_canopy_from_cg_m=np.array([0.4, -0.3, -6.5]))
+    rho = 1.07
+    m_a, i_a, inverse = generalized_mass(props, rho)
+    s_r = np.array([[0.0, -props.r_canopy_from_cg_m[2], props.r_canopy_from_cg_m[1]],
+                    [props.r_canopy_from_cg_m[2], 0.0, -props.r_canopy_from_cg_m[0]],
+                    [-props.r_canopy_from_cg_m[1], props.r_canopy_from_cg_m[0], 0.0]])
+    m_a_expected = rho * props.fluid_mass_per_rho_m3
+    matrix = np.block([[props.mass_kg * np.eye(3) + m_a_expected, -m_a_expected @ s_r],
+                       [s_r @ m_a_expected, props.inertia_kgm2 + rho * props.fluid_inertia_per_rho_m5
+                        - s_r @ m_a_expected @ s_r]])
+    np.testing.assert_array_equal(m_a, m_a_expected)
+    np.testing.assert_array_equal(i_a, rho * props.fluid_inertia_per_rho_m5)
+    np.testing.assert_allclose(inverse, np.linalg.inv(matrix), rtol=1e-12, atol=1e-12 * np.abs(inverse).max())
+    np.testing.assert_allclose(inverse @ matrix, np.eye(6), atol=1e-12)
+
+
 def test_the_steady_state_solver_finds_a_closed_form_root_to_round_off_and_names_a_missing_one():
     # Closed form: x^2 = 2, x y = 3, z = x + y has the root (sqrt 2, 3 / sqrt 2, sqrt 2 + 3 / sqrt 2);
     # x^2 + 1 = 0 has none, which the solver must say rather than return.

@@ -237,10 +237,11 @@ def canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kgpm3, d
         return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
     alpha_c = alpha + aero.rigging_angle_rad
     cl, cd = lift_drag(aero, alpha_c, delta_s)
-    alpha_stall = stall_angle(aero.alpha_stall_rad, aero.alpha_stall_drop_full_brake_rad, delta_s)
-    cl_stall, cd_stall = lift_drag(aero, alpha_stall, delta_s)
     cm = aero.Cm0 + aero.Cm_alpha * alpha_c + aero.Cm_delta_s * delta_s
-    cl, cd, cm = separated_blend(aero, alpha_c, delta_s, sigma, (cl, cd, cm), (alpha_stall, cl_stall, cd_stall))
+    if sigma != 0.0:  # attached flow alone is the blend at sigma 0, without the separated polar's trigonometry
+        alpha_stall = stall_angle(aero.alpha_stall_rad, aero.alpha_stall_drop_full_brake_rad, delta_s)
+        cl_stall, cd_stall = lift_drag(aero, alpha_stall, delta_s)
+        cl, cd, cm = separated_blend(aero, alpha_c, delta_s, sigma, (cl, cd, cm), (alpha_stall, cl_stall, cd_stall))
     q_s = 0.5 * rho_kgpm3 * airspeed * airspeed * aero.area_m2
     force = wind_axes_force(v_canopy, airspeed, q_s, cl, cd, aero.CY_beta * beta)
 

@@ -34,7 +34,7 @@ the c.g. when the canopy rotates (docs/model.md section 3). F, M are the other e
 about the c.g.: gravity, canopy aerodynamics at the canopy's own air velocity (a ram-air wing's, aerodynamics.py,
 or a round canopy's, round_canopy.py, by the file's canopy_type), payload drag at the
 payload's (aerodynamics.py) and, for verification, prescribed constant body-axis loads. The
-left-hand matrix depends only on rho, so it is inverted once per step (generalized_mass).
+left-hand matrix depends only on rho, so it is inverted only when rho has moved (generalized_mass).
 Kinematics: dp/dt = C_b2n v;  dq/dt = 1/2 q (x) [0, omega].
 
 The derivative is a pure function compiled with numba: the RK4 kernel calls it four times a
@@ -51,7 +51,7 @@ from .aerodynamics import DERIVATIVES, ROUND, air_angles, canopy_air_velocity, c
 from .atmosphere import G0_MPS2
 from .compiled import compiled
 from .rotation import (add, cross, dcm_body_to_ned, dcm_rows, dot, matvec, matvec_into, matvec_transposed,
-                       quaternion_rate, scale, skew, sub)
+                       quaternion_rate, scale, sub)
 from .round_canopy import round_canopy_loads
 from .stability_derivatives import angle_rate_row, derivative_canopy_loads, solve_with_angle_rates
 from .wind import steady_wind, wind_at
@@ -86,16 +86,72 @@ class StepInputs(NamedTuple):
     gravity_mps2: float = G0_MPS2
 
 
+@compiled
+def form_generalized_mass(mass_props, rho_kgpm3, fluid_mass, fluid_inertia, inverse):
+    """M_a (3, 3), I_a (3, 3) and the inverse (6, 6) of the module docstring's left-hand matrix at
+    density rho, body axes, written into the arrays given (the stepper re-forms them in place as rho
+    changes with height)."""
+    r = mass_props.r_canopy_from_cg_m
+    s_r = ((0.0, -r[2], r[1]), (r[2], 0.0, -r[0]), (-r[1], r[0], 0.0))  # S(r), S(r) v = r x v
+    matrix = np.empty((6, 6))
+    for i in range(3):
+        for j in range(3):
+            fluid_mass[i, j] = rho_kgpm3 * mass_props.fluid_mass_per_rho_m3[i, j]
+            fluid_inertia[i, j] = rho_kgpm3 * mass_props.fluid_inertia_per_rho_m5[i, j]
+    for i in range(3):
+        for j in range(3):
+            m_a_s = 0.0  # (M_a S)[i, j]
+            s_m_a = 0.0  # (S M_a)[i, j]
+            for k in range(3):
+                m_a_s += fluid_mass[i, k] * s_r[k][j]
+                s_m_a += s_r[i][k] * fluid_mass[k, j]
+            matrix[i, j] = (mass_props.mass_kg if i == j else 0.0) + fluid_mass[i, j]
+            matrix[i, 3 + j] = -m_a_s
+            matrix[3 + i, j] = s_m_a
+    for i in range(3):
+        for j in range(3):
+            s_m_a_s = 0.0  # (S M_a S)[i, j] = sum_k (S M_a)[i, k] S[k, j], (S M_a)[i, k] = matrix[3 + i, k]
+            for k in range(3):
+                s_m_a_s += matrix[3 + i, k] * s_r[k][j]
+            matrix[3 + i, 3 + j] = mass_props.inertia_kgm2[i, j] + fluid_inertia[i, j] - s_m_a_s
+    invert_into(matrix, inverse)
+
+
+@compiled
+def invert_into(matrix, inverse):
+    """inverse = matrix^-1 (n, n) by Gauss-Jordan elimination with partial pivoting (Golub & Van Loan,
+    *Matrix Computations*, 4th ed., 2013, section 3.4); matrix is overwritten. A singular matrix gives
+    non-finite entries, which the stepper's finiteness check reports as a diverged step."""
+    n = matrix.shape[0]
+    inverse[:, :] = 0.0
+    for i in range(n):
+        inverse[i, i] = 1.0
+    for column in range(n):
+        pivot = column
+        for row in range(column + 1, n):
+            if abs(matrix[row, column]) > abs(matrix[pivot, column]):
+                pivot = row
+        if pivot != column:
+            for j in range(n):
+                matrix[column, j], matrix[pivot, j] = matrix[pivot, j], matrix[column, j]
+                inverse[column, j], inverse[pivot, j] = inverse[pivot, j], inverse[column, j]
+        scale_by = 1.0 / matrix[column, column]
+        for j in range(n):
+            matrix[column, j] *= scale_by
+            inverse[column, j] *= scale_by
+        for row in range(n):
+            factor = matrix[row, column]
+            if row != column and factor != 0.0:
+                for j in range(n):
+                    matrix[row, j] -= factor * matrix[column, j]
+                    inverse[row, j] -= factor * inverse[column, j]
+
+
 def generalized_mass(mass_props, rho_kgpm3):
     """(M_a (3, 3), I_a (3, 3), inverse (6, 6)) of the module docstring at density rho, body axes."""
-    m_a = rho_kgpm3 * mass_props.fluid_mass_per_rho_m3
-    i_a = rho_kgpm3 * mass_props.fluid_inertia_per_rho_m5
-    s_r = skew(mass_props.r_canopy_from_cg_m)
-    matrix = np.block([
-        [mass_props.mass_kg * np.eye(3) + m_a, -m_a @ s_r],
-        [s_r @ m_a, mass_props.inertia_kgm2 + i_a - s_r @ m_a @ s_r],
-    ])
-    return m_a, i_a, np.linalg.inv(matrix)
+    mass = np.empty((3, 3)), np.empty((3, 3)), np.empty((6, 6))
+    form_generalized_mass(mass_props, float(rho_kgpm3), *mass)
+    return mass
 
 
 def step_inputs(mass_props, rho_kgpm3, wind, delta_s=0.0, delta_a=0.0, stall_fraction=0.0, **verification):

@@ -106,12 +106,6 @@ def quaternion_multiply(a, b):
     return quaternion_product(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
 
 
-@compiled
-def skew(r):
-    """Cross-product matrix S(r) with S(r) @ v == np.cross(r, v)."""
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-
-
 # Three-vectors in the compiled step are tuples, which live on the stack: an array would be a heap
 # allocation each (a step made 343 of them, a third or more of its time; docs/benchmarks.md). The
 # helpers take tuples or arrays alike and keep numpy's order of operations element by element, so

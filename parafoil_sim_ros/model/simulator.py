@@ -18,7 +18,7 @@ the commands given at each, never on wall-clock time.
 The frame is one compiled function (advance_canopy) that takes many steps in a call, so a headless
 run or a batch pays Python's cost once per block of steps, not per step; the live node calls it for
 one step at a time. Either way every step runs the same compiled code and gives the same floats.
-The generalized mass is inverted in Python between calls, when rho has moved (MASS_STALE).
+The generalized mass is re-formed inside it whenever rho has moved by RHO_REFACTOR_TOLERANCE.
 """
 import math
 
@@ -28,7 +28,8 @@ from .compiled import compiled
 
 from .aerodynamics import ATTACHED, ROUND, AeroParameters, StallState, aero_parameters, stall_law, stall_step
 from .atmosphere import G0_MPS2, AirState, air_values, atmosphere_law
-from .equations_of_motion import StepInputs, air_data, generalized_mass, state_derivative, step_inputs
+from .equations_of_motion import (StepInputs, air_data, form_generalized_mass, generalized_mass, state_derivative,
+                                  step_inputs)
 from .integrator import CLASSIC_RK4, ButcherTable, propagate
 from .mass_properties import MassProperties, system_mass_properties
 from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
@@ -145,7 +146,7 @@ class ParafoilSimulator:
                                                fluid_inertia_per_rho_m5=props.fluid_inertia_per_rho_m5 * fraction ** 1.5)
 
     def _refresh_mass(self, rho_kgpm3):
-        self._mass_rho = rho_kgpm3
+        self.carried[CARRY_MASS_RHO] = rho_kgpm3
         self._mass = generalized_mass(self.flown_mass_props, rho_kgpm3)
 
     def _change_area_fraction(self, fraction):
@@ -154,7 +155,7 @@ class ParafoilSimulator:
         _, _, inverse_before = self._mass
         matrix_before = np.linalg.inv(inverse_before)
         self._set_area_fraction(fraction)
-        self._refresh_mass(self._mass_rho)
+        self._refresh_mass(self.carried[CARRY_MASS_RHO])
         x = self.x
         wind_frd = dcm_body_to_ned(x[QUATERNION]).T @ self.observation.wind_ned_mps
         relative = np.concatenate((x[VELOCITY] - wind_frd, x[OMEGA]))
@@ -235,14 +236,11 @@ class ParafoilSimulator:
             steps, status = advance_canopy(
                 self.x, self.carried, commands[taken:wanted], rows[taken:], wind_state, noise,
                 self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m,
-                tuple(self.flown_mass_props), tuple(self.flown_aero), self._mass, self._mass_rho, tuple(self.table),
+                tuple(self.flown_mass_props), tuple(self.flown_aero), self._mass, tuple(self.table),
                 self.kernel_controls, self.kernel_stall, self._kernel_edges(), self.dt_s)
             self.wind.used_noise(steps)
             taken += steps
-            if status == MASS_STALE:
-                self._refresh_mass(air_values(self.atmosphere_law, -self.x[2] + self.ground_elevation_m)[0])
-                status = RAN
-            elif status == NOISE_USED:
+            if status == NOISE_USED:
                 status = RAN
         if status == DIVERGED:
             names = ["north", "east", "down", "qw", "qx", "qy", "qz", "u", "v", "w", "p", "q", "r"]
@@ -307,19 +305,19 @@ class ParafoilSimulator:
 
 # What one step carries to the next besides the state x and the wind (ParafoilSimulator.carried):
 # the toggle positions, the stall state, the airspeeds and canopy angle of attack of the step's end
-# (the next step's turbulence and stall are judged by them), and a touchdown's interpolation.
+# (the next step's turbulence and stall are judged by them), a touchdown's interpolation, and the
+# density at which the generalized mass was last formed.
 # A stowed brake's setting (0 once released) is carried too: it holds that trailing edge down until
 # the toggle is pulled to it, which releases it (docs/model.md section 10).
 (CARRY_TOGGLE_LEFT, CARRY_TOGGLE_RIGHT, CARRY_SEPARATED, CARRY_STALL_FRACTION, CARRY_AIRSPEED, CARRY_CANOPY_AIRSPEED,
  CARRY_CANOPY_ALPHA, CARRY_TOUCHDOWN_FRACTION, CARRY_TOUCHDOWN_DOWN_MPS, CARRY_TOUCHDOWN_HORIZONTAL_MPS,
- CARRY_STOWED_LEFT, CARRY_STOWED_RIGHT) = range(12)
-CARRIED = 12
-# How a call of advance_canopy ended: every step taken; stopped before a step because the air
-# density has moved RHO_REFACTOR_TOLERANCE from the generalized mass's, or the drawn noise is used
-# up; the last step touched down; the step after the last would make the state non-finite (it is
+ CARRY_STOWED_LEFT, CARRY_STOWED_RIGHT, CARRY_MASS_RHO) = range(13)
+CARRIED = 13
+# How a call of advance_canopy ended: every step taken; stopped before a step because the drawn
+# noise is used up; the last step touched down; the step after the last would make the state non-finite (it is
 # written to the next row, the state keeps the last finite one); the last step released a stowed
 # brake (the block ends there, so its event is stamped with that step however the steps are taken).
-RAN, MASS_STALE, NOISE_USED, TOUCHED_DOWN, DIVERGED, BRAKE_RELEASED = range(6)
+RAN, NOISE_USED, TOUCHED_DOWN, DIVERGED, BRAKE_RELEASED = range(5)
 NO_MALFUNCTION = (0.0, 0.0, True)
 ZERO_3 = np.zeros(3)
 
@@ -334,15 +332,16 @@ def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s):
 
 @compiled
 def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m,
-                   mass_values, aero_values, mass, mass_rho_kgpm3, table_values, controls, stall, edges, dt_s):
+                   mass_values, aero_values, mass, table_values, controls, stall, edges, dt_s):
     """The frame, compiled: up to len(commands) steps of the models in order (module docstring),
     advancing x, carried and the wind state in place and writing row k (ROW_*) of step k; returns
-    (steps taken, how it ended: RAN, MASS_STALE, NOISE_USED, TOUCHED_DOWN or DIVERGED).
+    (steps taken, how it ended: RAN, NOISE_USED, TOUCHED_DOWN, DIVERGED or BRAKE_RELEASED).
 
     mass_values, aero_values and table_values are the MassProperties, AeroParameters and ButcherTable
     as plain tuples: numba types a namedtuple argument in Python, field by field (5 us a call for the
     canopy's 70), a plain tuple in C, and the kernel names the fields again at no cost.
-    mass is the generalized mass (M_a, I_a, inverse) formed at mass_rho_kgpm3; controls are (toggle
+    mass is the generalized mass (M_a, I_a, inverse) formed at carried[CARRY_MASS_RHO], re-formed in
+    place when the density has moved RHO_REFACTOR_TOLERANCE from it; controls are (toggle
     rate limit [1/s], toggle lag [s], brake mapping, span [m]); stall is (has a stall model,
     aerodynamics.stall_law); edges are a malfunction's (_kernel_edges).
     """
@@ -357,8 +356,9 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
             return k, NOISE_USED
         height = -x[2]
         rho, pressure, temperature = air_values(atmosphere_law, height + ground_elevation_m)
-        if abs(rho / mass_rho_kgpm3 - 1.0) > RHO_REFACTOR_TOLERANCE:
-            return k, MASS_STALE
+        if abs(rho / carried[CARRY_MASS_RHO] - 1.0) > RHO_REFACTOR_TOLERANCE:
+            form_generalized_mass(mass_props, rho, fluid_mass, fluid_inertia, mass_matrix_inverse)
+            carried[CARRY_MASS_RHO] = rho
         left, right = follow_commands(carried[CARRY_TOGGLE_LEFT], carried[CARRY_TOGGLE_RIGHT], commands[k, 0],
                                       commands[k, 1], rate_limit_per_s, dt_s, lag_s)
         carried[CARRY_TOGGLE_LEFT], carried[CARRY_TOGGLE_RIGHT] = left, right

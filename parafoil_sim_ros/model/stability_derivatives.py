@@ -88,10 +88,11 @@ def derivative_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, r
     edges_sum = 2.0 * delta_s * aero.trailing_edge_deflection_full_rad
     edges_difference = -delta_a * aero.trailing_edge_deflection_full_rad
     cl, cd = attached_lift_drag(aero, alpha, q_hat, edges_sum)
-    alpha_stall = stall_angle(aero.alpha_stall_rad, aero.alpha_stall_drop_full_brake_rad, delta_s)
-    cl_stall, cd_stall = attached_lift_drag(aero, alpha_stall, q_hat, edges_sum)
     cm = aero.Cm0 + aero.Cm_alpha * alpha + aero.Cm_q * q_hat + aero.Cm_delta * edges_sum
-    cl, cd, cm = separated_blend(aero, alpha, delta_s, sigma, (cl, cd, cm), (alpha_stall, cl_stall, cd_stall))
+    if sigma != 0.0:  # as aerodynamics.canopy_loads: the blend at sigma 0 is the attached flow
+        alpha_stall = stall_angle(aero.alpha_stall_rad, aero.alpha_stall_drop_full_brake_rad, delta_s)
+        cl_stall, cd_stall = attached_lift_drag(aero, alpha_stall, q_hat, edges_sum)
+        cl, cd, cm = separated_blend(aero, alpha, delta_s, sigma, (cl, cd, cm), (alpha_stall, cl_stall, cd_stall))
     cy = aero.CY_beta * beta + aero.CY_p * p_hat + aero.CY_r * r_hat + aero.CY_delta * edges_difference
     cl_roll = aero.Cl_beta * beta + aero.Cl_p * p_hat + aero.Cl_r * r_hat + aero.Cl_delta * edges_difference
     cn = aero.Cn_beta * beta + aero.Cn_p * p_hat + aero.Cn_r * r_hat + aero.Cn_delta * edges_difference
