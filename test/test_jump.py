@@ -83,6 +83,25 @@ def test_the_jump_goes_through_its_phases_in_order_and_lands(jump):
     assert observations[-1].touchdown.vertical_speed_mps < 3.0
 
 
+@pytest.mark.parametrize("name, changes", [
+    ("jump.yaml", {"wind_enu_mps: [0, 0, 0]": "wind_enu_mps: [3, 1, 0]\nturbulence: {intensity: light, seed: 5}"}),
+    ("cutaway_reserve.yaml", {})])
+def test_a_jump_in_blocks_gives_the_same_floats_as_one_step_a_call(name, changes):
+    # The runner's and a batch's freefall blocks (jump.advance_freefall) against the node's single
+    # steps, through the turbulence's noise refills, the pull, line stretch, the opening, and for the
+    # cutaway scenario a malfunction, the cutaway and the reserve: the same states, bit for bit.
+    text = (CONFIG / "scenarios" / name).read_text()
+    for old, new in changes.items():
+        assert old in text
+        text = text.replace(old, new)
+    blocked, single = (run_scenario(scenario(text), block_steps=steps) for steps in (4096, 1))
+    assert len(blocked) == len(single) > 3000
+    np.testing.assert_array_equal(blocked.rows, single.rows)
+    assert list(blocked.phase) == list(single.phase) and list(blocked.canopy) == list(single.canopy)
+    assert list(blocked.malfunction) == list(single.malfunction)
+    assert blocked.landing == single.landing
+
+
 def line_elevation_deg(observation, mass_props):
     """Elevation of the canopy seen from the jumper along the lines [deg]: 90 overhead, 0 at the horizon."""
     line = dcm_body_to_ned(observation.x[3:7]) @ (mass_props.r_canopy_from_cg_m - mass_props.r_payload_from_cg_m)

@@ -31,6 +31,29 @@ CLASSIC_RK4 = ButcherTable(
 
 
 @compiled
+def stage_input(x_stage, x, h, table, stages, i):
+    """x_stage = x + sum_j (h a_ij) k_j, the state at which stage i is evaluated (k_j = stages[j]),
+    element by element: an array expression would allocate its result."""
+    x_stage[:] = x
+    for j in range(i):
+        if table.a[i, j] != 0.0:
+            weight = h * table.a[i, j]
+            for m in range(x.shape[0]):
+                x_stage[m] += weight * stages[j, m]
+
+
+@compiled
+def combined_stages(x, h, table, stages):
+    """x + sum_i (h b_i) k_i, the state a step later."""
+    x_next = x.copy()
+    for i in range(table.b.shape[0]):
+        weight = h * table.b[i]
+        for m in range(x.shape[0]):
+            x_next[m] += weight * stages[i, m]
+    return x_next
+
+
+@compiled
 def propagate(x, h, table, mass_props, aero, inputs):
     """Advance the state x, shape (13,), by one step h [s] of the explicit Runge-Kutta method
     of a ButcherTable; the quaternion is renormalised after the step.
@@ -39,23 +62,12 @@ def propagate(x, h, table, mass_props, aero, inputs):
     derivative is called directly, not passed in, so the whole step compiles (and caches) as
     one unit with no Python dispatch between the stages.
     """
-    a, b, c = table.a, table.b, table.c
-    n = x.shape[0]
-    stages = np.empty((b.shape[0], n))
-    x_stage = np.empty(n)
-    for i in range(b.shape[0]):
-        x_stage[:] = x
-        for j in range(i):
-            if a[i, j] != 0.0:
-                weight = h * a[i, j]
-                for m in range(n):  # element by element: an array expression would allocate its result
-                    x_stage[m] += weight * stages[j, m]
-        stages[i] = state_derivative(x_stage, c[i] * h, mass_props, aero, inputs)
-    x_next = x.copy()
-    for i in range(b.shape[0]):
-        weight = h * b[i]
-        for m in range(n):
-            x_next[m] += weight * stages[i, m]
+    stages = np.empty((table.b.shape[0], x.shape[0]))
+    x_stage = np.empty(x.shape[0])
+    for i in range(table.b.shape[0]):
+        stage_input(x_stage, x, h, table, stages, i)
+        stages[i] = state_derivative(x_stage, table.c[i] * h, mass_props, aero, inputs)
+    x_next = combined_stages(x, h, table, stages)
     norm_squared = 0.0
     for m in range(3, 7):
         norm_squared += x_next[m] ** 2

@@ -46,16 +46,19 @@ from typing import Optional
 import numpy as np
 
 from .aerodynamics import air_angles
-from .atmosphere import G0_MPS2
-from .integrator import CLASSIC_RK4, runge_kutta_step
+from .atmosphere import G0_MPS2, air_values
+from .compiled import compiled
+from .integrator import ButcherTable, combined_stages, stage_input
 from .malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
-from .observation import DEPLOYING, FREEFALL, Observation, StepBlock, Touchdown
+from .observation import (DEPLOYING, FREEFALL, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
+                          ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_WIDTH,
+                          Observation, StepBlock, Touchdown)
 from .opening import Opening, WingTrim
-from .rotation import dcm_body_to_ned, heading_rad, quaternion_from_euler
-from .simulator import load_factor
+from .rotation import dcm_body_to_ned, dcm_rows, heading_rad, matvec, matvec_transposed, quaternion_from_euler
+from .simulator import DIVERGED, NOISE_USED, RAN, TOUCHED_DOWN, load_factor
 from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import TogglePositions, check_toggle
-from .wind import wind_ned_at
+from .wind import advance_wind, wind_at, wind_ned_at
 
 AAD_DESCENT_MPS = 35.0   # Cypres 2 Expert: fires below its altitude when descending faster than 35 m/s
 ACTIONS = ("deploy", "cutaway", "deploy_reserve")
@@ -205,9 +208,14 @@ class JumpSimulator:
 
     # -- steps ---------------------------------------------------------------------------------
     def advance(self, commands):
-        """Steps as ParafoilSimulator.advance takes them: the flying canopy's, else one in freefall
-        or in the opening."""
+        """Steps as ParafoilSimulator.advance takes them: the flying canopy's; in freefall, a block
+        up to the next step at which the jumper's own logic acts (the pull altitude, the AAD, a line
+        stretch: that step is taken on its own); one step at a time in the opening."""
         if self.flying is None:
+            if self.opening is None and self.touchdown is None and len(commands) > 1:
+                block = self._freefall_block(len(commands))
+                if block is not None:
+                    return block
             return StepBlock.of(self.step(*commands[0]), self.dt_s)
         block = self.flying.advance(commands)
         self._follow_flying()
@@ -244,7 +252,9 @@ class JumpSimulator:
         air = sim.atmosphere(height + sim.ground_elevation_m)
         wind = self.wind.step(height, self.observation.airspeed_mps, self.heading_rad, sim.canopy.geometry.span_m, dt)
         v_before = self.velocity_ned_mps
-        self._freefall_rk4(wind, air.rho_kgpm3, dt)
+        y = freefall_step(np.concatenate((self.position_ned_m, self.velocity_ned_mps)), wind, air.rho_kgpm3,
+                          self._freefall_drag_area_m2(), self.freefall_mass_kg, tuple(sim.table), dt)
+        self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
         self.step_index += 1
         load = load_factor(v_before, self.velocity_ned_mps, dt)
         if self.position_ned_m[2] >= 0.0:
@@ -323,42 +333,58 @@ class JumpSimulator:
         return self.observation
 
     # -- freefall -----------------------------------------------------------------------------
-    def _freefall_rk4(self, wind, rho_kgpm3, dt):
-        """Position and velocity dt later: classic RK4 of the point mass, density held over the step."""
-        drag_area_m2 = self.settings.freefall_drag_area_m2 + self.towed_drag_area_m2
-        drag_per_speed = 0.5 * rho_kgpm3 * drag_area_m2 / self.freefall_mass_kg
-
-        def derivative(tau_s, y):
-            position, velocity = y[:3], y[3:]
-            wind_ned = wind_ned_at(wind, -position[2], -velocity[2], tau_s)
-            v_air = velocity - wind_ned
-            return np.concatenate((velocity, np.array([0.0, 0.0, G0_MPS2]) - drag_per_speed * np.linalg.norm(v_air)
-                                   * v_air))
-
-        y = runge_kutta_step(derivative, np.concatenate((self.position_ned_m, self.velocity_ned_mps)), dt,
-                             CLASSIC_RK4)
-        self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
+    def _freefall_drag_area_m2(self):
+        return self.settings.freefall_drag_area_m2 + self.towed_drag_area_m2
 
     def _q_level(self):
         return quaternion_from_euler(0.0, 0.0, self.heading_rad)
 
-    def _freefall_observation(self, wind, tau_s, load):
-        sim = self.main
-        height = -self.position_ned_m[2]
-        air = sim.atmosphere(height + sim.ground_elevation_m)
-        wind_ned = wind_ned_at(wind, height, -self.velocity_ned_mps[2], tau_s)
-        q_level = self._q_level()
-        c_b2n = dcm_body_to_ned(q_level)
-        v_air = c_b2n.T @ (self.velocity_ned_mps - wind_ned)
-        airspeed, alpha, beta = air_angles(v_air)
-        x = make_state(self.position_ned_m, q_level, c_b2n.T @ self.velocity_ned_mps, np.zeros(3))
-        deploying = ON_ITS_WAY in self.stages.values()
+    def _freefall_labels(self):
+        """(phase, malfunction) of a freefall observation: deploying while a canopy is on its way, and
+        the main's malfunction while it is in tow."""
         malfunction = self.settings.malfunction
         towing = malfunction.kind if self._in_tow("main") and malfunction is not None else "none"
-        return Observation(self.step_index, self.t_s, x, TogglePositions(0.0, 0.0), airspeed,
-                           alpha, beta, 0.0, v_air, wind_ned, air.rho_kgpm3, air.pressure_pa, air.temperature_k,
-                           self.touchdown is not None, self.touchdown, phase=DEPLOYING if deploying else FREEFALL,
-                           canopy="none", load_factor=load, malfunction=towing)
+        return DEPLOYING if ON_ITS_WAY in self.stages.values() else FREEFALL, towing
+
+    def _freefall_block(self, max_steps):
+        """Up to max_steps freefall steps in one compiled call (advance_freefall), stopping before a
+        step at which the jumper's logic acts; None when that is the next step."""
+        settings, sim, stages = self.settings, self.main, self.stages
+        pull_below_m = (settings.deploy_altitude_m if settings.deploy_altitude_m is not None
+                        and stages["main"] == PACKED and stages["reserve"] == PACKED else -math.inf)
+        aad_below_m = (settings.aad_altitude_m if settings.aad_altitude_m is not None and self.reserve is not None
+                       and stages["reserve"] == PACKED and "main" not in self.line_stretch_at_s else -math.inf)
+        stretch_at_s = min(self.line_stretch_at_s.values(), default=math.inf)
+        y = np.concatenate((self.position_ned_m, self.velocity_ned_mps))
+        rows = np.empty((max_steps, ROW_WIDTH))
+        wind_state, noise = self.wind.kernel_state()
+        steps, status = advance_freefall(
+            y, rows, wind_state, noise, self.wind.turbulence is not None, sim.atmosphere_law, sim.ground_elevation_m,
+            self._freefall_drag_area_m2(), self.freefall_mass_kg, self._q_level(), self.heading_rad,
+            float(sim.canopy.geometry.span_m), tuple(sim.table), self.observation.airspeed_mps,
+            (pull_below_m, aad_below_m, stretch_at_s), self.step_index, self.dt_s)
+        self.wind.used_noise(steps)
+        if steps == 0:
+            return None
+        first = self.step_index + 1
+        self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
+        self.step_index += steps
+        if status == TOUCHED_DOWN:
+            self.touchdown = Touchdown(self.t_s, float(y[5]), float(math.hypot(y[3], y[4])))
+        phase, towing = self._freefall_labels()
+        block = StepBlock(first, self.dt_s, rows[:steps], phase, "none", towing,
+                          steps - 1 if status == TOUCHED_DOWN else steps, self.touchdown)
+        self.observation = block.observation(steps - 1)
+        return block
+
+    def _freefall_observation(self, wind, tau_s, load):
+        row = np.empty(ROW_WIDTH)
+        freefall_row(row, np.concatenate((self.position_ned_m, self.velocity_ned_mps)), self._q_level(), wind,
+                     self.main.atmosphere_law, self.main.ground_elevation_m, load, tau_s)
+        phase, towing = self._freefall_labels()
+        block = StepBlock(self.step_index, self.dt_s, row[None, :], phase, "none", towing,
+                          0 if self.touchdown is not None else 1, self.touchdown)
+        return block.observation(0)
 
     def _opening_observation(self, wind, tau_s, load):
         opening, simulator = self.opening, self.opening.simulator
@@ -376,3 +402,88 @@ class JumpSimulator:
                            canopy=simulator.role, load_factor=load,
                            malfunction="none" if self.malfunction is None else self.malfunction.kind,
                            inflated_share=opening.area_fraction(opening.elapsed_s))
+
+
+# The freefall's stops (advance_freefall): the next step is one at which the jumper's logic acts.
+EVENT_DUE = max(RAN, NOISE_USED, TOUCHED_DOWN, DIVERGED) + 1
+
+
+@compiled
+def freefall_rates(y, wind, drag_per_speed, tau_s):
+    """d(position, velocity)/dt, NED, of the falling jumper (module docstring): a point mass with
+    drag per unit speed drag_per_speed = rho CdA / 2m [1/m] on its velocity relative to the air."""
+    wind_ned, _ = wind_at(wind, -y[2], -y[5], tau_s)
+    v_air = (y[3] - wind_ned[0], y[4] - wind_ned[1], y[5] - wind_ned[2])
+    drag = drag_per_speed * math.sqrt(v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2])
+    return np.array([y[3], y[4], y[5], -drag * v_air[0], -drag * v_air[1], G0_MPS2 - drag * v_air[2]])
+
+
+@compiled
+def freefall_step(y, wind, rho_kgpm3, drag_area_m2, mass_kg, table_values, dt_s):
+    """(position, velocity) NED dt_s later, shape (6,): the Runge-Kutta method of the Butcher table's
+    values (the canopy's, integrator.py), density held over the step."""
+    table = ButcherTable(*table_values)
+    drag_per_speed = 0.5 * rho_kgpm3 * drag_area_m2 / mass_kg
+    stages = np.empty((table.b.shape[0], 6))
+    y_stage = np.empty(6)
+    for i in range(table.b.shape[0]):
+        stage_input(y_stage, y, dt_s, table, stages, i)
+        stages[i] = freefall_rates(y_stage, wind, drag_per_speed, table.c[i] * dt_s)
+    return combined_stages(y, dt_s, table, stages)
+
+
+@compiled
+def freefall_row(row, y, q_level, wind, atmosphere_law, ground_elevation_m, load, tau_s):
+    """Write the observation row (ROW_*) of the falling jumper at (position, velocity) y, level at its
+    heading (q_level), with the wind tau_s into the step and the air at its height."""
+    height = -y[2]
+    rho, pressure, temperature = air_values(atmosphere_law, height + ground_elevation_m)
+    wind_ned, _ = wind_at(wind, height, -y[5], tau_s)
+    c_b2n = dcm_rows(q_level)
+    v_air = matvec_transposed(c_b2n, (y[3] - wind_ned[0], y[4] - wind_ned[1], y[5] - wind_ned[2]))
+    v_frd = matvec_transposed(c_b2n, y[3:6])
+    row[0:3] = y[0:3]
+    row[3:7] = q_level
+    row[7:10] = v_frd
+    row[10:13] = 0.0
+    row[ROW_TOGGLE_LEFT], row[ROW_TOGGLE_RIGHT] = 0.0, 0.0
+    row[ROW_AIRSPEED], row[ROW_ALPHA], row[ROW_BETA] = air_angles(v_air)
+    row[ROW_STALL_FRACTION] = 0.0
+    row[19:22] = v_air
+    row[22:25] = wind_ned
+    row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature
+    row[ROW_LOAD_FACTOR] = load
+    row[29:32] = matvec(c_b2n, v_frd)
+
+
+@compiled
+def advance_freefall(y, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m, drag_area_m2, mass_kg,
+                     q_level, heading_rad, span_m, table_values, airspeed_mps, stops, step_index, dt_s):
+    """Up to len(rows) freefall steps of the jumper at (position, velocity) y, advanced in place with
+    the wind state, writing row k of step k: the wind over the step, freefall_step, touchdown (the
+    payload on the ground) and the step's observation row (freefall_row). Returns (steps taken, how it
+    ended: RAN, NOISE_USED, TOUCHED_DOWN, or EVENT_DUE before a step at which the jumper's logic acts:
+    at or below the pull altitude, below the AAD's while descending faster than AAD_DESCENT_MPS, or a
+    line stretch at its end; stops are those (pull altitude, AAD altitude, line-stretch time), -inf or
+    inf when none is armed)."""
+    pull_below_m, aad_below_m, stretch_at_s = stops
+    for k in range(rows.shape[0]):
+        height = -y[2]
+        if (height <= pull_below_m or (height < aad_below_m and y[5] > AAD_DESCENT_MPS)
+                or (step_index + k + 1) * dt_s >= stretch_at_s - 1e-9):
+            return k, EVENT_DUE
+        if turbulent and k >= noise.shape[0]:
+            return k, NOISE_USED
+        rho = air_values(atmosphere_law, height + ground_elevation_m)[0]
+        wind = advance_wind(wind_state, noise[k if turbulent else 0], height, airspeed_mps, heading_rad, span_m, dt_s)
+        y_next = freefall_step(y, wind, rho, drag_area_m2, mass_kg, table_values, dt_s)
+        load = load_factor(y[3:6], y_next[3:6], dt_s)
+        y[:] = y_next
+        touched_down = y[2] >= 0.0
+        if touched_down:
+            y[2] = 0.0
+        freefall_row(rows[k], y, q_level, wind, atmosphere_law, ground_elevation_m, load, dt_s)
+        airspeed_mps = rows[k, ROW_AIRSPEED]
+        if touched_down:
+            return k + 1, TOUCHED_DOWN
+    return rows.shape[0], RAN
