@@ -49,7 +49,6 @@ import math
 from collections import namedtuple
 from typing import NamedTuple
 
-import numpy as np
 
 from .canopy import Aerodynamics, RoundAerodynamics, StabilityDerivatives
 from .compiled import compiled
