@@ -145,14 +145,14 @@ def summarise(passes):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--against", metavar="CHECKOUT", required=True, help="an earlier release's checkout")
+    parser.add_argument("--against", metavar="CHECKOUT", help="an earlier release's checkout (without: this one alone)")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--runs", type=int, default=100)
     parser.add_argument("--full", action="store_true", help="also the whole 1,000-run sweep, once each")
     parser.add_argument("--earlier-site", metavar="DIR", help="packages only the earlier release needs")
     args = parser.parse_args()
-    checkouts = {"this": REPO, "earlier": Path(args.against).resolve()}
-    if args.earlier_site:
+    checkouts = {"this": REPO, **({"earlier": Path(args.against).resolve()} if args.against else {})}
+    if args.against and args.earlier_site:
         EXTRA_PATH[checkouts["earlier"]] = [str(Path(args.earlier_site).resolve())]
     with tempfile.TemporaryDirectory() as tmp:
         files = {"asymmetric": scenario_file(tmp, "asymmetric", "asymmetric.yaml"),
@@ -171,14 +171,12 @@ def main():
             for name, checkout in checkouts.items():
                 passes[name].append(measure(checkout, files, tmp, args.full and not passes[name]))
     figures = {name: summarise(p) for name, p in passes.items()}
-    ratios = {}
-    for name, this in figures["this"].items():
-        earlier = figures["earlier"].get(name)
-        if earlier and not name.endswith("_runs"):
-            ratios[name] = this["median"] / earlier["median"]
-    figures["this_over_earlier (medians)"] = ratios
-    figures["against"] = subprocess.run(["git", "-C", str(checkouts["earlier"]), "describe", "--always", "--tags"],
-                                        capture_output=True, text=True).stdout.strip()
+    if args.against:
+        figures["this_over_earlier (medians)"] = {
+            name: this["median"] / figures["earlier"][name]["median"] for name, this in figures["this"].items()
+            if name in figures["earlier"] and not name.endswith("_runs")}
+        figures["against"] = subprocess.run(["git", "-C", str(checkouts["earlier"]), "describe", "--always", "--tags"],
+                                            capture_output=True, text=True).stdout.strip()
     figures["goals"] = {"step in blocks": "<= 3 us", "step one a call": "<= 15 us",
                         "jump": "within 1.5x of a canopy flight's x real time", "1,000-run sweep": "< 60 s",
                         "start-up": "<= 0.5 s"}
