@@ -17,6 +17,7 @@ checkout's commands run by its own entry points with its modules first on PYTHON
 installs (0.12 imported scipy: pip install --target DIR --no-deps scipy==1.17.1), for its runs only.
 """
 import argparse
+import csv
 import json
 import os
 import statistics
@@ -111,15 +112,15 @@ def measure(checkout, files, tmp, full):
                "step_in_blocks_us (turbulence, shear)": steps[str(files["default"])]["block_us"],
                "step_one_a_call_p50_us (no turbulence)": steps[str(files["asymmetric"])]["one_a_call_p50_us"],
                "step_one_a_call_p50_us (turbulence, shear)": steps[str(files["default"])]["one_a_call_p50_us"]}
-    csv = Path(tmp) / "run.csv"
+    csv_path = Path(tmp) / "run.csv"
     figures["start_up_s (parafoil-sim-run, 0.01 s flight)"] = timed(checkout, "parafoil-sim-run", files["start_up"],
-                                                                    "--out", csv)
+                                                                    "--out", csv_path)
     figures["canopy_flight_x_real_time (300 s, whole command)"] = 300.0 / timed(
-        checkout, "parafoil-sim-run", files["canopy_300s"], "--out", csv)
-    jump_s = timed(checkout, "parafoil-sim-run", files["jump"], "--out", csv)
-    figures["jump_x_real_time (jump.yaml, whole command)"] = float(run(checkout, [
-        sys.executable, "-c", "import csv, sys; print(list(csv.DictReader(open(sys.argv[1])))[-1]['t_s'])",
-        str(csv)]).stdout) / jump_s
+        checkout, "parafoil-sim-run", files["canopy_300s"], "--out", csv_path)
+    jump_s = timed(checkout, "parafoil-sim-run", files["jump"], "--out", csv_path)
+    with open(csv_path, newline="") as stream:
+        simulated_s = float(list(csv.DictReader(stream))[-1]["t_s"])
+    figures["jump_x_real_time (jump.yaml, whole command)"] = simulated_s / jump_s
     for label, sweep in (("batch", files["sweep"]), *((("batch_full_1000", files["sweep_full"]),) if full else ())):
         out = Path(tmp) / f"out_{label}"
         wall_s = timed(checkout, "parafoil-sim-batch", sweep, "--out", out)
