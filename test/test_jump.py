@@ -85,17 +85,22 @@ def test_the_jump_goes_through_its_phases_in_order_and_lands(jump):
 
 @pytest.mark.parametrize("name, changes", [
     ("jump.yaml", {"wind_enu_mps: [0, 0, 0]": "wind_enu_mps: [3, 1, 0]\nturbulence: {intensity: light, seed: 5}"}),
-    ("cutaway_reserve.yaml", {})])
+    ("cutaway_reserve.yaml", {}),
+    ("jump.yaml", {"deploy_altitude_m: 1000, reserve_canopy: ../canopies/ra1_reserve.yaml":
+                   "deploy_altitude_m: 1000, malfunction: {kind: slider_hang_up}, aad_altitude_m: null",
+                   "wind_enu_mps: [0, 0, 0]": "wind_enu_mps: [3, 1, 0]\nturbulence: {intensity: moderate, seed: 8}"})])
 def test_a_jump_in_blocks_gives_the_same_floats_as_one_step_a_call(name, changes):
-    # The runner's and a batch's freefall blocks (jump.advance_freefall) against the node's single
-    # steps, through the turbulence's noise refills, the pull, line stretch, the opening, and for the
-    # cutaway scenario a malfunction, the cutaway and the reserve: the same states, bit for bit.
+    # The runner's and a batch's blocks (jump.advance_freefall, opening.advance_opening) against the
+    # node's single steps, through the turbulence's noise refills, the pull, line stretch, the opening
+    # and the wing model's take-over, for the cutaway scenario a malfunction, the cutaway and the
+    # reserve, and a slider hang-up that lands under its drag body: the same states, bit for bit.
     text = (CONFIG / "scenarios" / name).read_text()
     for old, new in changes.items():
         assert old in text
         text = text.replace(old, new)
     blocked, single = (run_scenario(scenario(text), block_steps=steps) for steps in (4096, 1))
     assert len(blocked) == len(single) > 3000
+    assert "deploying" in blocked.phase and blocked.landed[-1]
     np.testing.assert_array_equal(blocked.rows, single.rows)
     assert list(blocked.phase) == list(single.phase) and list(blocked.canopy) == list(single.canopy)
     assert list(blocked.malfunction) == list(single.malfunction)
@@ -154,8 +159,9 @@ def test_inflation_closed_form_the_carried_air_shares_the_impulse_and_creates_no
     sim = scenario(JUMP.read_text()).build_simulator()
     main, rho, dt = sim.main, SEA_LEVEL.rho_kgpm3, 0.01
     opening = Opening(main, np.array([0.0, 0.0, -1000.0]), np.array([0.0, 0.0, 50.0]), 0.0, 3.0, 0.3,
-                      WingTrim(main, 0.3, rho))
-    opening.aerodynamic_force_ned = lambda v_air, rho_kgpm3, fraction: np.zeros(3)
+                      WingTrim(main, 0.3, rho), flies=False)
+    # no drag: the separated flow's and the jumper's drag areas are zero, and the flow never attaches
+    opening.constants = opening.constants._replace(drag_body_cd=0.0, payload_drag_area_m2=0.0)
     m, m_zz = main.mass_props.mass_kg, main.mass_props.fluid_mass_per_rho_m3[2, 2]
     impulse_0 = opening.impulse_ned.copy()
     for k in range(1, 301):

@@ -76,12 +76,3 @@ def propagate(x, h, table, mass_props, aero, inputs):
         x_next[m] /= norm
     return x_next
 
-
-def runge_kutta_step(derivative, y, h, table):
-    """y advanced by one step h of a ButcherTable's method for dy/dt = derivative(tau, y), tau the
-    time into the step: the same method in Python, for small systems (the jumper in freefall)."""
-    stages = []
-    for i in range(len(table.b)):
-        y_stage = y + h * sum((table.a[i, j] * stages[j] for j in range(i) if table.a[i, j] != 0.0), np.zeros_like(y))
-        stages.append(derivative(table.c[i] * h, y_stage))
-    return y + h * sum(b * k for b, k in zip(table.b, stages))

@@ -45,20 +45,17 @@ from typing import Optional
 
 import numpy as np
 
-from .aerodynamics import air_angles
 from .atmosphere import G0_MPS2, air_values
 from .compiled import compiled
 from .integrator import ButcherTable, combined_stages, stage_input
 from .malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
-from .observation import (DEPLOYING, FREEFALL, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
-                          ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_WIDTH,
-                          Observation, StepBlock, Touchdown)
-from .opening import Opening, WingTrim
-from .rotation import dcm_body_to_ned, dcm_rows, heading_rad, matvec, matvec_transposed, quaternion_from_euler
-from .simulator import DIVERGED, NOISE_USED, RAN, TOUCHED_DOWN, load_factor
-from .state import OMEGA, QUATERNION, VELOCITY, make_state
-from .toggles import TogglePositions, check_toggle
-from .wind import advance_wind, wind_at, wind_ned_at
+from .observation import DEPLOYING, FREEFALL, ROW_AIRSPEED, ROW_WIDTH, StepBlock, Touchdown, point_mass_row
+from .opening import Opening, WingTrim, advance_opening, opening_row
+from .rotation import dcm_body_to_ned, heading_rad, quaternion_from_euler
+from .simulator import EVENT_DUE, NOISE_USED, RAN, TOUCHED_DOWN, load_factor
+from .state import OMEGA, QUATERNION, VELOCITY
+from .toggles import check_toggle
+from .wind import advance_wind, wind_at
 
 AAD_DESCENT_MPS = 35.0   # Cypres 2 Expert: fires below its altitude when descending faster than 35 m/s
 ACTIONS = ("deploy", "cutaway", "deploy_reserve")
@@ -126,7 +123,7 @@ class JumpSimulator:
         self.touchdown = None
         self.events = []             # (kind, detail) since the session last took them
         self.position_ned_m = np.array([north_m, east_m, -altitude_m])
-        wind_ned = wind_ned_at(self.wind.now(), altitude_m, 0.0, 0.0)
+        wind_ned = np.array(wind_at(self.wind.now(), altitude_m, 0.0, 0.0)[0])
         airspeed = self.settings.exit_airspeed_mps
         self.velocity_ned_mps = airspeed * np.array([math.cos(heading), math.sin(heading), 0.0]) + wind_ned
         self.observation = self._freefall_observation(self.wind.now(), 0.0, 1.0)
@@ -210,10 +207,12 @@ class JumpSimulator:
     def advance(self, commands):
         """Steps as ParafoilSimulator.advance takes them: the flying canopy's; in freefall, a block
         up to the next step at which the jumper's own logic acts (the pull altitude, the AAD, a line
-        stretch: that step is taken on its own); one step at a time in the opening."""
+        stretch: that step is taken on its own); in the opening, a block up to the step at which the
+        wing model takes over, taken on its own."""
         if self.flying is None:
-            if self.opening is None and self.touchdown is None and len(commands) > 1:
-                block = self._freefall_block(len(commands))
+            if self.touchdown is None and len(commands) > 1:
+                block = (self._freefall_block(len(commands)) if self.opening is None
+                         else self._opening_block(len(commands)))
                 if block is not None:
                     return block
             return StepBlock.of(self.step(*commands[0]), self.dt_s)
@@ -310,7 +309,7 @@ class JumpSimulator:
                               simulator.canopy.geometry.span_m, dt)
         load = opening.step(wind, air.rho_kgpm3, dt)
         self.step_index += 1
-        if (opening.position_ned_m + opening.payload_offset_ned_m())[2] >= 0.0:
+        if opening.landed:
             v = opening.velocity_ned_mps
             self.touchdown = Touchdown(self.t_s, float(v[2]), float(math.hypot(v[0], v[1])))
         elif opening.flying:
@@ -388,24 +387,37 @@ class JumpSimulator:
 
     def _opening_observation(self, wind, tau_s, load):
         opening, simulator = self.opening, self.opening.simulator
-        air = simulator.atmosphere(opening.height_m + simulator.ground_elevation_m)
-        velocity = np.zeros(3) if self.touchdown is not None else opening.velocity_ned_mps
-        wind_ned = wind_ned_at(wind, opening.height_m, -velocity[2], tau_s)
-        q_b2n = opening.attitude()
-        c_b2n = dcm_body_to_ned(q_b2n)
-        v_air = c_b2n.T @ (velocity - wind_ned)
-        airspeed, alpha, beta = air_angles(v_air)
-        x = make_state(opening.position_ned_m, q_b2n, c_b2n.T @ velocity, np.zeros(3))
-        return Observation(self.step_index, self.t_s, x, TogglePositions(0.0, 0.0), airspeed, alpha, beta,
-                           1.0 - opening.attached, v_air, wind_ned, air.rho_kgpm3, air.pressure_pa,
-                           air.temperature_k, self.touchdown is not None, self.touchdown, phase=DEPLOYING,
-                           canopy=simulator.role, load_factor=load,
-                           malfunction="none" if self.malfunction is None else self.malfunction.kind,
-                           inflated_share=opening.area_fraction(opening.elapsed_s))
+        row = np.empty(ROW_WIDTH)
+        opening_row(row, opening.state, opening.constants, wind, simulator.atmosphere_law, simulator.ground_elevation_m,
+                    load, self.touchdown is not None, tau_s)
+        return self._opening_block_of(self.step_index, row[None, :], 0 if self.touchdown is not None else 1).observation(0)
 
+    def _opening_block_of(self, first_step_index, rows, landed_from):
+        malfunction = "none" if self.malfunction is None else self.malfunction.kind
+        return StepBlock(first_step_index, self.dt_s, rows, DEPLOYING, self.opening.simulator.role, malfunction,
+                         landed_from, self.touchdown)
 
-# The freefall's stops (advance_freefall): the next step is one at which the jumper's logic acts.
-EVENT_DUE = max(RAN, NOISE_USED, TOUCHED_DOWN, DIVERGED) + 1
+    def _opening_block(self, max_steps):
+        """Up to max_steps opening steps in one compiled call (opening.advance_opening), stopping before
+        the step at which the wing model takes over; None when that is the next step."""
+        opening, simulator = self.opening, self.opening.simulator
+        rows = np.empty((max_steps, ROW_WIDTH))
+        wind_state, noise = self.wind.kernel_state()
+        steps, status = advance_opening(
+            opening.state, tuple(opening.constants), rows, wind_state, noise, self.wind.turbulence is not None,
+            simulator.atmosphere_law, simulator.ground_elevation_m, float(simulator.canopy.geometry.span_m),
+            tuple(simulator.table), self.observation.airspeed_mps, self.dt_s)
+        self.wind.used_noise(steps)
+        if steps == 0:
+            return None
+        first = self.step_index + 1
+        self.step_index += steps
+        if status == TOUCHED_DOWN:
+            v = opening.velocity_ned_mps
+            self.touchdown = Touchdown(self.t_s, float(v[2]), float(math.hypot(v[0], v[1])))
+        block = self._opening_block_of(first, rows[:steps], steps - 1 if status == TOUCHED_DOWN else steps)
+        self.observation = block.observation(steps - 1)
+        return block
 
 
 @compiled
@@ -435,25 +447,8 @@ def freefall_step(y, wind, rho_kgpm3, drag_area_m2, mass_kg, table_values, dt_s)
 @compiled
 def freefall_row(row, y, q_level, wind, atmosphere_law, ground_elevation_m, load, tau_s):
     """Write the observation row (ROW_*) of the falling jumper at (position, velocity) y, level at its
-    heading (q_level), with the wind tau_s into the step and the air at its height."""
-    height = -y[2]
-    rho, pressure, temperature = air_values(atmosphere_law, height + ground_elevation_m)
-    wind_ned, _ = wind_at(wind, height, -y[5], tau_s)
-    c_b2n = dcm_rows(q_level)
-    v_air = matvec_transposed(c_b2n, (y[3] - wind_ned[0], y[4] - wind_ned[1], y[5] - wind_ned[2]))
-    v_frd = matvec_transposed(c_b2n, y[3:6])
-    row[0:3] = y[0:3]
-    row[3:7] = q_level
-    row[7:10] = v_frd
-    row[10:13] = 0.0
-    row[ROW_TOGGLE_LEFT], row[ROW_TOGGLE_RIGHT] = 0.0, 0.0
-    row[ROW_AIRSPEED], row[ROW_ALPHA], row[ROW_BETA] = air_angles(v_air)
-    row[ROW_STALL_FRACTION] = 0.0
-    row[19:22] = v_air
-    row[22:25] = wind_ned
-    row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature
-    row[ROW_LOAD_FACTOR] = load
-    row[29:32] = matvec(c_b2n, v_frd)
+    heading (q_level): no canopy overhead, no stall."""
+    point_mass_row(row, y[0:3], y[3:6], q_level, wind, atmosphere_law, ground_elevation_m, load, 0.0, 1.0, tau_s)
 
 
 @compiled

@@ -10,9 +10,13 @@ from typing import Optional
 
 import numpy as np
 
-from .rotation import dcm_body_to_ned, euler_from_quaternion, matvec
+from .aerodynamics import air_angles
+from .atmosphere import air_values
+from .compiled import compiled
+from .rotation import dcm_body_to_ned, dcm_rows, euler_from_quaternion, matvec, matvec_transposed, sub
 from .state import QUATERNION, VELOCITY
 from .toggles import TogglePositions
+from .wind import wind_at
 
 # The phases of a run before it lands (jump.py has the first two).
 FREEFALL, DEPLOYING, FLYING = "freefall", "deploying", "flying"
@@ -24,7 +28,8 @@ ROW_V_AIR = slice(19, 22)
 ROW_WIND = slice(22, 25)
 ROW_RHO, ROW_PRESSURE, ROW_TEMPERATURE, ROW_LOAD_FACTOR = range(25, 29)
 ROW_VELOCITY_NED = slice(29, 32)   # the c.g.'s over the ground, NED (of x, for outputs)
-ROW_WIDTH = 32
+ROW_INFLATED_SHARE = 32            # Observation.inflated_share
+ROW_WIDTH = 33
 
 
 @dataclass(frozen=True)
@@ -77,7 +82,7 @@ class Observation:
         return np.concatenate((self.x, [self.toggles.left, self.toggles.right, self.airspeed_mps, self.alpha_rad,
                                         self.beta_rad, self.stall_fraction], self.v_air_frd_mps, self.wind_ned_mps,
                                [self.rho_kgpm3, self.pressure_pa, self.temperature_k, self.load_factor],
-                               self.velocity_ned_mps))
+                               self.velocity_ned_mps, [self.inflated_share]))
 
 
 @dataclass(frozen=True)
@@ -93,14 +98,12 @@ class StepBlock:
     malfunction: str
     landed_from: int
     touchdown: Optional[Touchdown] = None
-    inflated_share: float = 1.0    # the canopy's (Observation.inflated_share): a block of more than one step flies
 
     @classmethod
     def of(cls, observation, dt_s):
         """The one-step block of an Observation."""
         return cls(observation.step_index, dt_s, observation.row()[None, :], observation.phase, observation.canopy,
-                   observation.malfunction, 0 if observation.landed else 1, observation.touchdown,
-                   observation.inflated_share)
+                   observation.malfunction, 0 if observation.landed else 1, observation.touchdown)
 
     def __len__(self):
         return len(self.rows)
@@ -121,7 +124,7 @@ class StepBlock:
                            values[ROW_STALL_FRACTION], row[ROW_V_AIR].copy(), row[ROW_WIND].copy(),
                            values[ROW_RHO], values[ROW_PRESSURE], values[ROW_TEMPERATURE], landed,
                            self.touchdown if landed else None, self.phase, self.canopy,
-                           values[ROW_LOAD_FACTOR], self.malfunction, self.inflated_share)
+                           values[ROW_LOAD_FACTOR], self.malfunction, values[ROW_INFLATED_SHARE])
 
 
 class Flight:
@@ -137,7 +140,8 @@ class Flight:
         self.t_s = np.concatenate([block.t_s for block in self.blocks])
         self._starts = np.cumsum([0] + [len(block) for block in self.blocks])
         self.landed = np.concatenate([np.arange(len(block)) >= block.landed_from for block in self.blocks])
-        for name in ("phase", "canopy", "malfunction", "inflated_share"):
+        self.inflated_share = self.rows[:, ROW_INFLATED_SHARE]
+        for name in ("phase", "canopy", "malfunction"):
             setattr(self, name, np.concatenate([np.full(len(block), getattr(block, name)) for block in self.blocks]))
 
     @classmethod
@@ -160,3 +164,30 @@ class Flight:
         for block in self.blocks:
             for i in range(len(block)):
                 yield block.observation(i)
+
+
+@compiled
+def point_mass_row(row, position_ned_m, velocity_ned_mps, q_b2n, wind, atmosphere_law, ground_elevation_m, load,
+                   stall_fraction, inflated_share, tau_s):
+    """Write the row (ROW_*) of a body moving as a point mass (the jumper in freefall, a canopy opening:
+    no rotation, toggles up) at attitude q_b2n, with the wind tau_s into the step and the air at its
+    height."""
+    height = -position_ned_m[2]
+    rho, pressure, temperature = air_values(atmosphere_law, height + ground_elevation_m)
+    wind_ned, _ = wind_at(wind, height, -velocity_ned_mps[2], tau_s)
+    c_b2n = dcm_rows(q_b2n)
+    v_air = matvec_transposed(c_b2n, sub(velocity_ned_mps, wind_ned))
+    v_frd = matvec_transposed(c_b2n, velocity_ned_mps)
+    row[0:3] = position_ned_m
+    row[3:7] = q_b2n
+    row[7:10] = v_frd
+    row[10:13] = 0.0
+    row[ROW_TOGGLE_LEFT], row[ROW_TOGGLE_RIGHT] = 0.0, 0.0
+    row[ROW_AIRSPEED], row[ROW_ALPHA], row[ROW_BETA] = air_angles(v_air)
+    row[ROW_STALL_FRACTION] = stall_fraction
+    row[19:22] = v_air
+    row[22:25] = wind_ned
+    row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature
+    row[ROW_LOAD_FACTOR] = load
+    row[29:32] = matvec(c_b2n, v_frd)
+    row[ROW_INFLATED_SHARE] = inflated_share

@@ -34,19 +34,33 @@ is solved so that the impulse of body and carried air is unchanged.
 
 The attitude is held over a step (zero-order hold, as the stepper holds its inputs), and so is the
 air density: the fluid mass changes with density between steps as the wing model's does.
+
+The step is compiled (opening_step) and carried in one array (Opening.state, OPENING_*); the jump
+takes the opening in blocks (advance_opening) that end at the step the wing model takes over, which
+is taken on its own, so a jump gives the same floats however its steps are taken.
 """
 import math
+from typing import NamedTuple
 
 import numpy as np
 
-from .atmosphere import G0_MPS2
-from .integrator import CLASSIC_RK4, runge_kutta_step
-from .rotation import dcm_body_to_ned, quaternion_from_euler
-from .simulator import load_factor, trim_glide
-from .wind import wind_ned_at
+from .atmosphere import G0_MPS2, air_values
+from .compiled import compiled
+from .integrator import ButcherTable, combined_stages, stage_input
+from .observation import ROW_AIRSPEED, point_mass_row
+from .rotation import cross, dcm_rows, dot, matvec, matvec_transposed, quaternion_from_euler, scale, sub
+from .simulator import EVENT_DUE, NOISE_USED, RAN, TOUCHED_DOWN, load_factor, trim_glide
+from .wind import WIND_SNAPSHOT, advance_wind, restore_wind, save_wind, wind_at
 
 HANDOVER_ATTACHED = 0.95   # attached share of the flow at which the wing model takes over
 MIN_LAG_AIRSPEED_MPS = 0.5  # the lag's c / V at no less than this, as the stall model's
+
+# What an opening carries from step to step (Opening.state): the c.g. and the impulse of body and
+# carried air, NED; the c.g.'s velocity and the wind at it as the last step ended; the time since line
+# stretch, the attached share of the flow and the pitch angle held over the next step.
+OPENING_POSITION, OPENING_IMPULSE, OPENING_VELOCITY, OPENING_WIND = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
+OPENING_ELAPSED, OPENING_ATTACHED, OPENING_PITCH = 12, 13, 14
+OPENING_WIDTH = 15
 
 
 class WingTrim:
@@ -65,21 +79,213 @@ class WingTrim:
         self.CL = weight * math.cos(gamma) / q_s      # normal to it
 
 
+class OpeningConstants(NamedTuple):
+    """What stays fixed through one opening, for the compiled step (its values cross the call as a
+    plain tuple, as the canopy's do: simulator.advance_canopy)."""
+
+    mass_kg: float
+    fluid_mass_per_rho_m3: np.ndarray   # (3, 3), body axes: the wing's apparent mass and enclosed air
+    r_payload_from_cg_m: np.ndarray     # (3,), FRD
+    heading_rad: float
+    inflation_s: float
+    area_limit: float                   # the share of the area the canopy can inflate to
+    flies: bool                         # False when the flow never attaches (a slider hang-up)
+    drag_body_cd: float                 # separated-flow drag at the stowed brake setting
+    payload_drag_area_m2: float         # CD S of the jumper
+    lag_chords: float                   # reattachment lag, in chord transit times
+    chord_m: float
+    area_m2: float
+    trim_alpha_rad: float               # WingTrim's
+    trim_cd: float
+    trim_cl: float
+
+
+@compiled
+def area_fraction(constants, elapsed_s):
+    """Inflated share f of the canopy's area elapsed_s after line stretch."""
+    if constants.inflation_s <= 0.0:
+        return constants.area_limit
+    return min(constants.area_limit, (elapsed_s / constants.inflation_s) ** 2)
+
+
+@compiled
+def opening_attitude(constants, pitch_rad):
+    """q body FRD -> NED: level in roll, at the heading, at pitch_rad."""
+    return quaternion_from_euler(0.0, pitch_rad, constants.heading_rad)
+
+
+@compiled
 def path_angle_rad(v_air_ned, heading_rad):
     """Flight-path angle of the relative wind in the vertical plane of the heading (-pi/2: falling)."""
     along = v_air_ned[0] * math.cos(heading_rad) + v_air_ned[1] * math.sin(heading_rad)
     return math.atan2(-v_air_ned[2], along)
 
 
+@compiled
 def lift_direction_ned(v_air_ned, heading_rad):
     """Unit normal to the relative wind in the heading's vertical plane, toward the heading when falling
-    and up when gliding: the lift of a wing flying that way."""
-    speed = math.sqrt(float(v_air_ned @ v_air_ned))
+    and up when gliding: the lift of a wing flying that way (a tuple)."""
+    speed = math.sqrt(dot(v_air_ned, v_air_ned))
     if speed <= 1e-9:
-        return np.zeros(3)
+        return (0.0, 0.0, 0.0)
     along = (v_air_ned[0] * math.cos(heading_rad) + v_air_ned[1] * math.sin(heading_rad)) / speed
     down = v_air_ned[2] / speed
-    return np.array([down * math.cos(heading_rad), down * math.sin(heading_rad), -along])
+    return (down * math.cos(heading_rad), down * math.sin(heading_rad), -along)
+
+
+@compiled
+def pitch_rad_of(constants, attached, v_air_ned):
+    """The pitch that lays the lines along the relative wind while the flow is separated and reaches the
+    wing's trim angle of attack as it attaches."""
+    blend = min(1.0, attached / HANDOVER_ATTACHED)
+    alpha = constants.trim_alpha_rad + (1.0 - blend) * (0.5 * math.pi - constants.trim_alpha_rad)
+    return path_angle_rad(v_air_ned, constants.heading_rad) + alpha
+
+
+@compiled
+def fluid_mass_ned(constants, q_b2n, rho_kgpm3, fraction):
+    """The carried air's mass tensor in NED, rho f^(3/2) C M C' (rows of a tuple)."""
+    c_b2n = dcm_rows(q_b2n)
+    per_rho = constants.fluid_mass_per_rho_m3
+    s = rho_kgpm3 * fraction ** 1.5
+    return (scale(s, matvec(c_b2n, matvec_transposed(per_rho, c_b2n[0]))),
+            scale(s, matvec(c_b2n, matvec_transposed(per_rho, c_b2n[1]))),
+            scale(s, matvec(c_b2n, matvec_transposed(per_rho, c_b2n[2]))))
+
+
+@compiled
+def impulse_of(constants, q_b2n, velocity_ned, wind_ned, rho_kgpm3, fraction):
+    """Pi = m v + M (v - w) [N s], NED."""
+    carried = matvec(fluid_mass_ned(constants, q_b2n, rho_kgpm3, fraction), sub(velocity_ned, wind_ned))
+    m = constants.mass_kg
+    return (m * velocity_ned[0] + carried[0], m * velocity_ned[1] + carried[1], m * velocity_ned[2] + carried[2])
+
+
+@compiled
+def velocity_of(constants, q_b2n, impulse_ned, wind_ned, rho_kgpm3, fraction):
+    """v = w + (m 1 + M)^-1 (Pi - m w), NED: the 3x3 system solved by Cramer's rule (its inverse's
+    columns are the cross products of its rows over the determinant)."""
+    m = constants.mass_kg
+    fluid = fluid_mass_ned(constants, q_b2n, rho_kgpm3, fraction)
+    r0 = (m + fluid[0][0], fluid[0][1], fluid[0][2])
+    r1 = (fluid[1][0], m + fluid[1][1], fluid[1][2])
+    r2 = (fluid[2][0], fluid[2][1], m + fluid[2][2])
+    b = sub(impulse_ned, scale(m, wind_ned))
+    c12, c20, c01 = cross(r1, r2), cross(r2, r0), cross(r0, r1)
+    det = dot(r0, c12)
+    return (wind_ned[0] + (b[0] * c12[0] + b[1] * c20[0] + b[2] * c01[0]) / det,
+            wind_ned[1] + (b[0] * c12[1] + b[1] * c20[1] + b[2] * c01[1]) / det,
+            wind_ned[2] + (b[0] * c12[2] + b[1] * c20[2] + b[2] * c01[2]) / det)
+
+
+@compiled
+def aerodynamic_force_ned(constants, attached, v_air_ned, rho_kgpm3, fraction):
+    """Drag body blended into the flying wing by the attached share a (module docstring) [N]."""
+    speed = math.sqrt(dot(v_air_ned, v_air_ned))
+    area, a = constants.area_m2, attached
+    drag_area = ((1.0 - a) * (fraction * area * constants.drag_body_cd + constants.payload_drag_area_m2)
+                 + a * area * constants.trim_cd)
+    half_rho_v = 0.5 * rho_kgpm3 * speed
+    lift = scale(a * half_rho_v * speed * area * constants.trim_cl, lift_direction_ned(v_air_ned, constants.heading_rad))
+    return (-half_rho_v * drag_area * v_air_ned[0] + lift[0], -half_rho_v * drag_area * v_air_ned[1] + lift[1],
+            -half_rho_v * drag_area * v_air_ned[2] + lift[2])
+
+
+@compiled
+def opening_rates(y, constants, q_b2n, attached, wind, rho_kgpm3, fraction, climb_rate_mps, tau_s):
+    """d(position, impulse)/dt, NED: the c.g.'s velocity, and the weight and aerodynamic force; the
+    climb rate in the wind's shear term is the c.g.'s as the step began (held)."""
+    wind_ned, _ = wind_at(wind, -y[2], climb_rate_mps, tau_s)
+    velocity = velocity_of(constants, q_b2n, y[3:6], wind_ned, rho_kgpm3, fraction)
+    force = aerodynamic_force_ned(constants, attached, sub(velocity, wind_ned), rho_kgpm3, fraction)
+    return np.array([velocity[0], velocity[1], velocity[2], force[0], force[1],
+                     constants.mass_kg * G0_MPS2 + force[2]])
+
+
+@compiled
+def opening_step(state, constants, wind, rho_kgpm3, table, dt_s):
+    """Advance an opening's state (OPENING_*) in place by dt_s in the wind of the step at density
+    rho_kgpm3, attitude held (the Runge-Kutta method of a ButcherTable); returns the step's load
+    factor. After the step the flow attaches in its lag once the canopy is inflated, the pitch follows
+    the new relative wind and the velocity is that of the impulse at the new attitude."""
+    start_s = state[OPENING_ELAPSED]
+    attached = state[OPENING_ATTACHED]
+    q_held = opening_attitude(constants, state[OPENING_PITCH])
+    climb_rate_mps = -state[8]
+    v_before = (state[6], state[7], state[8])
+    y = state[0:6].copy()
+    stages = np.empty((table.b.shape[0], 6))
+    y_stage = np.empty(6)
+    for i in range(table.b.shape[0]):
+        stage_input(y_stage, y, dt_s, table, stages, i)
+        tau_s = table.c[i] * dt_s
+        stages[i] = opening_rates(y_stage, constants, q_held, attached, wind, rho_kgpm3,
+                                  area_fraction(constants, start_s + tau_s), climb_rate_mps, tau_s)
+    state[0:6] = combined_stages(y, dt_s, table, stages)
+    elapsed_s = start_s + dt_s
+    state[OPENING_ELAPSED] = elapsed_s
+    fraction = area_fraction(constants, elapsed_s)
+    wind_ned, _ = wind_at(wind, -state[2], climb_rate_mps, dt_s)
+    state[9:12] = wind_ned
+    v_air = sub(velocity_of(constants, q_held, state[3:6], wind_ned, rho_kgpm3, fraction), wind_ned)
+    if constants.flies and fraction >= constants.area_limit:
+        speed = max(math.sqrt(dot(v_air, v_air)), MIN_LAG_AIRSPEED_MPS)
+        time_constant_s = constants.lag_chords * constants.chord_m / speed
+        state[OPENING_ATTACHED] = 1.0 - (1.0 - attached) * math.exp(-dt_s / time_constant_s)
+    state[OPENING_PITCH] = pitch_rad_of(constants, state[OPENING_ATTACHED], v_air)
+    velocity = velocity_of(constants, opening_attitude(constants, state[OPENING_PITCH]), state[3:6], wind_ned,
+                           rho_kgpm3, fraction)
+    state[6:9] = velocity
+    return load_factor(v_before, velocity, dt_s)
+
+
+@compiled
+def payload_down_m(state, constants):
+    """NED down coordinate of the jumper under an opening canopy [m]."""
+    c_b2n = dcm_rows(opening_attitude(constants, state[OPENING_PITCH]))
+    return state[2] + dot(c_b2n[2], constants.r_payload_from_cg_m)
+
+
+@compiled
+def opening_row(row, state, constants, wind, atmosphere_law, ground_elevation_m, load, landed, tau_s):
+    """Write an opening's observation row (ROW_*): its attitude, the separated share of its flow as the
+    stall fraction, its inflated share; at rest once landed."""
+    velocity = (0.0, 0.0, 0.0) if landed else (state[6], state[7], state[8])
+    point_mass_row(row, state[0:3], velocity, opening_attitude(constants, state[OPENING_PITCH]), wind,
+                   atmosphere_law, ground_elevation_m, load, 1.0 - state[OPENING_ATTACHED],
+                   area_fraction(constants, state[OPENING_ELAPSED]), tau_s)
+
+
+@compiled
+def advance_opening(state, constant_values, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m,
+                    span_m, table_values, airspeed_mps, dt_s):
+    """Up to len(rows) steps of an opening, its state (OPENING_*) and the wind state advanced in place,
+    writing row k of step k: the wind over the step, opening_step, touchdown (the jumper on the
+    ground) and the step's row. Returns (steps taken, how it ended: RAN, NOISE_USED, TOUCHED_DOWN, or
+    EVENT_DUE before the step after which the flow is attached enough for the wing model to take over:
+    that step is taken back, the wind's with it, to be taken on its own)."""
+    constants, table = OpeningConstants(*constant_values), ButcherTable(*table_values)
+    saved_state, saved_wind = np.empty(OPENING_WIDTH), np.empty(WIND_SNAPSHOT)
+    for k in range(rows.shape[0]):
+        if turbulent and k >= noise.shape[0]:
+            return k, NOISE_USED
+        saved_state[:] = state
+        save_wind(wind_state, saved_wind)
+        height = -state[2]
+        rho = air_values(atmosphere_law, height + ground_elevation_m)[0]
+        wind = advance_wind(wind_state, noise[k if turbulent else 0], height, airspeed_mps, constants.heading_rad,
+                            span_m, dt_s)
+        load = opening_step(state, constants, wind, rho, table, dt_s)
+        if payload_down_m(state, constants) >= 0.0:
+            opening_row(rows[k], state, constants, wind, atmosphere_law, ground_elevation_m, load, True, dt_s)
+            return k + 1, TOUCHED_DOWN
+        if state[OPENING_ATTACHED] >= HANDOVER_ATTACHED:
+            state[:] = saved_state
+            restore_wind(wind_state, saved_wind)
+            return k, EVENT_DUE
+        opening_row(rows[k], state, constants, wind, atmosphere_law, ground_elevation_m, load, False, dt_s)
+        airspeed_mps = rows[k, ROW_AIRSPEED]
+    return rows.shape[0], RAN
 
 
 class Opening:
@@ -94,112 +300,77 @@ class Opening:
     def __init__(self, simulator, payload_ned_m, velocity_ned_mps, heading_rad, inflation_s, stowed_brake,
                  wing_trim, area_limit=1.0, flies=True):
         self.simulator = simulator
-        self.heading_rad = heading_rad
-        self.inflation_s = float(inflation_s)
-        self.area_limit = float(area_limit)
-        self.flies = flies
-        self.trim = wing_trim
-        aero, stall = simulator.aero, simulator.canopy.stall
-        self.drag_body_cd = stall.CD_post_stall + stall.CD_post_stall_delta_s * stowed_brake
-        self.payload_drag_area_m2 = aero.payload_drag_area_m2 * aero.payload_drag_coefficient
-        self.lag_chords = stall.reattachment_lag_chords
-        self.elapsed_s = 0.0
-        self.attached = 0.0
-        self.velocity_ned_mps = np.array(velocity_ned_mps, dtype=float)
-        self.wind_ned_mps = np.zeros(3)  # at the c.g. as the last step ended
-        self.pitch_rad = self._pitch(self.velocity_ned_mps)  # the wind at line stretch is the jumper's: no gust yet
-        self.position_ned_m = np.asarray(payload_ned_m, dtype=float) - self.payload_offset_ned_m()
+        aero, stall, props = simulator.aero, simulator.canopy.stall, simulator.mass_props
+        self.constants = OpeningConstants(
+            props.mass_kg, props.fluid_mass_per_rho_m3, props.r_payload_from_cg_m, float(heading_rad),
+            float(inflation_s), float(area_limit), bool(flies),
+            stall.CD_post_stall + stall.CD_post_stall_delta_s * stowed_brake,
+            aero.payload_drag_area_m2 * aero.payload_drag_coefficient, stall.reattachment_lag_chords, aero.chord_m,
+            aero.area_m2, wing_trim.alpha_rad, wing_trim.CD, wing_trim.CL)
+        velocity = np.asarray(velocity_ned_mps, dtype=float)
+        state = self.state = np.zeros(OPENING_WIDTH)
+        state[OPENING_VELOCITY] = velocity
+        # the wind at line stretch is the jumper's: no gust yet
+        state[OPENING_PITCH] = pitch_rad_of(self.constants, 0.0, velocity)
+        state[OPENING_POSITION] = np.asarray(payload_ned_m, dtype=float) - self.payload_offset_ned_m()
         rho = simulator.atmosphere(self.height_m + simulator.ground_elevation_m).rho_kgpm3
-        self.impulse_ned = self._impulse(self.velocity_ned_mps, np.zeros(3), rho, self.area_fraction(0.0))
+        state[OPENING_IMPULSE] = impulse_of(self.constants, self.attitude(), velocity, np.zeros(3), rho,
+                                            area_fraction(self.constants, 0.0))
 
     # -- what the opening has reached --------------------------------------------------------
     @property
-    def height_m(self):
-        return -float(self.position_ned_m[2])
-
-    def area_fraction(self, elapsed_s):
-        """Inflated share f of the canopy's area elapsed_s after line stretch."""
-        if self.inflation_s <= 0.0:
-            return self.area_limit
-        return min(self.area_limit, (elapsed_s / self.inflation_s) ** 2)
+    def position_ned_m(self):
+        return self.state[OPENING_POSITION].copy()
 
     @property
-    def inflated(self):
-        return self.area_fraction(self.elapsed_s) >= self.area_limit
+    def impulse_ned(self):
+        return self.state[OPENING_IMPULSE].copy()
+
+    @property
+    def velocity_ned_mps(self):
+        return self.state[OPENING_VELOCITY].copy()
+
+    @property
+    def wind_ned_mps(self):
+        """At the c.g. as the last step ended."""
+        return self.state[OPENING_WIND].copy()
+
+    @property
+    def elapsed_s(self):
+        return float(self.state[OPENING_ELAPSED])
+
+    @property
+    def attached(self):
+        return float(self.state[OPENING_ATTACHED])
+
+    @property
+    def height_m(self):
+        return -float(self.state[2])
+
+    @property
+    def inflated_share(self):
+        return area_fraction(self.constants, self.elapsed_s)
 
     @property
     def flying(self):
         """The flow has attached enough for the wing model to take over."""
         return self.attached >= HANDOVER_ATTACHED
 
+    @property
+    def landed(self):
+        return payload_down_m(self.state, self.constants) >= 0.0
+
     def attitude(self):
         """q body FRD -> NED: level in roll, at the heading, pitched so that the lines lie along the
         relative wind while the flow is separated and at the wing's trim angle once it flies."""
-        return quaternion_from_euler(0.0, self.pitch_rad, self.heading_rad)
+        return opening_attitude(self.constants, float(self.state[OPENING_PITCH]))
 
     def payload_offset_ned_m(self):
         """From the c.g. to the jumper, NED [m]."""
-        return dcm_body_to_ned(self.attitude()) @ self.simulator.mass_props.r_payload_from_cg_m
-
-    def _pitch(self, v_air_ned):
-        blend = min(1.0, self.attached / HANDOVER_ATTACHED)
-        alpha = self.trim.alpha_rad + (1.0 - blend) * (0.5 * math.pi - self.trim.alpha_rad)
-        return path_angle_rad(v_air_ned, self.heading_rad) + alpha
-
-    def _fluid_mass_ned(self, rho_kgpm3, fraction):
-        c_b2n = dcm_body_to_ned(self.attitude())
-        per_rho = self.simulator.mass_props.fluid_mass_per_rho_m3
-        return (rho_kgpm3 * fraction ** 1.5) * (c_b2n @ per_rho @ c_b2n.T)
-
-    def _impulse(self, velocity_ned, wind_ned, rho_kgpm3, fraction):
-        mass = self.simulator.mass_props.mass_kg
-        return mass * velocity_ned + self._fluid_mass_ned(rho_kgpm3, fraction) @ (velocity_ned - wind_ned)
-
-    def _velocity(self, impulse_ned, wind_ned, rho_kgpm3, fraction):
-        mass = self.simulator.mass_props.mass_kg
-        total = mass * np.eye(3) + self._fluid_mass_ned(rho_kgpm3, fraction)
-        return wind_ned + np.linalg.solve(total, impulse_ned - mass * wind_ned)
-
-    def aerodynamic_force_ned(self, v_air_ned, rho_kgpm3, fraction):
-        """Drag body blended into the flying wing by the attached share (module docstring) [N]."""
-        speed = math.sqrt(float(v_air_ned @ v_air_ned))
-        area = self.simulator.aero.area_m2
-        a = self.attached
-        drag_area = (1.0 - a) * (fraction * area * self.drag_body_cd + self.payload_drag_area_m2) + a * area * self.trim.CD
-        half_rho_v = 0.5 * rho_kgpm3 * speed
-        lift = (a * half_rho_v * speed * area * self.trim.CL) * lift_direction_ned(v_air_ned, self.heading_rad)
-        return -half_rho_v * drag_area * v_air_ned + lift
+        return np.array(matvec(dcm_rows(self.attitude()), self.constants.r_payload_from_cg_m))
 
     # -- a step ----------------------------------------------------------------------------------
     def step(self, wind, rho_kgpm3, dt_s):
         """Advance dt_s in the wind of the step (wind.WindStep) at density rho_kgpm3 (held over the
         step); returns the load factor of the step."""
-        mass = self.simulator.mass_props.mass_kg
-        gravity = np.array([0.0, 0.0, mass * G0_MPS2])
-        start_s = self.elapsed_s
-
-        def derivative(tau_s, y):
-            position, impulse = y[:3], y[3:]
-            fraction = self.area_fraction(start_s + tau_s)
-            # the climb rate in the wind's shear term: of the c.g. as the step began (held)
-            wind_ned = wind_ned_at(wind, -position[2], -self.velocity_ned_mps[2], tau_s)
-            velocity = self._velocity(impulse, wind_ned, rho_kgpm3, fraction)
-            return np.concatenate((velocity, gravity + self.aerodynamic_force_ned(velocity - wind_ned, rho_kgpm3,
-                                                                                  fraction)))
-
-        v_before = self.velocity_ned_mps
-        y = runge_kutta_step(derivative, np.concatenate((self.position_ned_m, self.impulse_ned)), dt_s, CLASSIC_RK4)
-        self.position_ned_m, self.impulse_ned = y[:3], y[3:]
-        self.elapsed_s = start_s + dt_s
-        wind_ned = wind_ned_at(wind, self.height_m, -v_before[2], dt_s)
-        self.wind_ned_mps = wind_ned
-        self.velocity_ned_mps = self._velocity(self.impulse_ned, wind_ned, rho_kgpm3,
-                                               self.area_fraction(self.elapsed_s))
-        v_air = self.velocity_ned_mps - wind_ned
-        if self.flies and self.inflated:
-            speed = max(math.sqrt(float(v_air @ v_air)), MIN_LAG_AIRSPEED_MPS)
-            time_constant_s = self.lag_chords * self.simulator.aero.chord_m / speed
-            self.attached = 1.0 - (1.0 - self.attached) * math.exp(-dt_s / time_constant_s)
-        self.pitch_rad = self._pitch(v_air)
-        self.velocity_ned_mps = self._velocity(self.impulse_ned, wind_ned, rho_kgpm3, self.area_fraction(self.elapsed_s))
-        return load_factor(v_before, self.velocity_ned_mps, dt_s)
+        return opening_step(self.state, self.constants, wind, rho_kgpm3, self.simulator.table, dt_s)

@@ -40,6 +40,7 @@ def quaternion_rate(q_b2n, omega_b2n_frd):
             0.5 * (w * r + x * q - y * p))
 
 
+@compiled
 def quaternion_from_euler(roll_rad, pitch_rad, yaw_rad):
     """Unit quaternion for the aerospace 3-2-1 sequence (yaw about down, then pitch, then roll)."""
     cr, sr = math.cos(0.5 * roll_rad), math.sin(0.5 * roll_rad)

@@ -32,9 +32,9 @@ from .equations_of_motion import (StepInputs, air_data, form_generalized_mass, g
                                   step_inputs)
 from .integrator import CLASSIC_RK4, ButcherTable, propagate
 from .mass_properties import MassProperties, system_mass_properties
-from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_PRESSURE,
-                          ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_WIDTH,
-                          ROW_X, Observation, StepBlock, Touchdown)
+from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_INFLATED_SHARE, ROW_LOAD_FACTOR,
+                          ROW_PRESSURE, ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT,
+                          ROW_TOGGLE_RIGHT, ROW_WIDTH, ROW_X, Observation, StepBlock, Touchdown)
 from .rotation import dcm_body_to_ned, dcm_rows, heading_of, matvec, point_down_m, quaternion_from_euler
 from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
@@ -257,9 +257,10 @@ class ParafoilSimulator:
             c = self.carried
             self.touchdown = Touchdown((self.step_index - 1 + c[CARRY_TOUCHDOWN_FRACTION]) * self.dt_s,
                                        float(c[CARRY_TOUCHDOWN_DOWN_MPS]), float(c[CARRY_TOUCHDOWN_HORIZONTAL_MPS]))
+        rows[:taken, ROW_INFLATED_SHARE] = self.area_fraction
         block = StepBlock(first, self.dt_s, rows[:taken], FLYING, self.role,
                           "none" if self.malfunction is None else self.malfunction.kind,
-                          taken - 1 if status == TOUCHED_DOWN else taken, self.touchdown, self.area_fraction)
+                          taken - 1 if status == TOUCHED_DOWN else taken, self.touchdown)
         self.observation = block.observation(taken - 1)
         if self.malfunction is not None:
             self._malfunction_after(self.malfunction.after(self.toggles, self.dt_s, self.brakes_stowed))
@@ -316,8 +317,10 @@ CARRIED = 13
 # How a call of advance_canopy ended: every step taken; stopped before a step because the drawn
 # noise is used up; the last step touched down; the step after the last would make the state non-finite (it is
 # written to the next row, the state keeps the last finite one); the last step released a stowed
-# brake (the block ends there, so its event is stamped with that step however the steps are taken).
-RAN, NOISE_USED, TOUCHED_DOWN, DIVERGED, BRAKE_RELEASED = range(5)
+# brake (the block ends there, so its event is stamped with that step however the steps are taken);
+# the jump's blocks (jump.advance_freefall, opening.advance_opening) stop before a step at which the
+# jumper's own logic acts, which is taken on its own.
+RAN, NOISE_USED, TOUCHED_DOWN, DIVERGED, BRAKE_RELEASED, EVENT_DUE = range(6)
 NO_MALFUNCTION = (0.0, 0.0, True)
 ZERO_3 = np.zeros(3)
 

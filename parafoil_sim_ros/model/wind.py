@@ -121,11 +121,6 @@ def wind_at(wind, height_m, climb_rate_mps, tau_s):
             (gust_rate[0] + shear_rate * mean[0], gust_rate[1] + shear_rate * mean[1], gust_rate[2]))
 
 
-def wind_ned_at(wind, height_m, climb_rate_mps, tau_s):
-    """The wind NED [m/s] of wind_at, as an array (for the jump's Python-stepped phases)."""
-    return np.array(wind_at(wind, height_m, climb_rate_mps, tau_s)[0])
-
-
 class DrydenParameters(NamedTuple):
     """The constants of one named turbulence intensity, for the compiled filters."""
 
@@ -413,6 +408,9 @@ class WindField:
 
 
 NO_SHEAR = WindShear(0.0, 0.0)
+# What advance_wind changes in place of a kernel_state: the mean-wind change still to come, the gust
+# and the Dryden filters (save_wind, restore_wind).
+WIND_SNAPSHOT = 6 + FILTER_STATES
 CALM_NOISE = np.zeros((NOISE_BLOCK_STEPS, 4))  # no turbulence: no limit on the steps of one kernel call
 
 
@@ -441,3 +439,20 @@ def advance_wind(state, noise, height_m, airspeed_mps, heading_rad, span_m, dt_s
         gust_rate, rotation = change_rate, np.zeros(3)
     change_ned[:] = after
     return WindStep(mean_ned, roughness_length_m, reference_height_m, start, gust_rate, rotation)
+
+
+@compiled
+def save_wind(state, saved):
+    """Copy what advance_wind advances in place of a kernel_state into saved (WIND_SNAPSHOT,), so that
+    a step can be taken back (opening.advance_opening)."""
+    saved[0:3] = state[1]
+    saved[3:6] = state[3]
+    saved[6:] = state[8]
+
+
+@compiled
+def restore_wind(state, saved):
+    """The kernel_state as save_wind found it."""
+    state[1][:] = saved[0:3]
+    state[3][:] = saved[3:6]
+    state[8][:] = saved[6:]
