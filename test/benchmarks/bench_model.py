@@ -40,6 +40,18 @@ def step_costs(scenario, n_steps):
     return figures
 
 
+def jump_step_costs_by_phase(scenario, n_steps):
+    """Per-step cost one a call (the node's way) of a jump's first n_steps, by the phase the step
+    ended in: freefall, deploying (the opening), flying."""
+    simulator = scenario.build_simulator()
+    by_phase = {}
+    for _ in range(n_steps):
+        start = time.perf_counter_ns()
+        observation = simulator.step(0.0, 0.0)
+        by_phase.setdefault(observation.phase, []).append(time.perf_counter_ns() - start)
+    return {phase: percentiles_us(samples) for phase, samples in by_phase.items()}
+
+
 def block_step_cost_us(scenario, n_steps, block_steps=4096):
     """Per-step cost [us] when the compiled frame takes block_steps a call (the headless runner's
     way), hands up: best and median of BLOCKS passes over n_steps."""
@@ -75,6 +87,8 @@ def main():
             "round (g12_riser_glide)": step_costs(load_scenario(CONFIG / "scenarios" / "g12_riser_glide.yaml"), 5_000),
             "stability derivatives (open_inlet_turn)": step_costs(
                 load_scenario(CONFIG / "scenarios" / "open_inlet_turn.yaml"), 5_000)},
+        "step_cost_jump_by_phase_us (jump.yaml, first 80 s)": jump_step_costs_by_phase(
+            load_scenario(CONFIG / "scenarios" / "jump.yaml"), 8_000),
         "step_cost_in_blocks_of_4096_us": {"asymmetric": block_step_cost_us(asymmetric, 20_000),
                                            "default, turbulence + shear": block_step_cost_us(default, 20_000)},
         "real_time_factor_at_p50_step": 1e4 / per_step["p50_best_block"],

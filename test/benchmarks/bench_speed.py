@@ -4,7 +4,8 @@ machine (its load drifts by minutes; each pair shares it):
 - the model step in blocks of 4096 (the runner's and the batch's way) and one a call (the node's),
   no turbulence (asymmetric.yaml) and with turbulence and shear (default.yaml);
 - parafoil-sim-run, whole command with its CSV: a 300 s RA-1 canopy flight and jump.yaml (4000 m
-  exit, freefall, opening, canopy ride);
+  exit, freefall, opening, canopy ride); the same two runs in-process, start-up and output left out
+  (the goal's comparison of a jump with a canopy flight: a whole command is start-up-bound);
 - parafoil-sim-run's start-up: the whole command on a 0.01 s flight;
 - parafoil-sim-batch, whole command, on the shipped default-jump sweep cut to --runs runs
   (--full: the whole 1,000-run sweep, once each).
@@ -66,6 +67,27 @@ for name in sys.argv[1:]:
 print(json.dumps(out))
 """
 
+# Run in each checkout's interpreter: a whole run in-process as the runner takes it (blocks of 4096),
+# start-up and output left out, best of three: the simulated seconds per wall second.
+RUN_SCRIPT = r"""
+import json, sys, time
+from parafoil_sim_ros.model.scenario import load_scenario
+try:
+    from parafoil_sim_ros.core.session import run_scenario
+except ImportError:  # before the tree's rooms (0.12)
+    from parafoil_sim_ros.session import run_scenario
+out = {}
+for name in sys.argv[1:]:
+    scenario = load_scenario(name)
+    rates = []
+    for _ in range(3):
+        start = time.perf_counter()
+        flight = run_scenario(scenario)
+        rates.append(len(flight) * scenario.dt_s / (time.perf_counter() - start))
+    out[name] = max(rates)
+print(json.dumps(out))
+"""
+
 
 EXTRA_PATH = {}  # checkout -> a directory of its own packages (--earlier-site)
 
@@ -112,6 +134,10 @@ def measure(checkout, files, tmp, full):
                "step_in_blocks_us (turbulence, shear)": steps[str(files["default"])]["block_us"],
                "step_one_a_call_p50_us (no turbulence)": steps[str(files["asymmetric"])]["one_a_call_p50_us"],
                "step_one_a_call_p50_us (turbulence, shear)": steps[str(files["default"])]["one_a_call_p50_us"]}
+    in_process = json.loads(run(checkout, [sys.executable, "-c", RUN_SCRIPT, str(files["canopy_300s"]),
+                                           str(files["jump"])]).stdout)
+    figures["canopy_flight_x_real_time (300 s, in-process)"] = in_process[str(files["canopy_300s"])]
+    figures["jump_x_real_time (jump.yaml, in-process)"] = in_process[str(files["jump"])]
     csv_path = Path(tmp) / "run.csv"
     figures["start_up_s (parafoil-sim-run, 0.01 s flight)"] = timed(checkout, "parafoil-sim-run", files["start_up"],
                                                                     "--out", csv_path)
