@@ -13,7 +13,7 @@ import numpy as np
 from .aerodynamics import air_angles
 from .atmosphere import air_values
 from .compiled import compiled
-from .rotation import dcm_body_to_ned, dcm_rows, euler_from_quaternion, matvec, matvec_transposed, sub
+from .rotation import dcm_rows, euler_from_quaternion, matvec, matvec_transposed, sub
 from .state import QUATERNION, VELOCITY
 from .toggles import TogglePositions
 from .wind import wind_at
@@ -71,7 +71,7 @@ class Observation:
     @property
     def velocity_ned_mps(self):
         """The c.g.'s velocity over the ground, NED, as the compiled stepper forms it (ROW_VELOCITY_NED)."""
-        return np.array(matvec(dcm_body_to_ned(self.x[QUATERNION]), self.x[VELOCITY]))
+        return np.array(matvec(dcm_rows(self.x[QUATERNION]), self.x[VELOCITY]))
 
     @property
     def euler_ned_rad(self):
