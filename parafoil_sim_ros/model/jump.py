@@ -258,14 +258,18 @@ class JumpSimulator:
         load = load_factor(v_before, self.velocity_ned_mps, dt)
         if self.position_ned_m[2] >= 0.0:
             self.position_ned_m[2] = 0.0
-            self.touchdown = Touchdown(self.t_s, float(self.velocity_ned_mps[2]),
-                                       float(math.hypot(*self.velocity_ned_mps[:2])))
+            self._touch_down(self.velocity_ned_mps)
         for canopy, stretch_s in list(self.line_stretch_at_s.items()):
             if self.touchdown is None and self.t_s >= stretch_s - 1e-9:
                 self._line_stretch(canopy, wind)
                 return self.observation
         self.observation = self._freefall_observation(wind, dt, load)
         return self.observation
+
+    def _touch_down(self, velocity_ned_mps):
+        """The jumper is on the ground now, arriving at velocity_ned_mps."""
+        self.touchdown = Touchdown(self.t_s, float(velocity_ned_mps[2]),
+                                   float(math.hypot(velocity_ned_mps[0], velocity_ned_mps[1])))
 
     def _automatic_activation(self, height_m):
         aad_altitude_m = self.settings.aad_altitude_m
@@ -310,8 +314,7 @@ class JumpSimulator:
         load = opening.step(wind, air.rho_kgpm3, dt)
         self.step_index += 1
         if opening.landed:
-            v = opening.velocity_ned_mps
-            self.touchdown = Touchdown(self.t_s, float(v[2]), float(math.hypot(v[0], v[1])))
+            self._touch_down(opening.velocity_ned_mps)
         elif opening.flying:
             return self._hand_over()
         self.observation = self._opening_observation(wind, dt, load)
@@ -369,7 +372,7 @@ class JumpSimulator:
         self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
         self.step_index += steps
         if status == TOUCHED_DOWN:
-            self.touchdown = Touchdown(self.t_s, float(y[5]), float(math.hypot(y[3], y[4])))
+            self._touch_down(y[3:])
         phase, towing = self._freefall_labels()
         block = StepBlock(first, self.dt_s, rows[:steps], phase, "none", towing,
                           steps - 1 if status == TOUCHED_DOWN else steps, self.touchdown)
@@ -413,8 +416,7 @@ class JumpSimulator:
         first = self.step_index + 1
         self.step_index += steps
         if status == TOUCHED_DOWN:
-            v = opening.velocity_ned_mps
-            self.touchdown = Touchdown(self.t_s, float(v[2]), float(math.hypot(v[0], v[1])))
+            self._touch_down(opening.velocity_ned_mps)
         block = self._opening_block_of(first, rows[:steps], steps - 1 if status == TOUCHED_DOWN else steps)
         self.observation = block.observation(steps - 1)
         return block
