@@ -162,21 +162,38 @@ def recorded_poses(bag_root):
                                        m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z) for m in poses}
 
 
+def pacing_windows(reports):
+    """(real-time factor, overruns in the window) of each 1 s diagnostics window after the first."""
+    values = [diagnostics_values(m) for m in reports]
+    return [(float(now["real_time_factor"]), int(now["overruns"]) - int(before["overruns"]))
+            for before, now in zip(values, values[1:])]
+
+
 def test_real_time_factor_4_runs_four_times_faster_with_identical_physics(visualiser, tmp_path):
     # The rate is the node's own (its diagnostics: steps per second of its wall clock over each 1 s
     # report), not sim time over this process's receive times, which lag when poses queue up in a busy
-    # test process. 4x (400 steps a second, each published and recorded) leaves a 2-core machine room
-    # for this test's own process: at 10x a loaded CI machine ran out of CPU (7.5x), which measures the
-    # machine, not the pacing; the highest factor the node reaches is the node benchmark's figure.
+    # test process. At 4x the node uses about a fifth of one core (400 steps a second, each published
+    # and recorded). A host that stalls the process for more than a tick's catch-up (0.1 s) makes the
+    # node drop the steps it owes by design and count an overrun: such a window measures the host,
+    # so the pacing is judged on the windows the node ran without one (a loaded CI host once gave
+    # 3.46x over windows that include stalls).
     visualiser.subscribe(PoseStamped, "/fast/pose")
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
+
+    def fast_report(msg):
+        return "real_time_factor" in diagnostics_values(msg) and msg.status[0].name.startswith("/fast/")
     with rh.running_node(namespace="/fast", params={"real_time_factor": 4.0, "publish_clock": "false",
                                                     "record": "true", "bag_dir": tmp_path / "fast"}):
         visualiser.wait_for("/fast/pose", 10)
-        reports = visualiser.wait_for("/diagnostics", 4, predicate=lambda m: "real_time_factor" in {
-            kv.key for kv in m.status[0].values} and m.status[0].name.startswith("/fast/"))
-    achieved = [float(next(kv.value for kv in m.status[0].values if kv.key == "real_time_factor")) for m in reports]
-    assert np.median(achieved[1:]) == pytest.approx(4.0, rel=0.1)
+        deadline = time.monotonic() + 30.0
+        while True:
+            windows = pacing_windows(visualiser.wait_for("/diagnostics", predicate=fast_report))
+            kept = [factor for factor, overruns in windows if overruns == 0]
+            if len(kept) >= 3 or time.monotonic() > deadline:
+                break
+            time.sleep(1.0)
+    assert len(kept) >= 3, f"the node overran in nearly every window (factor, overruns): {windows}"
+    assert np.median(kept) == pytest.approx(4.0, rel=0.1), windows
     visualiser.subscribe(PoseStamped, "/slow/pose")
     with rh.running_node(namespace="/slow", params={"publish_clock": "false", "record": "true",
                                                     "bag_dir": tmp_path / "slow"}):
