@@ -186,25 +186,40 @@ def air_data(x, mass_props, wind, tau_s):
 
 
 @compiled
+def wing_or_round_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction):
+    """A ram-air wing's or a round canopy's (force [N], moment [N m]) about the c.g., FRD, tuples."""
+    if aero.form == ROUND:
+        return round_canopy_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_a)
+    return canopy_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction)
+
+
+@compiled
 def canopy_generalized_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction):
     """Any canopy type's (force [N], moment [N m]) about the c.g., FRD, tuples, and a derivative
-    canopy's angle-rate terms (g_alpha, g_beta, n_alpha, n_beta, r_ref; empty arrays for the other types)."""
+    canopy's angle-rate terms (g_alpha, g_beta, n_alpha, n_beta, r_ref; empty arrays for the other
+    types), as identification reads them; the stepper calls the two kinds apart (state_derivative_into)."""
     if aero.form == DERIVATIVES:
         return derivative_canopy_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction)
     none = np.empty(0)
-    if aero.form == ROUND:
-        force, moment = round_canopy_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_a)
-    else:
-        force, moment = canopy_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction)
+    force, moment = wing_or_round_loads(aero, r_am, v_air, omega_air, rho_kgpm3, delta_s, delta_a, stall_fraction)
     return force, moment, none, none, none, none, none
 
 
 @compiled
 def state_derivative(x, tau_s, mass_props, aero, inputs):
     """dx/dt, shape (13,), of the module docstring, tau_s into the step; pure: no caches, no
-    mutation of x. The slices are state.py's layout, written out because compiled code takes
-    literal slices. Its vectors are tuples (rotation.py): x_dot is its one array, but for a
-    derivative canopy's angle-rate terms.
+    mutation of x (state_derivative_into, into a new array)."""
+    x_dot = np.empty(13)
+    state_derivative_into(x_dot, x, tau_s, mass_props, aero, inputs)
+    return x_dot
+
+
+@compiled
+def state_derivative_into(x_dot, x, tau_s, mass_props, aero, inputs):
+    """x_dot[:] = dx/dt of state x, tau_s into the step: the stepper's form, which writes each stage
+    of a step into its row of one array allocated once a block. The slices are state.py's layout,
+    written out because compiled code takes literal slices. Its vectors are tuples (rotation.py):
+    only a derivative canopy's angle-rate terms are arrays.
     """
     q_b2n = x[3:7]
     v = x[7:10]
@@ -223,16 +238,20 @@ def state_derivative(x, tau_s, mass_props, aero, inputs):
     moment = (inputs.prescribed_moment_frd[0], inputs.prescribed_moment_frd[1], inputs.prescribed_moment_frd[2])
     # g_w: the rate of the canopy's wind in body axes, less: dv_a/dt = dv/dt + g_w (module docstring)
     g_w = sub(cross(omega, wind_frd), matvec_transposed(c_b2n, wind_rate_canopy))
+    angle_rates = inputs.aerodynamics_on and aero.form == DERIVATIVES
     if inputs.aerodynamics_on:
         omega_air = sub(omega, inputs.wind.gust_rotation_frd_radps)
-        force_c, moment_c, g_alpha, g_beta, n_alpha, n_beta, r_ref = canopy_generalized_loads(
-            aero, r_am, v_air, omega_air, inputs.rho_kgpm3, inputs.delta_s, inputs.delta_a, inputs.stall_fraction)
+        if angle_rates:
+            force_c, moment_c, g_alpha, g_beta, n_alpha, n_beta, r_ref = derivative_canopy_loads(
+                aero, r_am, v_air, omega_air, inputs.rho_kgpm3, inputs.delta_s, inputs.delta_a,
+                inputs.stall_fraction)
+        else:
+            force_c, moment_c = wing_or_round_loads(aero, r_am, v_air, omega_air, inputs.rho_kgpm3, inputs.delta_s,
+                                                    inputs.delta_a, inputs.stall_fraction)
         force_p, moment_p = payload_loads(aero, r_payload, sub(v, matvec_transposed(c_b2n, wind_payload)),
                                           omega_air, inputs.rho_kgpm3)
         force = add(force, add(force_c, force_p))
         moment = add(moment, add(moment_c, moment_p))
-    else:
-        g_alpha = g_beta = n_alpha = n_beta = r_ref = np.empty(0)
 
     u_am = add(v_air, cross(omega, r_am))
     impulse_p = matvec(inputs.fluid_mass_kg, u_am)
@@ -244,16 +263,14 @@ def state_derivative(x, tau_s, mass_props, aero, inputs):
                          cross(munk_arm, impulse_p)), cross(r_am, wind_term))
     rhs = (rhs_force[0], rhs_force[1], rhs_force[2], rhs_moment[0], rhs_moment[1], rhs_moment[2])
 
-    x_dot = np.empty(13)
     x_dot[0], x_dot[1], x_dot[2] = v_ned
     x_dot[3], x_dot[4], x_dot[5], x_dot[6] = quaternion_rate(q_b2n, omega)
-    if g_alpha.size:  # a derivative canopy's alpha_dot and beta_dot loads, on the left (stability_derivatives.py)
+    if angle_rates:  # a derivative canopy's alpha_dot and beta_dot loads, on the left (stability_derivatives.py)
         x_dot[7:13] = solve_with_angle_rates(
             inputs.mass_matrix_inverse, np.array(rhs) + (g_alpha * dot(n_alpha, g_w) + g_beta * dot(n_beta, g_w)),
             g_alpha, g_beta, angle_rate_row(n_alpha, r_ref), angle_rate_row(n_beta, r_ref))
     else:
         matvec_into(x_dot, 7, inputs.mass_matrix_inverse, rhs)
-    return x_dot
 
 
 def fluid_kinetic_energy_j(x, mass_props, inputs):

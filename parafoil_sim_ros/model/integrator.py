@@ -10,7 +10,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .compiled import compiled
-from .equations_of_motion import state_derivative
+from .equations_of_motion import state_derivative_into
 
 
 class ButcherTable(NamedTuple):
@@ -43,36 +43,41 @@ def stage_input(x_stage, x, h, table, stages, i):
 
 
 @compiled
-def combined_stages(x, h, table, stages):
-    """x + sum_i (h b_i) k_i, the state a step later."""
-    x_next = x.copy()
+def combined_stages_into(x_next, x, h, table, stages):
+    """x_next = x + sum_i (h b_i) k_i, the state a step later."""
+    x_next[:] = x
     for i in range(table.b.shape[0]):
         weight = h * table.b[i]
         for m in range(x.shape[0]):
             x_next[m] += weight * stages[i, m]
-    return x_next
 
 
 @compiled
 def propagate(x, h, table, mass_props, aero, inputs):
-    """Advance the state x, shape (13,), by one step h [s] of the explicit Runge-Kutta method
-    of a ButcherTable; the quaternion is renormalised after the step.
+    """x advanced by one step h [s] (propagate_into, into a new array)."""
+    x_next = np.empty(x.shape[0])
+    propagate_into(x_next, np.empty((table.b.shape[0], x.shape[0])), np.empty(x.shape[0]), x, h, table, mass_props,
+                   aero, inputs)
+    return x_next
+
+
+@compiled
+def propagate_into(x_next, stages, x_stage, x, h, table, mass_props, aero, inputs):
+    """x_next = the state x, shape (13,), advanced by one step h [s] of the explicit Runge-Kutta
+    method of a ButcherTable, the quaternion renormalised after the step; stages (s, 13) and
+    x_stage (13,) are its work arrays, which a block of steps allocates once.
 
     Stage i is evaluated c_i h into the step, where the wind's gusts are interpolated. The
     derivative is called directly, not passed in, so the whole step compiles (and caches) as
     one unit with no Python dispatch between the stages.
     """
-    stages = np.empty((table.b.shape[0], x.shape[0]))
-    x_stage = np.empty(x.shape[0])
     for i in range(table.b.shape[0]):
         stage_input(x_stage, x, h, table, stages, i)
-        stages[i] = state_derivative(x_stage, table.c[i] * h, mass_props, aero, inputs)
-    x_next = combined_stages(x, h, table, stages)
+        state_derivative_into(stages[i], x_stage, table.c[i] * h, mass_props, aero, inputs)
+    combined_stages_into(x_next, x, h, table, stages)
     norm_squared = 0.0
     for m in range(3, 7):
         norm_squared += x_next[m] ** 2
     norm = np.sqrt(norm_squared)
     for m in range(3, 7):
         x_next[m] /= norm
-    return x_next
-

@@ -47,7 +47,7 @@ import numpy as np
 
 from .atmosphere import G0_MPS2, air_values
 from .compiled import compiled
-from .integrator import ButcherTable, combined_stages, stage_input
+from .integrator import ButcherTable, combined_stages_into, stage_input
 from .malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
 from .observation import DEPLOYING, FREEFALL, ROW_AIRSPEED, ROW_WIDTH, StepBlock, Touchdown, point_mass_row
 from .opening import Opening, WingTrim, advance_opening, opening_row
@@ -443,7 +443,9 @@ def freefall_step(y, wind, rho_kgpm3, drag_area_m2, mass_kg, table_values, dt_s)
     for i in range(table.b.shape[0]):
         stage_input(y_stage, y, dt_s, table, stages, i)
         stages[i] = freefall_rates(y_stage, wind, drag_per_speed, table.c[i] * dt_s)
-    return combined_stages(y, dt_s, table, stages)
+    y_next = np.empty(6)
+    combined_stages_into(y_next, y, dt_s, table, stages)
+    return y_next
 
 
 @compiled

@@ -46,7 +46,7 @@ import numpy as np
 
 from .atmosphere import G0_MPS2, air_values
 from .compiled import compiled
-from .integrator import ButcherTable, combined_stages, stage_input
+from .integrator import ButcherTable, combined_stages_into, stage_input
 from .observation import ROW_AIRSPEED, point_mass_row
 from .rotation import cross, dcm_rows, dot, matvec, matvec_transposed, quaternion_from_euler, scale, sub
 from .simulator import EVENT_DUE, NOISE_USED, RAN, TOUCHED_DOWN, load_factor, trim_glide
@@ -221,7 +221,7 @@ def opening_step(state, constants, wind, rho_kgpm3, table, dt_s):
         tau_s = table.c[i] * dt_s
         stages[i] = opening_rates(y_stage, constants, q_held, attached, wind, rho_kgpm3,
                                   area_fraction(constants, start_s + tau_s), climb_rate_mps, tau_s)
-    state[0:6] = combined_stages(y, dt_s, table, stages)
+    combined_stages_into(state[0:6], y, dt_s, table, stages)
     elapsed_s = start_s + dt_s
     state[OPENING_ELAPSED] = elapsed_s
     fraction = area_fraction(constants, elapsed_s)

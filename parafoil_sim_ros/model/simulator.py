@@ -30,7 +30,7 @@ from .aerodynamics import ATTACHED, ROUND, AeroParameters, StallState, aero_para
 from .atmosphere import G0_MPS2, AirState, air_values, atmosphere_law
 from .equations_of_motion import (StepInputs, air_data, form_generalized_mass, generalized_mass, state_derivative,
                                   step_inputs)
-from .integrator import CLASSIC_RK4, ButcherTable, propagate
+from .integrator import CLASSIC_RK4, ButcherTable, propagate_into
 from .mass_properties import MassProperties, system_mass_properties
 from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_INFLATED_SHARE, ROW_LOAD_FACTOR,
                           ROW_PRESSURE, ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT,
@@ -354,6 +354,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
     held_left, held_right, toggles_act = edges
     fluid_mass, fluid_inertia, mass_matrix_inverse = mass
     r_payload = mass_props.r_payload_from_cg_m
+    x_next, stages, x_stage = np.empty(13), np.empty((table.b.shape[0], 13)), np.empty(13)  # the step's work
     for k in range(commands.shape[0]):
         if turbulent and k >= noise.shape[0]:
             return k, NOISE_USED
@@ -383,7 +384,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
             carried[CARRY_SEPARATED], carried[CARRY_STALL_FRACTION] = 1.0 if separated else 0.0, fraction
         inputs = StepInputs(wind, rho, delta_s, delta_a, carried[CARRY_STALL_FRACTION], fluid_mass, fluid_inertia,
                             mass_matrix_inverse, True, ZERO_3, ZERO_3, G0_MPS2)
-        x_next = propagate(x, dt_s, table, mass_props, aero, inputs)
+        propagate_into(x_next, stages, x_stage, x, dt_s, table, mass_props, aero, inputs)
         if not np.isfinite(np.sum(x_next)):  # a sum is finite only when every entry is
             rows[k, 0:13] = x_next
             return k, DIVERGED

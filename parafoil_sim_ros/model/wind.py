@@ -35,6 +35,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .compiled import compiled
+from .rotation import add, scale, sub
 
 FT_M = 0.3048
 KT_MPS = 0.514444
@@ -415,6 +416,13 @@ CALM_NOISE = np.zeros((NOISE_BLOCK_STEPS, 4))  # no turbulence: no limit on the 
 
 
 @compiled
+def per_step(change, dt_s):
+    """A 3-vector's change over a step as a rate, a tuple: divided by dt_s (not multiplied by its
+    reciprocal, which rounds differently)."""
+    return (change[0] / dt_s, change[1] / dt_s, change[2] / dt_s)
+
+
+@compiled
 def advance_wind(state, noise, height_m, airspeed_mps, heading_rad, span_m, dt_s):
     """The WindStep for the next dt_s of a WindField's kernel_state, which it advances in place by
     one step: the turbulence (with this step's unit normal noise (4,)) and a mean-wind change
@@ -422,22 +430,23 @@ def advance_wind(state, noise, height_m, airspeed_mps, heading_rad, span_m, dt_s
     (mean_ned, change_ned, change_rate_ned, gust_ned, roughness_length_m, reference_height_m, gust_axes_rad,
      turbulent, filters, parameter_values) = state
     parameters = DrydenParameters(*parameter_values)  # a plain tuple across the call (simulator.advance_canopy)
-    remaining = change_ned.copy()
-    after, change_rate = remaining.copy(), np.zeros(3)
+    # The step's vectors are tuples (rotation.py) but for the WindStep's own three arrays.
+    remaining = (change_ned[0], change_ned[1], change_ned[2])
+    after, change_rate = remaining, (0.0, 0.0, 0.0)
     if remaining[0] != 0.0 or remaining[1] != 0.0 or remaining[2] != 0.0:
-        after = remaining + change_rate_ned * dt_s
+        after = add(remaining, scale(dt_s, change_rate_ned))
         if after[0] * remaining[0] + after[1] * remaining[1] + after[2] * remaining[2] <= 0.0:  # reached
-            after = np.zeros(3)
-        change_rate = (after - remaining) / dt_s
-    start = gust_ned + remaining
+            after = (0.0, 0.0, 0.0)
+        change_rate = per_step(sub(after, remaining), dt_s)
+    start = np.array(add(gust_ned, remaining))
     if turbulent:
         end, rotation = advance_filters(filters, parameters, noise, height_m, airspeed_mps, gust_axes_rad,
                                         heading_rad, span_m, dt_s)
-        gust_rate = (end - gust_ned) / dt_s + change_rate
+        gust_rate = np.array(add(per_step(sub(end, gust_ned), dt_s), change_rate))
         gust_ned[:] = end
     else:
-        gust_rate, rotation = change_rate, np.zeros(3)
-    change_ned[:] = after
+        gust_rate, rotation = np.array(change_rate), np.zeros(3)
+    change_ned[0], change_ned[1], change_ned[2] = after
     return WindStep(mean_ned, roughness_length_m, reference_height_m, start, gust_rate, rotation)
 
 
