@@ -156,13 +156,15 @@ def assign(keys, dotted_key, value):
     node[parts[-1]] = value
 
 
-def fly_run(run, text):
-    """One run of the sweep (in a worker): its CSV row, by the headless runner's own code."""
+def fly_run(run, text, canopies):
+    """One run of the sweep (in a worker): its CSV row, by the headless runner's own code, with the
+    canopies the sweep read once (drawn_scenarios): each run's file would parse them again, a sixth of
+    a run's time."""
     from ..core.session import run_scenario
     from ..model.scenario import parse_scenario
     from ..model.simulator import SimulationDiverged
 
-    scenario = parse_scenario(text, f"run {run}")
+    scenario = parse_scenario(text, f"run {run}", **canopies)
     try:
         flight = run_scenario(scenario)
     except SimulationDiverged as error:
@@ -178,17 +180,17 @@ def fly_run(run, text):
     return row
 
 
-def fly_runs(runs_and_texts):
+def fly_runs(runs_and_texts, canopies):
     """A chunk of runs in one worker call (fewer round trips than one call a run)."""
-    return [fly_run(run, text) for run, text in runs_and_texts]
+    return [fly_run(run, text, canopies) for run, text in runs_and_texts]
 
 
 def chunks(items, size):
     return [items[i:i + size] for i in range(0, len(items), size)]
 
 
-def execute(jobs, workers, scheduler, progress, scheduler_wait_s=SCHEDULER_WAIT_S):
-    """Rows of every chunk of (run, text), flown by local processes or a Dask cluster."""
+def execute(jobs, canopies, workers, scheduler, progress, scheduler_wait_s=SCHEDULER_WAIT_S):
+    """Rows of every chunk of (run, text), flown with the canopies by local processes or a Dask cluster."""
     work = chunks(jobs, max(1, min(20, len(jobs) // (4 * workers))))  # about four chunks a worker, for balance
     rows = []
     if scheduler:
@@ -199,13 +201,13 @@ def execute(jobs, workers, scheduler, progress, scheduler_wait_s=SCHEDULER_WAIT_
             except TimeoutError:
                 raise SchedulerError(f"the scheduler {scheduler} has no workers (waited {scheduler_wait_s:g} s): "
                                      f"start some with: dask worker {scheduler}") from None
-            futures = client.map(fly_runs, work, pure=False)
+            futures = client.map(fly_runs, work, canopies=canopies, pure=False)
             for future in dask_completed(futures):
                 rows += future.result()
                 progress(len(rows))
         return rows
     with ProcessPoolExecutor(max_workers=min(workers, len(work))) as pool:
-        for future in as_completed([pool.submit(fly_runs, chunk) for chunk in work]):
+        for future in as_completed([pool.submit(fly_runs, chunk, canopies) for chunk in work]):
             rows += future.result()
             progress(len(rows))
     return rows
@@ -297,9 +299,10 @@ def progress_bar(total, stream=sys.stderr):
 
 
 def drawn_scenarios(sweep):
-    """[(run, resolved scenario text)] and [varied values] of every run, each validated as the runner
-    will read it (the canopies read once): a draw that makes any run invalid is named before anything
-    is written or flown."""
+    """[(run, resolved scenario text)], [varied values] of every run, each validated as the runner
+    will read it, and the canopies, read once (parse_scenario's canopy and reserve_canopy; no key of a
+    sweep names a canopy file): a draw that makes any run invalid is named before anything is written
+    or flown."""
     from ..model.scenario import ScenarioFileError, parse_scenario
     jobs, varied = [], []
     canopies = {}
@@ -312,7 +315,7 @@ def drawn_scenarios(sweep):
         canopies = {"canopy": scenario.canopy, "reserve_canopy": scenario.reserve_canopy}
         jobs.append((run, text))
         varied.append(values)
-    return jobs, varied
+    return jobs, varied, canopies
 
 
 def machine_workers():
@@ -322,14 +325,14 @@ def machine_workers():
 
 def run_sweep(sweep_path, out_dir, workers=None, scheduler=None, progress=True, scheduler_wait_s=SCHEDULER_WAIT_S):
     sweep = Sweep(sweep_path)
-    jobs, varied = drawn_scenarios(sweep)
+    jobs, varied, canopies = drawn_scenarios(sweep)
     out = Path(out_dir)
     (out / "scenarios").mkdir(parents=True, exist_ok=True)
     for run, text in jobs:
         (out / "scenarios" / f"run_{run:05d}.yaml").write_text(text)
     workers = workers or machine_workers()
     start = time.perf_counter()
-    rows = execute(jobs, workers, scheduler, progress_bar(sweep.runs) if progress else (lambda done: None),
+    rows = execute(jobs, canopies, workers, scheduler, progress_bar(sweep.runs) if progress else (lambda done: None),
                    scheduler_wait_s)
     wall_s = time.perf_counter() - start
     summary = summarize(sweep, rows, wall_s, workers, scheduler)
