@@ -5,7 +5,7 @@ The compiled stepper writes each step's outputs as one row of floats (ROW_*), so
 taken in one call; an Observation is made from a row when one is wanted (a live step, a landing).
 Vectors are NED / FRD, as in the model.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Optional
 
 import numpy as np
@@ -85,6 +85,18 @@ class Observation:
                                self.velocity_ned_mps, [self.inflated_share]))
 
 
+OBSERVATION_FIELDS = tuple(field.name for field in fields(Observation))
+
+
+def observation_of(values):
+    """Observation(*values), every field given in order, without the frozen dataclass's __init__,
+    which sets each field through object.__setattr__ (1.8 us of a live step's 16): the same object,
+    as frozen to its users."""
+    observation = object.__new__(Observation)
+    observation.__dict__.update(zip(OBSERVATION_FIELDS, values))
+    return observation
+
+
 @dataclass(frozen=True)
 class StepBlock:
     """Steps taken in one call of a simulator's advance: one row each (ROW_*), the first at step
@@ -118,13 +130,14 @@ class StepBlock:
         values = row.tolist()  # Python floats at once: a live step makes one of these each (simulator.step)
         step_index = self.first_step_index + i
         landed = i >= self.landed_from
-        return Observation(step_index, step_index * self.dt_s, row[ROW_X].copy(),
-                           TogglePositions(values[ROW_TOGGLE_LEFT], values[ROW_TOGGLE_RIGHT]),
-                           values[ROW_AIRSPEED], values[ROW_ALPHA], values[ROW_BETA],
-                           values[ROW_STALL_FRACTION], row[ROW_V_AIR].copy(), row[ROW_WIND].copy(),
-                           values[ROW_RHO], values[ROW_PRESSURE], values[ROW_TEMPERATURE], landed,
-                           self.touchdown if landed else None, self.phase, self.canopy,
-                           values[ROW_LOAD_FACTOR], self.malfunction, values[ROW_INFLATED_SHARE])
+        return observation_of((
+            step_index, step_index * self.dt_s, row[ROW_X].copy(),
+            TogglePositions(values[ROW_TOGGLE_LEFT], values[ROW_TOGGLE_RIGHT]),
+            values[ROW_AIRSPEED], values[ROW_ALPHA], values[ROW_BETA],
+            values[ROW_STALL_FRACTION], row[ROW_V_AIR].copy(), row[ROW_WIND].copy(),
+            values[ROW_RHO], values[ROW_PRESSURE], values[ROW_TEMPERATURE], landed,
+            self.touchdown if landed else None, self.phase, self.canopy,
+            values[ROW_LOAD_FACTOR], self.malfunction, values[ROW_INFLATED_SHARE]))
 
 
 class Flight:

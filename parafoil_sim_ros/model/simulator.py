@@ -95,6 +95,7 @@ class ParafoilSimulator:
         self.wind = wind if wind is not None else WindField(np.zeros(3))
         self.dt_s = dt_s
         self.table = table
+        self._kernel_table = tuple(table)
         self.ground_elevation_m = ground_elevation_m
         self.initial = (altitude_m, heading_rad, north_m, east_m)
         self.initial_velocity_ned_mps = initial_velocity_ned_mps
@@ -144,6 +145,8 @@ class ParafoilSimulator:
         self.flown_aero = self.aero._replace(area_m2=self.aero.area_m2 * fraction)
         self.flown_mass_props = props._replace(fluid_mass_per_rho_m3=props.fluid_mass_per_rho_m3 * fraction ** 1.5,
                                                fluid_inertia_per_rho_m5=props.fluid_inertia_per_rho_m5 * fraction ** 1.5)
+        # As the kernel takes them (advance_canopy), made once: a live step would make them again each call.
+        self._kernel_bodies = tuple(self.flown_mass_props), tuple(self.flown_aero)
 
     def _refresh_mass(self, rho_kgpm3):
         self.carried[CARRY_MASS_RHO] = rho_kgpm3
@@ -236,7 +239,7 @@ class ParafoilSimulator:
             steps, status = advance_canopy(
                 self.x, self.carried, commands[taken:wanted], rows[taken:], wind_state, noise,
                 self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m,
-                tuple(self.flown_mass_props), tuple(self.flown_aero), self._mass, tuple(self.table),
+                *self._kernel_bodies, self._mass, self._kernel_table,
                 self.kernel_controls, self.kernel_stall, self._kernel_edges(), self.dt_s)
             self.wind.used_noise(steps)
             taken += steps
