@@ -252,7 +252,7 @@ class JumpSimulator:
         wind = self.wind.step(height, self.observation.airspeed_mps, self.heading_rad, sim.canopy.geometry.span_m, dt)
         v_before = self.velocity_ned_mps
         y = freefall_step(np.concatenate((self.position_ned_m, self.velocity_ned_mps)), wind, air.rho_kgpm3,
-                          self._freefall_drag_area_m2(), self.freefall_mass_kg, tuple(sim.table), dt)
+                          self._freefall_drag_area_m2(), self.freefall_mass_kg, sim.kernel_table, dt)
         self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
         self.step_index += 1
         load = load_factor(v_before, self.velocity_ned_mps, dt)
@@ -363,19 +363,27 @@ class JumpSimulator:
         steps, status = advance_freefall(
             y, rows, wind_state, noise, self.wind.turbulence is not None, sim.atmosphere_law, sim.ground_elevation_m,
             self._freefall_drag_area_m2(), self.freefall_mass_kg, self._q_level(), self.heading_rad,
-            float(sim.canopy.geometry.span_m), tuple(sim.table), self.observation.airspeed_mps,
+            float(sim.canopy.geometry.span_m), sim.kernel_table, self.observation.airspeed_mps,
             (pull_below_m, aad_below_m, stretch_at_s), self.step_index, self.dt_s)
         self.wind.used_noise(steps)
+        self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
+
+        def block_of(first, landed_from):
+            phase, towing = self._freefall_labels()
+            return StepBlock(first, self.dt_s, rows[:steps], phase, "none", towing, landed_from, self.touchdown)
+        return self._block_taken(steps, status, self.velocity_ned_mps, block_of)
+
+    def _block_taken(self, steps, status, velocity_ned_mps, block_of):
+        """The StepBlock of a compiled block's steps, from block_of(first step index, landed_from), or None
+        when it took none: the step index moved on, a touchdown at velocity_ned_mps recorded, the
+        observation its last row's."""
         if steps == 0:
             return None
         first = self.step_index + 1
-        self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
         self.step_index += steps
         if status == TOUCHED_DOWN:
-            self._touch_down(y[3:])
-        phase, towing = self._freefall_labels()
-        block = StepBlock(first, self.dt_s, rows[:steps], phase, "none", towing,
-                          steps - 1 if status == TOUCHED_DOWN else steps, self.touchdown)
+            self._touch_down(velocity_ned_mps)
+        block = block_of(first, steps - 1 if status == TOUCHED_DOWN else steps)
         self.observation = block.observation(steps - 1)
         return block
 
@@ -409,17 +417,10 @@ class JumpSimulator:
         steps, status = advance_opening(
             opening.state, tuple(opening.constants), rows, wind_state, noise, self.wind.turbulence is not None,
             simulator.atmosphere_law, simulator.ground_elevation_m, float(simulator.canopy.geometry.span_m),
-            tuple(simulator.table), self.observation.airspeed_mps, self.dt_s)
+            simulator.kernel_table, self.observation.airspeed_mps, self.dt_s)
         self.wind.used_noise(steps)
-        if steps == 0:
-            return None
-        first = self.step_index + 1
-        self.step_index += steps
-        if status == TOUCHED_DOWN:
-            self._touch_down(opening.velocity_ned_mps)
-        block = self._opening_block_of(first, rows[:steps], steps - 1 if status == TOUCHED_DOWN else steps)
-        self.observation = block.observation(steps - 1)
-        return block
+        return self._block_taken(steps, status, opening.velocity_ned_mps,
+                                 lambda first, landed_from: self._opening_block_of(first, rows[:steps], landed_from))
 
 
 @compiled

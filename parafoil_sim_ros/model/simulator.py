@@ -95,7 +95,7 @@ class ParafoilSimulator:
         self.wind = wind if wind is not None else WindField(np.zeros(3))
         self.dt_s = dt_s
         self.table = table
-        self._kernel_table = tuple(table)
+        self.kernel_table = tuple(table)  # the Butcher table as the compiled steps take it (advance_canopy)
         self.ground_elevation_m = ground_elevation_m
         self.initial = (altitude_m, heading_rad, north_m, east_m)
         self.initial_velocity_ned_mps = initial_velocity_ned_mps
@@ -146,7 +146,7 @@ class ParafoilSimulator:
         self.flown_mass_props = props._replace(fluid_mass_per_rho_m3=props.fluid_mass_per_rho_m3 * fraction ** 1.5,
                                                fluid_inertia_per_rho_m5=props.fluid_inertia_per_rho_m5 * fraction ** 1.5)
         # As the kernel takes them (advance_canopy), made once: a live step would make them again each call.
-        self._kernel_bodies = tuple(self.flown_mass_props), tuple(self.flown_aero)
+        self.kernel_bodies = tuple(self.flown_mass_props), tuple(self.flown_aero)
 
     def _refresh_mass(self, rho_kgpm3):
         self.carried[CARRY_MASS_RHO] = rho_kgpm3
@@ -239,7 +239,7 @@ class ParafoilSimulator:
             steps, status = advance_canopy(
                 self.x, self.carried, commands[taken:wanted], rows[taken:], wind_state, noise,
                 self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m,
-                *self._kernel_bodies, self._mass, self._kernel_table,
+                *self.kernel_bodies, self._mass, self.kernel_table,
                 self.kernel_controls, self.kernel_stall, self._kernel_edges(), self.dt_s)
             self.wind.used_noise(steps)
             taken += steps
@@ -391,7 +391,8 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
         if not np.isfinite(np.sum(x_next)):  # a sum is finite only when every entry is
             rows[k, 0:13] = x_next
             return k, DIVERGED
-        load = load_factor(matvec(dcm_rows(x[3:7]), x[7:10]), matvec(dcm_rows(x_next[3:7]), x_next[7:10]), dt_s)
+        v_after_ned = matvec(dcm_rows(x_next[3:7]), x_next[7:10])
+        load = load_factor(matvec(dcm_rows(x[3:7]), x[7:10]), v_after_ned, dt_s)
         down_before, down_after = point_down_m(x, r_payload), point_down_m(x_next, r_payload)
         touched_down = down_after >= 0.0
         if touched_down:
@@ -404,6 +405,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
             carried[CARRY_TOUCHDOWN_DOWN_MPS] = v_ned[2]
             carried[CARRY_TOUCHDOWN_HORIZONTAL_MPS] = math.hypot(v_ned[0], v_ned[1])
             x[7:13] = 0.0
+            v_after_ned = (0.0, 0.0, 0.0)
         else:
             x[:] = x_next
         wind_ned, v_air, angles, canopy = air_data(x, mass_props, wind, dt_s)
@@ -418,7 +420,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atm
         row[22:25] = wind_ned
         row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature
         row[ROW_LOAD_FACTOR] = load
-        row[29:32] = matvec(dcm_rows(x[3:7]), x[7:10])
+        row[29:32] = v_after_ned
         if touched_down:
             return k + 1, TOUCHED_DOWN
         if released:
