@@ -58,3 +58,14 @@ def visualiser(ros):
     v = ros_harness.Visualiser()
     yield v
     v.close()
+
+
+@pytest.fixture
+def publisher_timed(ros):
+    """A subscriber that keeps each message's DDS source timestamp, the publisher's clock, in place of
+    its receive time: a rate measured on it is the sender's, not this busy process's lag in taking
+    messages in."""
+    import ros_harness
+    v = ros_harness.Visualiser("publisher_timed", source_times=True)
+    yield v
+    v.close()

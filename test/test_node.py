@@ -29,7 +29,8 @@ def latest_diagnostics(visualiser, predicate=lambda values: True, timeout_s=10.0
     return diagnostics_values(found[-1]), found[-1].status[0]
 
 
-def test_node_steps_at_100hz_with_stamps_one_step_apart(visualiser):
+def test_node_steps_at_100hz_with_stamps_one_step_apart(publisher_timed):
+    visualiser = publisher_timed  # the rate is the node's: its poses' DDS source times
     visualiser.subscribe(PoseStamped, "/pose")
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)  # as rclpy's use_sim_time subscribes
     with rh.running_node():
@@ -215,7 +216,8 @@ def test_invalid_parameters_stop_startup_naming_the_problem(tmp_path):
         assert code != 0 and needle in output, output
 
 
-def test_a_50hz_timer_runs_two_fixed_steps_per_tick_with_the_same_physics(visualiser, tmp_path):
+def test_a_50hz_timer_runs_two_fixed_steps_per_tick_with_the_same_physics(publisher_timed, tmp_path):
+    visualiser = publisher_timed  # the rate is the node's: its poses' DDS source times
     visualiser.subscribe(PoseStamped, "/half/pose")
     with rh.running_node(namespace="/half", params={"rate_hz": 50.0, "publish_clock": "false", "record": "true",
                                                     "bag_dir": tmp_path / "half"}):

@@ -40,7 +40,8 @@ def set_parameters(visualiser, node_name="/parafoil_sim", **values):
 
 
 def sim_rate(visualiser, wall_s=2.0):
-    """Sim seconds per wall second, from /clock as a use_sim_time subscriber receives it."""
+    """Sim seconds per wall second of the node, from /clock and its DDS source times (a publisher_timed
+    subscriber's)."""
     visualiser.clear()
     time.sleep(wall_s)
     clocks = visualiser.get("/clock")
@@ -116,17 +117,17 @@ def diagnostics(msg):
     return {kv.key: kv.value for kv in msg.status[0].values}
 
 
-def test_live_parameters_apply_and_the_others_are_refused_with_a_reason(visualiser):
-    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+def test_live_parameters_apply_and_the_others_are_refused_with_a_reason(visualiser, publisher_timed):
+    publisher_timed.subscribe(Clock, "/clock", rh.BEST_EFFORT)  # as rclpy's use_sim_time subscribes
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     visualiser.subscribe(Joy, "/toggles/applied")
     with rh.running_node():
-        visualiser.wait_for("/clock", 50)
-        assert sim_rate(visualiser) == pytest.approx(1.0, rel=0.15)
+        publisher_timed.wait_for("/clock", 50)
+        assert sim_rate(publisher_timed) == pytest.approx(1.0, rel=0.15)
         assert set_parameters(visualiser, real_time_factor=4.0) == [(True, "")]
-        assert sim_rate(visualiser) == pytest.approx(4.0, rel=0.15)
+        assert sim_rate(publisher_timed) == pytest.approx(4.0, rel=0.15)
         assert set_parameters(visualiser, real_time_factor=1.0, rate_hz=50.0) == [(True, ""), (True, "")]
-        assert sim_rate(visualiser) == pytest.approx(1.0, rel=0.15)  # two steps a tick now
+        assert sim_rate(publisher_timed) == pytest.approx(1.0, rel=0.15)  # two steps a tick now
         visualiser.wait_for("/diagnostics", predicate=lambda m: abs(
             float(diagnostics(m)["period_p50_ms"]) - 20.0) < 2.0, timeout_s=5.0)  # the timer runs at 50 Hz
 
