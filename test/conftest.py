@@ -1,4 +1,5 @@
 """Shared fixtures: repository paths, the shipped canopies, a free local port."""
+import random
 import socket
 from pathlib import Path
 
@@ -11,10 +12,21 @@ CONFIG = REPO / "config"
 
 
 def free_port():
-    """A TCP port on 127.0.0.1 that nothing listens on now (for a server a test starts)."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+    """A TCP port on 127.0.0.1 that nothing listens on now, for a server a test starts: drawn below the
+    kernel's ephemeral range, so that between this check and the server's bind no outgoing connection
+    (a browser's, a Dask client's) is given it, as one asking the kernel for any port (bind to 0)
+    could be."""
+    ephemeral_low = int(Path("/proc/sys/net/ipv4/ip_local_port_range").read_text().split()[0])
+    draw = random.Random()
+    for _ in range(1000):
+        port = draw.randrange(max(1024, ephemeral_low - 12000), ephemeral_low)
+        with socket.socket() as s:
+            try:
+                s.bind(("127.0.0.1", port))
+            except OSError:
+                continue
+            return port
+    raise RuntimeError(f"no free TCP port below {ephemeral_low} on 127.0.0.1")
 
 
 def assert_edit_refused_naming_the_key(canopy_file, change, replacement):
