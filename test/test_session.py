@@ -149,3 +149,14 @@ def test_the_runners_landing_report_is_the_one_the_run_core_makes_step_by_step(l
     while session.landing is None:
         session.step()
     assert flight.landing == session.landing and flight[-1].landed and len(flight) == session.simulator.step_index + 1
+
+
+def test_a_blocks_observation_is_the_frozen_dataclass_with_every_field(default_scenario):
+    import dataclasses
+    from parafoil_sim_ros.model.observation import Observation
+    made = default_scenario.build_simulator().step(0.3, 0.1)  # from the block's row (observation_of)
+    assert type(made) is Observation
+    assert list(vars(made)) == [field.name for field in dataclasses.fields(Observation)]
+    assert made.toggles.left > 0.0 and made.height_m > 0.0 and made.phase == FLYING
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        made.t_s = 0.0
