@@ -300,9 +300,9 @@ def progress_bar(total, stream=sys.stderr):
 
 def drawn_scenarios(sweep):
     """[(run, resolved scenario text)], [varied values] of every run, each validated as the runner
-    will read it, and the canopies, read once (parse_scenario's canopy and reserve_canopy; no key of a
-    sweep names a canopy file): a draw that makes any run invalid is named before anything is written
-    or flown."""
+    will read it, and the canopies, read once (parse_scenario's canopy and reserve_canopy: every run
+    names the same files, since `set` is the same for all and `vary` draws numbers): a draw that makes
+    any run invalid is named before anything is written or flown."""
     from ..model.scenario import ScenarioFileError, parse_scenario
     jobs, varied = [], []
     canopies = {}
