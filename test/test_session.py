@@ -1,5 +1,6 @@
 """The ROS-free run core: commands and watchdog in sim time, the clock, phases and events, and the
 headless runner built on it. No DDS here: the node only wires this to topics."""
+import dataclasses
 import math
 
 import numpy as np
@@ -8,7 +9,7 @@ import pytest
 from conftest import CONFIG
 from parafoil_sim_ros.core.commands import BadToggleMessage, CommandSettings
 from parafoil_sim_ros.core.session import LANDED, Session, run_scenario
-from parafoil_sim_ros.model.observation import FLYING
+from parafoil_sim_ros.model.observation import FLYING, Observation
 from parafoil_sim_ros.model.scenario import load_scenario
 
 DT_NS = 10_000_000
@@ -152,8 +153,6 @@ def test_the_runners_landing_report_is_the_one_the_run_core_makes_step_by_step(l
 
 
 def test_a_blocks_observation_is_the_frozen_dataclass_with_every_field(default_scenario):
-    import dataclasses
-    from parafoil_sim_ros.model.observation import Observation
     made = default_scenario.build_simulator().step(0.3, 0.1)  # from the block's row (observation_of)
     assert type(made) is Observation
     assert list(vars(made)) == [field.name for field in dataclasses.fields(Observation)]
