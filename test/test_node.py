@@ -100,9 +100,12 @@ def test_bad_toggles_are_rejected_counted_and_the_node_keeps_stepping(visualiser
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     with rh.running_node() as process:
         visualiser.wait_for("/pose", 10)
-        trainee = rh.console("/toggles", "reliable", "once:nan,0.5", "once:0.2,inf", "once:0.3", "once:",
-                             "once:-inf,0", "once:1.7,-0.4", "5.0:0.2,0.3")
-        latest_diagnostics(visualiser, lambda v: v["commands_rejected"] == "5" and int(v["commands_clamped"]) >= 1)
+        # Valid toggles until the node takes them (console_script's until_applied): its best-effort
+        # reader has then matched this console, and none of the bad messages is lost before it has.
+        trainee = rh.console("/toggles", "reliable", "until_applied:0.2,0.3", "once:nan,0.5", "once:0.2,inf",
+                             "once:0.3", "once:", "once:-inf,0", "once:1.7,-0.4", "5.0:0.2,0.3")
+        latest_diagnostics(visualiser, lambda v: v["commands_rejected"] == "5" and int(v["commands_clamped"]) >= 1,
+                           timeout_s=30.0)  # the console's start and its wait for the node included
         visualiser.clear()
         time.sleep(1.0)
         assert len(visualiser.get("/pose")) > 80  # still stepping at 100 Hz

@@ -3,7 +3,11 @@ autorepeat rate) following a list of (duration_s, axes...) segments, then exits.
 
 usage: console_script.py TOPIC RELIABILITY SEGMENT [SEGMENT ...]
   RELIABILITY: reliable | best_effort
-  SEGMENT: "duration_s:a0,a1,..." (values may be nan, inf); "once:a0,..." publishes one message
+  SEGMENT: "duration_s:a0,a1,..." (values may be nan, inf); "once:a0,..." publishes one message;
+  "until_applied:a0,..." publishes at 20 Hz until the node's TOPIC/applied shows an axis above zero,
+  that is until the node takes this console's messages. The node reads toggles best effort, so a
+  message sent before its reader has matched this writer is lost; this console's own match (which it
+  waits for) can come seconds earlier on a busy machine, when a participant announcement is missed.
 """
 import sys
 import time
@@ -28,9 +32,21 @@ def main():
     while publisher.get_subscription_count() == 0 and time.monotonic() < deadline:
         time.sleep(0.02)
     time.sleep(0.2)  # discovery settles both ways
+    applied = []
+    if any(segment.startswith("until_applied:") for segment in segments):
+        node.create_subscription(Joy, f"{topic}/applied", lambda msg: applied.append(max(msg.axes, default=0.0)),
+                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
     for segment in segments:
         duration, _, values = segment.partition(":")
         axes = [float(v) for v in values.split(",")] if values else []
+        if duration == "until_applied":
+            end = time.monotonic() + 60.0
+            while not (applied and applied[-1] > 0.0):
+                if time.monotonic() > end:
+                    sys.exit(f"the node never applied this console's toggles on {topic}/applied")
+                publisher.publish(Joy(axes=axes))
+                rclpy.spin_once(node, timeout_sec=PERIOD_S)
+            continue
         if duration == "once":
             publisher.publish(Joy(axes=axes))
             time.sleep(PERIOD_S)
