@@ -1,4 +1,7 @@
-"""Shared fixtures: repository paths, the shipped canopies, a free local port; the suite's tiers."""
+"""Shared fixtures: repository paths, the shipped canopies, a free local port; the suite's tiers and
+its two phases (parallel workers, then the timed tests alone)."""
+import hashlib
+import os
 import random
 import socket
 from pathlib import Path
@@ -13,6 +16,29 @@ CONFIG = REPO / "config"
 
 _running = {}  # the test being set up, run or torn down, for require_tier
 
+# ./dev test runs the suite in two phases (README, "Tests"): every test but the timed ones on parallel
+# workers, then the timed ones in one process, so that no rate or deadline is measured while other
+# workers load the two cores. Unset, pytest runs whatever it is asked.
+PHASE = os.environ.get("PARAFOIL_TEST_PHASE", "")
+if PHASE not in ("", "parallel", "timed"):
+    raise pytest.UsageError(f"PARAFOIL_TEST_PHASE={PHASE!r}: expected parallel or timed")
+
+
+def worker_slot():
+    """(index, count) of this pytest-xdist worker, (0, 1) without workers."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
+    return int(worker.removeprefix("gw")), int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+
+
+def ros_domain_id():
+    """A DDS domain of this worker's own. A run's workers take consecutive domains, and runs (two suites
+    at once, or a suite beside a benchmark) are spread by their run id or, without workers, by pid.
+    Fast DDS's ports for domain d start at 7400 + 250 d, so d stays at 232 or below."""
+    index, count = worker_slot()
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID") or str(os.getpid())
+    runs = 200 // count
+    return 1 + count * (int(hashlib.sha1(run.encode()).hexdigest(), 16) % runs) + index
+
 
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_setup(item):
@@ -23,11 +49,19 @@ def pytest_runtest_logfinish():
     _running.pop("item", None)
 
 
-def pytest_collection_modifyitems(items):
-    """A test that uses the ros fixture (directly, or through visualiser or publisher_timed) is a ros test."""
+def pytest_collection_modifyitems(config, items):
+    """A test that uses the ros fixture (directly, or through visualiser or publisher_timed) is a ros test.
+    Files holding slow tests go first, in their own order, so that the workers (which take a file each,
+    in this order) start the longest ones early and finish together; a phase keeps only its tests."""
     for item in items:
         if "ros" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.ros)
+    slow_files = {item.path for item in items if item.get_closest_marker("slow")}
+    items.sort(key=lambda item: item.path not in slow_files)
+    if PHASE:
+        kept = [item for item in items if (item.get_closest_marker("timed") is not None) == (PHASE == "timed")]
+        config.hook.pytest_deselected(items=[item for item in items if item not in kept])
+        items[:] = kept
 
 
 def require_tier(marker):
@@ -43,11 +77,14 @@ def free_port():
     """A TCP port on 127.0.0.1 that nothing listens on now, for a server a test starts: drawn below the
     kernel's ephemeral range, so that between this check and the server's bind no outgoing connection
     (a browser's, a Dask client's) is given it, as one asking the kernel for any port (bind to 0)
-    could be."""
+    could be. Each worker draws from its own share of that range."""
     ephemeral_low = int(Path("/proc/sys/net/ipv4/ip_local_port_range").read_text().split()[0])
+    lowest = max(1024, ephemeral_low - 12000)
+    index, count = worker_slot()
+    share = (ephemeral_low - lowest) // count
     draw = random.Random()
     for _ in range(1000):
-        port = draw.randrange(max(1024, ephemeral_low - 12000), ephemeral_low)
+        port = draw.randrange(lowest + index * share, lowest + (index + 1) * share)
         with socket.socket() as s:
             try:
                 s.bind(("127.0.0.1", port))

@@ -20,8 +20,11 @@ class Terminal:
         master, slave = pty.openpty()
         fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 120, 0, 0))
         self.master = master
+        # curses takes LINES and COLUMNS over the terminal's own size, and pytest-xdist's workers carry
+        # them (24 and 80): the program must see the 40x120 of its pseudo-terminal.
+        inherited = {name: value for name, value in os.environ.items() if name not in ("LINES", "COLUMNS")}
         self.process = subprocess.Popen(args, stdin=slave, stdout=slave, stderr=slave, cwd=REPO,
-                                        env={**os.environ, **rh.ROS_ENV, "TERM": "xterm"}, start_new_session=True)
+                                        env={**inherited, **rh.ROS_ENV, "TERM": "xterm"}, start_new_session=True)
         os.close(slave)
         self.screen = b""
         self._reader = threading.Thread(target=self._read, daemon=True)

@@ -67,6 +67,7 @@ def test_step_input_cap_records_a_few_a_step_and_always_the_steps_last_valid_one
 
 
 # -- a flood of toggles (findings 3 and 4) -------------------------------------------------------
+@pytest.mark.timed
 @pytest.mark.slow
 def test_a_flood_of_refused_and_valid_toggles_keeps_the_node_stepping_steering_and_its_bag_bounded_and_exact(
         tmp_path, visualiser):
@@ -99,6 +100,7 @@ def test_a_flood_of_refused_and_valid_toggles_keeps_the_node_stepping_steering_a
 
 
 # -- allowed values that locked the node (finding 2) ---------------------------------------------
+@pytest.mark.timed
 def test_at_real_time_factor_1000_with_max_catch_up_1000_the_node_answers_within_a_second_and_ends_on_ctrl_c(
         visualiser):
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
@@ -303,6 +305,7 @@ def test_the_instructor_shows_a_bad_landing_report_and_bad_diagnostics_as_such_a
     impostor.destroy_node()
 
 
+@pytest.mark.timed
 @pytest.mark.slow
 def test_a_flood_of_toggles_through_the_live_view_keeps_the_node_stepping_and_the_valid_ones_steer(visualiser):
     """A viewer allowed to publish sends 2,000 Joy messages a second for 5 s, most of them refused

@@ -243,6 +243,7 @@ def test_a_catch_up_burst_sends_no_frame_closer_than_the_cap_in_the_viewers_time
     assert 20.0 < len(sent) / (sent[-1][1] / 1e9) <= 31.0
 
 
+@pytest.mark.timed
 @pytest.mark.ros
 def test_the_live_view_sends_each_channel_at_no_more_than_foxglove_max_rate_hz_all_from_the_same_steps():
     port = free_port()

@@ -29,6 +29,7 @@ def latest_diagnostics(visualiser, predicate=lambda values: True, timeout_s=10.0
     return diagnostics_values(found[-1]), found[-1].status[0]
 
 
+@pytest.mark.timed
 def test_node_steps_at_100hz_with_stamps_one_step_apart(publisher_timed):
     visualiser = publisher_timed  # the rate is the node's: its poses' DDS source times
     visualiser.subscribe(PoseStamped, "/pose")
@@ -94,6 +95,7 @@ def test_command_timeout_eases_toggles_to_hands_up_and_warns(visualiser):
         assert again.wait(30) == 0
 
 
+@pytest.mark.timed
 def test_bad_toggles_are_rejected_counted_and_the_node_keeps_stepping(visualiser):
     visualiser.subscribe(PoseStamped, "/pose")
     visualiser.subscribe(Joy, "/toggles/applied")
@@ -174,6 +176,7 @@ def pacing_windows(reports):
             for before, now in zip(values, values[1:])]
 
 
+@pytest.mark.timed
 @pytest.mark.slow
 def test_real_time_factor_4_runs_four_times_faster_with_identical_physics(visualiser, tmp_path):
     # The rate is the node's own (its diagnostics: steps per second of its wall clock over each 1 s
@@ -221,6 +224,7 @@ def test_invalid_parameters_stop_startup_naming_the_problem(tmp_path):
         assert code != 0 and needle in output, output
 
 
+@pytest.mark.timed
 def test_a_50hz_timer_runs_two_fixed_steps_per_tick_with_the_same_physics(publisher_timed, tmp_path):
     visualiser = publisher_timed  # the rate is the node's: its poses' DDS source times
     visualiser.subscribe(PoseStamped, "/half/pose")

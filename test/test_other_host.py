@@ -106,6 +106,7 @@ def assert_full_rate_and_steering(summary, crossed_bytes):
     assert crossed_bytes > summary["received"] * 100  # the odometry really crossed the veth
 
 
+@pytest.mark.timed
 @pytest.mark.ros
 @pytest.mark.slow
 def test_a_front_end_on_another_host_receives_odom_at_full_rate_and_steers_by_multicast_discovery(hosts):
@@ -114,6 +115,7 @@ def test_a_front_end_on_another_host_receives_odom_at_full_rate_and_steers_by_mu
     assert_full_rate_and_steering(summary, crossed)
 
 
+@pytest.mark.timed
 @pytest.mark.ros
 @pytest.mark.slow
 def test_where_multicast_is_blocked_ros_static_peers_makes_discovery_work(hosts):

@@ -64,6 +64,7 @@ def rosbags_read(target):
     return out, types
 
 
+@pytest.mark.timed
 def test_a_live_run_records_a_bag_that_rosbags_and_mcap_read(tmp_path, visualiser):
     visualiser.subscribe(PoseStamped, "/pose")
     with rh.running_node(params={"record": "true", "bag_dir": tmp_path}):
@@ -121,6 +122,7 @@ def record_then_signal(tmp_path, visualiser, signum, poses):
     return code, stamp_ns(visualiser.get("/pose")[-1][1].header.stamp), bag
 
 
+@pytest.mark.timed
 @pytest.mark.slow
 def test_kill_9_loses_at_most_a_second_and_the_bag_is_recovered(tmp_path, visualiser):
     _, last_seen_ns, bag = record_then_signal(tmp_path, visualiser, signal.SIGKILL, 450)
@@ -142,6 +144,7 @@ def test_kill_9_loses_at_most_a_second_and_the_bag_is_recovered(tmp_path, visual
     assert (spare / bag.name / "metadata.yaml").exists()
 
 
+@pytest.mark.timed
 @pytest.mark.slow
 def test_replay_delivers_the_recorded_messages_in_order_with_the_recorded_spacing(ros):
     visualiser = rh.Visualiser("replay_timing", source_times=True)
@@ -176,6 +179,7 @@ def test_replay_delivers_the_recorded_messages_in_order_with_the_recorded_spacin
     assert clock_count > 0.9 * len(recorded["/clock"])
 
 
+@pytest.mark.timed
 def test_a_replayed_bag_draws_the_recorded_markers_again(visualiser):
     visualiser.subscribe(MarkerArray, "/markers")
     recorded, _ = rosbags_read(SAMPLE)
@@ -188,6 +192,7 @@ def test_a_replayed_bag_draws_the_recorded_markers_again(visualiser):
     assert received[-1].markers[0].pose.position.z == recorded["/markers"][-1][1].markers[0].pose.position.z
 
 
+@pytest.mark.timed
 def test_replay_filters_topics_and_scales_time(visualiser):
     visualiser.subscribe(PoseStamped, "/pose")
     visualiser.subscribe(DiagnosticArray, "/diagnostics")

@@ -118,6 +118,7 @@ def diagnostics(msg):
     return {kv.key: kv.value for kv in msg.status[0].values}
 
 
+@pytest.mark.timed
 @pytest.mark.slow
 def test_live_parameters_apply_and_the_others_are_refused_with_a_reason(visualiser, publisher_timed):
     publisher_timed.subscribe(Clock, "/clock", rh.BEST_EFFORT)  # as rclpy's use_sim_time subscribes
