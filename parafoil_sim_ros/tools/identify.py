@@ -35,7 +35,7 @@ the combination that is, instead of a guess.
 import argparse
 import math
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 import yaml
@@ -43,6 +43,7 @@ import yaml
 from ..common.cli import parse_own_args
 from ..model.aerodynamics import DERIVATIVES, ROUND, aero_parameters, canopy_angle_of_attack, stall_angle
 from ..model.canopy import CanopyFileError, load_canopy
+from ..model.compiled import compiled
 from ..model.equations_of_motion import canopy_generalized_loads, state_derivative, step_inputs
 from ..model.mass_properties import body_to_canopy, system_mass_properties
 from ..model.rotation import dcm_body_to_ned, quaternion_from_euler
@@ -109,14 +110,28 @@ class Sample:
     beta_dot_radps: float
 
 
-def generalized_load(aero, s):
-    """[force; moment] (6,) of the canopy at sample s, its angle-rate loads included."""
-    force, moment, g_alpha, g_beta, _, _, _ = canopy_generalized_loads(
-        aero, s.r_canopy_m, s.v_air_frd_mps, s.omega_frd_radps, s.rho_kgpm3, s.delta_s, s.delta_a, 0.0)
-    load = np.concatenate([force, moment])
-    if g_alpha.size:
-        load += g_alpha * s.alpha_dot_radps + g_beta * s.beta_dot_radps
-    return load
+def generalized_loads(aero, samples):
+    """[force; moment] (n, 6) of the canopy at each sample, its angle-rate loads included."""
+    return _generalized_loads(aero, *(np.array([getattr(s, field.name) for s in samples], dtype=float)
+                                      for field in fields(Sample)))
+
+
+@compiled
+def _generalized_loads(aero, r_canopy_m, v_air_frd_mps, omega_frd_radps, rho_kgpm3, delta_s, delta_a,
+                       alpha_dot_radps, beta_dot_radps):
+    """generalized_loads over the samples' columns, in one compiled loop: a design matrix asks for the
+    loads of every sample once per coefficient (30,000 samples and 20 coefficients in a 5 min flight)."""
+    loads = np.empty((len(rho_kgpm3), 6))
+    for i in range(len(rho_kgpm3)):
+        force, moment, g_alpha, g_beta, _, _, _ = canopy_generalized_loads(
+            aero, r_canopy_m[i], v_air_frd_mps[i], omega_frd_radps[i], rho_kgpm3[i], delta_s[i], delta_a[i], 0.0)
+        for k in range(3):
+            loads[i, k] = force[k]
+            loads[i, 3 + k] = moment[k]
+        if g_alpha.size:
+            for k in range(6):
+                loads[i, k] += g_alpha[k] * alpha_dot_radps[i] + g_beta[k] * beta_dot_radps[i]
+    return loads
 
 
 def row_scale(aero, s):
@@ -130,14 +145,13 @@ def row_scale(aero, s):
 
 
 def design_matrix(aero, names, samples):
-    """X (6 n, p): each column the loads with one coefficient at 1 and the others at 0, scaled."""
+    """X (6 n, p): each column the loads with one coefficient at 1 and the others at 0, scaled; and the
+    scales (n, 6)."""
     zero = aero._replace(**{name: 0.0 for name in names})
-    scales = [row_scale(aero, s) for s in samples]
-    columns = []
-    for name in names:
-        unit = zero._replace(**{name: 1.0})
-        columns.append(np.concatenate([(generalized_load(unit, s) - generalized_load(zero, s)) * w
-                                       for s, w in zip(samples, scales)]))
+    scales = np.array([row_scale(aero, s) for s in samples])
+    without = generalized_loads(zero, samples)
+    columns = [((generalized_loads(zero._replace(**{name: 1.0}), samples) - without) * scales).ravel()
+               for name in names]
     return np.column_stack(columns), scales
 
 
@@ -318,7 +332,7 @@ def identify_in_tunnel(canopy, payload_mass_kg, motions="all"):
     names = coefficient_names(canopy)
     samples = tunnel_samples(canopy, aero, float(np.linalg.norm(v_air)), motions)
     x, scales = design_matrix(aero, names, samples)
-    y = np.concatenate([generalized_load(aero, s) * w for s, w in zip(samples, scales)])
+    y = (generalized_loads(aero, samples) * scales).ravel()
     described = ("forced oscillations at 1 Hz, 2 deg: pitch about 6 deg, yaw and roll at 8 deg"
                  + (", plunge and sway" if motions == "all" else "")
                  + ", each hands up, left, right and both toggles at 0.5"
