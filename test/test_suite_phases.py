@@ -4,8 +4,6 @@ import os
 import subprocess
 import sys
 
-import pytest
-
 from conftest import REPO, ros_domain_id
 
 
@@ -18,13 +16,17 @@ def collected(phase, *args):
     return [line for line in result.stdout.splitlines() if "::" in line]
 
 
-@pytest.mark.slow
+# files that hold timed and untimed tests, ROS ones among both (collecting the whole suite three times
+# would cost half a minute of a core)
+MIXED_FILES = ("test/test_node.py", "test/test_recording.py", "test/test_pacing.py", "test/test_other_host.py")
+
+
 def test_the_parallel_and_the_timed_phase_together_hold_every_test_once():
-    everything, parallel, timed = collected(""), collected("parallel"), collected("timed")
-    assert len(everything) > 400 and len(timed) >= 10
+    everything, parallel, timed = (collected(phase, *MIXED_FILES) for phase in ("", "parallel", "timed"))
+    assert len(everything) > 30 and len(timed) >= 8 and len(parallel) >= 20
     assert sorted(parallel + timed) == sorted(everything) and not set(parallel) & set(timed)
-    # the timed ones are those marked so, the ROS ones among them included
-    assert set(timed) == set(collected("", "-m", "timed"))
+    assert set(timed) == set(collected("", "-m", "timed", *MIXED_FILES))  # the timed phase: what is marked so
+    assert not any(test.startswith("test/test_pacing.py") for test in timed)  # fake clocks measure no wall time
 
 
 def test_an_unknown_phase_is_refused_naming_it():
