@@ -88,12 +88,3 @@ def round_canopy_loads(aero, r_canopy_from_cg_m, v_air_cg_frd, omega_frd, rho_kg
     damping = 0.25 * rho_kgpm3 * aero.area_m2 * aero.nominal_diameter_m ** 2 * speed * aero.Cm_q
     moment = scale(damping, sub(omega_frd, scale(omega_along, apex)))
     return force, add(moment, cross(r_canopy_from_cg_m, force))
-
-
-def total_angle_of_attack_rad(v_canopy_air_frd, riser_tilt_full_rad=0.0, delta_a=0.0):
-    """alpha_t [rad] in [0, pi] between the canopy's motion through the air and its axis."""
-    apex = apex_direction(riser_tilt_full_rad, delta_a)
-    apex = np.array(apex)
-    v = np.asarray(v_canopy_air_frd, dtype=float)
-    v_axial = -float(v @ apex)
-    return math.atan2(float(np.linalg.norm(v + v_axial * apex)), v_axial)

@@ -15,10 +15,3 @@ def make_state(p_cg_ned, q_b2n, v_cg_frd, omega_frd):
         if np.shape(value) != (size,):
             raise ValueError(f"{name} must have shape ({size},), got {np.shape(value)}")
     return np.concatenate([p_cg_ned, q_b2n, v_cg_frd, omega_frd]).astype(float)
-
-
-def normalized(x):
-    """The state with its quaternion scaled back to unit norm (done after every step)."""
-    x = x.copy()
-    x[QUATERNION] /= np.linalg.norm(x[QUATERNION])
-    return x

@@ -2,14 +2,13 @@
 across processes, and the highest real-time factor with real_time_factor 0.
 
 Run: ./dev bench node [--duration 60]     (figures to test/benchmarks/results/node.json)
-Goals (issue 3): period p99 <= 11 ms; CPU <= 15 % of a core at 100 Hz with recording on;
+Goals: period p99 <= 11 ms; CPU <= 15 % of a core at 100 Hz with recording on;
 latency p99 <= 12 ms, the change visible in the next published state. With one Foxglove viewer
-showing the shipped layout (issue 9), period p99 and CPU within 10 % of the runs without.
+showing the shipped layout, period p99 and CPU within 10 % of the runs without.
 """
 import argparse
 import contextlib
 import json
-import os
 import signal
 import statistics
 import subprocess
@@ -26,6 +25,7 @@ import ros_harness as rh  # noqa: E402  (sets the loopback-only domain before rc
 from conftest import free_port  # noqa: E402
 
 import numpy as np  # noqa: E402
+import psutil  # noqa: E402
 import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from geometry_msgs.msg import PoseStamped  # noqa: E402
@@ -34,13 +34,13 @@ from sensor_msgs.msg import Joy  # noqa: E402
 
 from msg_adapters.state import stamp_ns  # noqa: E402
 
-CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 LAYOUT = HERE.parents[1] / "config" / "foxglove" / "parafoil_sim.json"  # what the viewer shows
 
 
 def cpu_seconds(pid):
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS  # utime + stime
+    """User and system CPU time the process has used [s]."""
+    times = psutil.Process(pid).cpu_times()
+    return times.user + times.system
 
 
 def diagnostics(visualiser):

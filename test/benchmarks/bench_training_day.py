@@ -30,6 +30,7 @@ from common import write_results  # noqa: E402
 import ros_harness as rh  # noqa: E402  (sets the loopback-only domain before rclpy starts)
 
 import numpy as np  # noqa: E402
+import psutil  # noqa: E402
 import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
@@ -148,10 +149,7 @@ def eight_trainees(count, duration_s, bag_root):
 
 
 def resident_mb(pid):
-    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
-            return int(line.split()[1]) / 1024
-    return float("nan")
+    return psutil.Process(pid).memory_info().rss / 2 ** 20
 
 
 def directory_bytes(path):
