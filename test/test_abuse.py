@@ -1,6 +1,6 @@
-"""The node and its stations under abuse (issue 22): a hostile peer on the DDS domain, allowed
-parameter values at their limits, damaged and foreign files in bag_dir. Each test is one finding
-of the issue, against the real node in its own process where ROS is involved."""
+"""The node and its stations under abuse: a hostile peer on the DDS domain, allowed parameter values
+at their limits, damaged and foreign files in bag_dir. Each test is one way of abuse, against the real
+node in its own process where ROS is involved."""
 import contextlib
 import io
 import math
@@ -114,10 +114,10 @@ def test_at_real_time_factor_1000_with_max_catch_up_1000_the_node_answers_within
             start = time.monotonic()
             visualiser.call(GetParameters, "/parafoil_sim/get_parameters", GetParameters.Request(names=["rate_hz"]))
             answers_s.append(time.monotonic() - start)
-        assert max(answers_s) < 1.0, answers_s  # before: minutes, and SIGINT ignored
+        assert max(answers_s) < 1.0, answers_s  # not the minutes a million owed steps take
         clock = visualiser.get("/clock")
         assert clock[-1][1].clock.sec > 10  # and it runs far faster than real time
-        # but not at 1000x, and it says so (issue 22, finding 11: a factor the CPU cannot give)
+        # but not at 1000x, and it says so (a factor the CPU cannot give)
         status = visualiser.wait_for("/diagnostics", predicate=lambda m: m.status[0].message.startswith("behind"))[-1]
         assert status.status[0].level == DiagnosticStatus.WARN and "of 1000 asked" in status.status[0].message
     finally:

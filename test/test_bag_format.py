@@ -189,7 +189,7 @@ def test_recorded_cdr_is_exactly_as_long_as_its_content():
 
 
 # The start of the type hash a full ROS 2 Kilted install's tf2_msgs reports for tf2_msgs/msg/TFMessage
-# (as measured for this project's issue 21): a bag's /tf is then the stock type to rosbag2, RViz and tf2.
+# (measured on such an install): a bag's /tf is then the stock type to rosbag2, RViz and tf2.
 STOCK_TF_MESSAGE_HASH_PREFIX = "RIHS01_e369d0f0"
 
 

@@ -1,4 +1,4 @@
-"""Files and tools under any input (issue 23): damaged and hostile bags through every bag tool, hostile
+"""Files and tools under any input: damaged and hostile bags through every bag tool, hostile
 YAML through every file reader, replay that imports only ROS message types.
 
 The bag fuzz runs the tools' own main() on mutated copies of the shipped sample (its first seconds),

@@ -88,8 +88,8 @@ def test_a_runner_flight_with_varied_toggles_recovers_ra1(tmp_path):
 
 @pytest.mark.slow
 def test_a_flight_with_toggles_changed_every_10_to_40_s_recovers_ra1_checked_by_its_halves(tmp_path):
-    """A trainee's flight: a setting held 10-40 s, then a 1 s stroke to the next (issue 23: at 0.7, such
-    a flight used 13 % of its rows and reported combinations 10-40 times off with tiny standard errors).
+    """A trainee's flight: a setting held 10-40 s, then a 1 s stroke to the next: most of
+    its rows are held settings, whose combinations a fit can report many times off with tiny standard errors.
     Every reported value within 5 % of the file's, and the halves' check leaves the well-excited ones."""
     flight, out = tmp_path / "flight.csv", tmp_path / "ra1.yaml"
     assert run_scenario(REPO / "test" / "data" / "ra1_held_toggles.yaml", "--out", flight).returncode == 0

@@ -302,7 +302,7 @@ def test_the_shipped_layout_is_the_classic_format_and_every_series_plots_by_head
     the live view: every topic it draws is offered, every plot series resolves to a number in the
     decoded message and is stamped by a header equal to the frame's time, the vertical-speed
     derivative taken over header stamps is a steady canopy sink within half of its median (by arrival
-    it spikes: issue 21), and
+    time it spikes), and
     the 3D panel's followed frame comes on /tf from map."""
     layout = json.loads(LAYOUT.read_text())
     assert set(layout) == {"configById", "layout", "globalVariables", "userNodes", "playbackConfig"}

@@ -54,7 +54,7 @@ def test_negative_real_time_factor_is_refused():
 
 
 def test_a_paced_tick_stops_at_its_wall_budget_counts_an_overrun_and_does_not_carry_the_debt():
-    # real_time_factor 1000 with max_catch_up_steps 1000: a tick owes up to a million steps (issue 22)
+    # real_time_factor 1000 with max_catch_up_steps 1000: a tick owes up to a million steps
     pacer = Pacer(0.01, 1000.0, max_catch_up_steps=1000, tick_period_s=0.01, paced_budget_share=0.8)
     assert pacer.steps_due(0.0) == 0
     pacer.done(0, 0.0, 0.0)

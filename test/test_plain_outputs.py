@@ -1,4 +1,4 @@
-"""Every file a tool writes holds plain numbers, as standard readers take them (issue 23, item 1):
+"""Every file a tool writes holds plain numbers, as standard readers take them:
 csv with float(), json with NaN and Infinity refused (RFC 8259), yaml.safe_load with no Python tags."""
 import csv
 import json

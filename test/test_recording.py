@@ -310,7 +310,7 @@ def test_a_recorder_that_falls_behind_stops_taking_messages_but_finishes_the_bag
 
 def test_every_bags_disk_work_is_on_the_one_writer_thread_so_a_reset_opens_no_file_on_the_nodes(tmp_path,
                                                                                                 monkeypatch):
-    # issue 22, finding 8: two runs' bags one after the other through one BagWriter, as a reset does;
+    # two runs' bags one after the other through one BagWriter, as a reset does;
     # every directory made, file opened and fsync is the writer thread's, and both bags are finished
     import threading
     from std_msgs.msg import String

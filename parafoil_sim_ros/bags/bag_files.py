@@ -423,7 +423,7 @@ def sealed_setup(setup):
 
 def setup_of(bag):
     """The run's set-up stored in the bag (SETUP_METADATA), as a dict of strings, checked against
-    its CRC (bags of 0.10 and older have none) and for the keys every tool reads."""
+    its CRC when it carries one and for the keys every tool reads."""
     found = [m for m in contents_of(bag, with_messages=False).metadata if m.name == SETUP_METADATA]
     if not found:
         raise ValueError(f"{bag}: no {SETUP_METADATA} metadata: not a parafoil_sim recording")

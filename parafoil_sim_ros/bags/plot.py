@@ -60,8 +60,8 @@ def bag_columns(bag, recorded=None):
     cols["toggle_left"] = np.array([applied[t][0] if t in applied else math.nan for t in stamps])
     cols["toggle_right"] = np.array([applied[t][1] if t in applied else math.nan for t in stamps])
     cols["landed"] = (stamps >= landed_ns).astype(float) if landed_ns is not None else np.zeros(len(stamps))
-    # the word in force at each state: the last one published at or before it (bags of 0.4 have
-    # no canopy or malfunction topics: a canopy ride without malfunctions)
+    # the word in force at each state: the last one published at or before it (a bag without
+    # canopy or malfunction topics is a ride under the main without malfunctions)
     for name, default in (("phase", "flying"), ("canopy", "main"), ("malfunction", "none")):
         changes = np.array([t for t, _ in words[name]], dtype=np.int64)
         names = [word for _, word in words[name]] or [default]

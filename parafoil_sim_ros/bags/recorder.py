@@ -31,7 +31,7 @@ class BagWriter:
     """The one thread that does a node's disk work in the order it was asked for: opening each bag,
     writing its messages, flushing it, finishing it, and whatever runs after (retention).
 
-    A reset or a record change then costs the node's thread a few queue puts (issue 22): no file
+    A reset or a record change then costs the node's thread a few queue puts: no file
     is opened on it, and no thread is started per bag (``Thread.start`` waits until the new thread
     holds the GIL, about 10 ms beside a bag being finished)."""
 

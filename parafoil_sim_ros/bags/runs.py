@@ -5,8 +5,7 @@ size limit, the oldest finished bags go first, never the one being written or fi
 Retention removes only what this project wrote: a directory in the bag root the node started with
 that carries the recorder's marker file and holds nothing but the files a bag has. A live
 ``bag_dir`` change moves where the next bags go, never what retention may remove, and the limit
-can only be raised while running (parameters.py): a DDS peer cannot make the node delete runs
-(issue 22)."""
+can only be raised while running (parameters.py): a DDS peer cannot make the node delete runs."""
 import itertools
 import json
 import re

@@ -1,5 +1,5 @@
 """What any file or text a user hands the tools may be: bounded in size, nesting and YAML alias
-expansion, so that no input can make a reader hang, exhaust memory or end in a traceback (issue 23).
+expansion, so that no input can make a reader hang, exhaust memory or end in a traceback.
 
 A canopy, scenario or sweep file is a few kilobytes. PyYAML builds an alias once and shares it, so a
 "billion laughs" document (nine anchors of nine aliases each, 484 bytes) loads as a small graph

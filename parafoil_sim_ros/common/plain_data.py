@@ -1,7 +1,7 @@
 """Values as every standard reader reads them: Python numbers, not numpy's, and JSON without NaN.
 
 numpy 2 prints a numpy scalar as ``np.float64(152.2)``, which a CSV written with repr() then holds
-as text (issue 23); and Python's json writes NaN and Infinity, which are not JSON (RFC 8259) and
+as text; and Python's json writes NaN and Infinity, which are not JSON (RFC 8259) and
 which strict readers (a browser's JSON.parse, jq) refuse. Every file a tool writes passes its
 numbers through here.
 """

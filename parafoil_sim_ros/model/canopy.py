@@ -128,7 +128,7 @@ class Aerodynamics(FileSection):
     # Where the coefficients come from, which decides the steady apparent-mass (Munk) moment
     # (equations_of_motion.py): "steady_flow" (wind tunnel, CFD or flight-test trim) already holds
     # it; "kirchhoff_model" coefficients are meant to have the full fluid terms added, as set A's
-    # own simulation does, and as files from before this key flew.
+    # own simulation does.
     coefficient_source: Literal["steady_flow", "kirchhoff_model"] = "kirchhoff_model"
     CL0: Number
     CL_alpha: LIFT_SLOPE
@@ -234,8 +234,8 @@ class Controls(FileSection):
     toggle_rate_limit_per_s: POSITIVE
     # First-order lag of a toggle behind its command (an actuator's; 0, none: a human hand)
     toggle_lag_s: NON_NEGATIVE = 0.0
-    # delta_s from the toggles, as the coefficients' source defines it (toggles.py); "min" is how
-    # files from before this key flew.
+    # delta_s from the toggles, as the coefficients' source defines it (toggles.py); "min", the
+    # default, takes the lesser toggle.
     brake_mapping: Literal["min", "mean"] = "min"
     # The toggles' setting at which the brakes are stowed when the canopy is packed: it opens and flies
     # at this setting until each toggle is pulled to it (jump.py); none: not packed to be jumped.

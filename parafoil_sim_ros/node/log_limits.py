@@ -2,7 +2,7 @@
 
 rclpy's logger looks up its caller before it applies a throttle, about 1.3 ms a call on this
 project's machine, so a peer sending a thousand refused messages a second took the node's thread
-from its timer (issue 22). ``CauseLog`` decides first, with a dictionary lookup and a clock read,
+from its timer. ``CauseLog`` decides first, with a dictionary lookup and a clock read,
 and hands a line to the logger at most once a period per cause, saying how many it held back.
 """
 import time

@@ -2,7 +2,7 @@
 
 A browser lets any web page open a WebSocket to ws://127.0.0.1:8765 (the same-origin policy does
 not cover WebSockets), so without a check any page a trainee opens could watch the jump and, with
-client publishing on, steer it (issue 22). Browsers always send the page's Origin with the upgrade;
+client publishing on, steer it. Browsers always send the page's Origin with the upgrade;
 foxglove-sdk's server (0.30) has no hook to check it. The gate listens on the view's address and
 port, reads the upgrade request, answers 403 to an Origin that is not allowed, and otherwise
 passes the connection, bytes unchanged, to the server on a loopback port of its own.

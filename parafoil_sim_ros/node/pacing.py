@@ -10,7 +10,7 @@ still catches up. real_time_factor 0 means as fast
 as possible: each tick runs steps for up to ``unpaced_budget_s`` of wall time. A paced tick stops
 at ``paced_budget_share`` of the tick period (at least MIN_PACED_BUDGET_S) whatever it owes
 (real_time_factor 1000 with max_catch_up_steps 1000 owes a million steps, some 40 minutes of work:
-the node answered nothing and ignored Ctrl-C, issue 22); a tick cut short counts an overrun and
+a node that ran them all would answer nothing and ignore Ctrl-C); a tick cut short counts an overrun and
 re-anchors, so the simulation runs as fast as the machine allows and the executor is free between
 ticks.
 Jitter changes when steps run, never what they compute (CARLA's fixed-step synchronous mode).

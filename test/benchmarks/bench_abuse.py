@@ -1,4 +1,4 @@
-"""The node under abuse (issue 22), this code beside an earlier release run the same way in turn:
+"""The node under abuse, this code beside an earlier release run the same way in turn:
 a flood of toggles over DDS (three refused or clamped for each valid one, test/helpers/flood_toggles.py)
 at 0, 2,000 and 10,000 messages a second, the same through the live view (a viewer allowed to publish,
 test/helpers/flood_view.py), and a storm of resets (5 a second) with recording on.

@@ -8,7 +8,7 @@
 - parafoil-sim-run: a 300 s RA-1 flight with its CSV written, x real time with and without the
   command's start-up (timed on a 1 s flight of the same scenario), and its model steps per second
   beside the batch's.
-Goals (issue 13): the batch at 1e5 model steps/s or more; the single runner at 200x or more.
+Goals: the batch at 1e5 model steps/s or more; the single runner at 200x or more.
 """
 import argparse
 import json

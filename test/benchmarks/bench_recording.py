@@ -2,7 +2,7 @@
 reproduces the recorded spacing at rate 1.
 
 Run: ./dev bench recording [--duration 30]   (figures to test/benchmarks/results/recording.json)
-Goals (issue 4): recording adds <= 0.2 ms to a tick at p99; replay spacing within 1 ms at p99.
+Goals: recording adds <= 0.2 ms to a tick at p99; replay spacing within 1 ms at p99.
 """
 import argparse
 import os
