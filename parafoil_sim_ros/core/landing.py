@@ -25,13 +25,15 @@ pilot chute or a canopy still opening) or faster than IMPACT_VERTICAL_MPS is rep
 band, ``impact``, with score 0 and grade F, whatever its horizontal speed and accuracy.
 """
 import math
-from dataclasses import MISSING, asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Optional
 
 import numpy as np
+from pydantic import ConfigDict, TypeAdapter, ValidationError
 
 from ..common.input_limits import load_json
 from ..common.plain_data import json_text
+from ..model.files import describe
 from ..model.observation import DEPLOYING
 
 FLARE_TOGGLE = 0.5            # both toggles at least this far down: the jumper is flaring
@@ -56,6 +58,7 @@ class LandingReport:
     """One run's landing; positions world ENU metres like the scenario's target, of the jumper, and
     the jumper's speeds at contact (vertical positive downwards)."""
 
+    __pydantic_config__ = ConfigDict(allow_inf_nan=False)  # from_json's reading: finite numbers only
     run: int
     touchdown_t_s: float                       # run time of the contact
     touchdown_east_m: float
@@ -83,32 +86,17 @@ class LandingReport:
 
     @classmethod
     def from_json(cls, text):
-        """The report of to_json's text (a bag's landing message); ValueError naming the first
-        field that is missing or not of its kind."""
-        data = load_json(text)
-        if not isinstance(data, dict):
-            raise ValueError("a landing report is a JSON object")
-        values = {}
-        for spec in fields(cls):
-            if spec.name not in data:
-                if spec.default is MISSING:
-                    raise ValueError(f"a landing report without {spec.name}")
-                continue
-            values[spec.name] = _of_kind(spec.name, spec.type, data[spec.name])
-        return cls(**values)
+        """The report of to_json's text (a bag's landing message), each field checked strictly against
+        its annotation (a bool is no number, a number no text); ValueError naming the first field that
+        is missing or not of its kind."""
+        load_json(text)  # within the input limits, and JSON at all
+        try:
+            return _LANDING_REPORT.validate_json(text, strict=True)
+        except ValidationError as error:
+            raise ValueError(describe("a landing report", error).splitlines()[0]) from None
 
 
-def _of_kind(name, kind, value):
-    """value if it is of the field's kind (Optional[float] allows None; a bool is no number)."""
-    optional = kind == Optional[float]
-    base = float if optional else kind
-    fits = (value is None and optional) or (
-        isinstance(value, bool) if base is bool else
-        isinstance(value, (int, float)) and not isinstance(value, bool) if base is float else
-        isinstance(value, int) and not isinstance(value, bool) if base is int else isinstance(value, base))
-    if not fits:
-        raise ValueError(f"a landing report whose {name} is {value!r:.40}, not a {base.__name__}")
-    return float(value) if base is float and value is not None else value
+_LANDING_REPORT = TypeAdapter(LandingReport)
 
 
 class LandingJudge:

@@ -17,7 +17,6 @@ each trainee's bag), services pause and reset. What it shows comes from /diagnos
 /parameter_events and each trainee's latched landing topic.
 """
 import curses
-import json
 import time
 from dataclasses import dataclass, field
 
@@ -32,6 +31,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from ..common.cli import draw, terminal_main
 from ..core.conditions import NO_MALFUNCTION, NO_TURBULENCE
+from ..core.landing import LandingReport
 from ..model.malfunctions import KINDS
 from ..model.wind import W20_KT
 
@@ -228,18 +228,12 @@ def number(values, key, spec):
         return format("?", ">" + spec.split(".")[0]) if spec[0].isdigit() else "?"
 
 
-LANDING_FIELDS = {"run": int, "score": float, "grade": str, "vertical_speed_mps": float}
-
-
 def parse_landing(text):
-    """A landing report (landing.LandingReport as JSON), or UNREADABLE_LANDING when the message is
-    not one: a bad latched message is shown as such and must not take the station down."""
+    """The LandingReport of a landing message, or UNREADABLE_LANDING when the message is not one: a
+    bad latched message is shown as such and must not take the station down."""
     try:
-        landing = json.loads(text)
-        return {key: kind(landing[key]) for key, kind in LANDING_FIELDS.items()} | {
-            "distance_to_target_m": None if landing.get("distance_to_target_m") is None
-            else float(landing["distance_to_target_m"])}
-    except (ValueError, TypeError, KeyError, AttributeError, RecursionError):
+        return LandingReport.from_json(text)
+    except ValueError:  # InputTooLarge among them
         return UNREADABLE_LANDING
 
 
@@ -251,9 +245,9 @@ def landing_text(landing):
         return "-"
     if landing == UNREADABLE_LANDING:
         return f"({landing})"
-    text = f"run {landing['run']}: {landing['score']:.0f} ({landing['grade']}) {landing['vertical_speed_mps']:.1f} m/s"
-    if landing.get("distance_to_target_m") is not None:
-        text += f", {landing['distance_to_target_m']:.0f} m off"
+    text = f"run {landing.run}: {landing.score:.0f} ({landing.grade}) {landing.vertical_speed_mps:.1f} m/s"
+    if landing.distance_to_target_m is not None:
+        text += f", {landing.distance_to_target_m:.0f} m off"
     return text
 
 
