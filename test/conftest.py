@@ -49,15 +49,24 @@ def pytest_runtest_logfinish():
     _running.pop("item", None)
 
 
+# The files that take a worker over a minute, longest first (measured on two cores, three workers:
+# 170 s for test_setup's fresh clone down to 63 s): started first, each runs beside the rest of the
+# suite rather than after it.
+LONGEST_FILES = ("test_setup.py", "test_trainer_page.py", "test_identify.py", "test_damaged_inputs.py",
+                 "test_ros_conventions.py", "test_node.py")
+
+
 def pytest_collection_modifyitems(config, items):
     """A test that uses the ros fixture (directly, or through visualiser or publisher_timed) is a ros test.
-    Files holding slow tests go first, in their own order, so that the workers (which take a file each,
-    in this order) start the longest ones early and finish together; a phase keeps only its tests."""
+    LONGEST_FILES go first, then the other files holding slow tests, each file's tests in their own
+    order, so that the workers (which take a file each, in this order) start the longest ones early and
+    finish together; a phase keeps only its tests."""
     for item in items:
         if "ros" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.ros)
     slow_files = {item.path for item in items if item.get_closest_marker("slow")}
-    items.sort(key=lambda item: item.path not in slow_files)
+    items.sort(key=lambda item: (LONGEST_FILES.index(item.path.name) if item.path.name in LONGEST_FILES
+                                 else len(LONGEST_FILES) + (item.path not in slow_files)))
     if PHASE:
         kept = [item for item in items if (item.get_closest_marker("timed") is not None) == (PHASE == "timed")]
         config.hook.pytest_deselected(items=[item for item in items if item not in kept])

@@ -4,7 +4,7 @@ import os
 import subprocess
 import sys
 
-from conftest import REPO, ros_domain_id
+from conftest import LONGEST_FILES, REPO, ros_domain_id
 
 
 def collected(phase, *args):
@@ -46,3 +46,7 @@ def test_workers_of_one_run_take_distinct_domains_within_fast_dds_range(monkeypa
             monkeypatch.setenv("PYTEST_XDIST_TESTRUNUID", "a run")
             domains.add(ros_domain_id())
         assert len(domains) == count and 1 <= min(domains) and max(domains) <= 232
+
+
+def test_the_files_the_workers_start_first_exist():
+    assert all((REPO / "test" / name).is_file() for name in LONGEST_FILES)
