@@ -13,7 +13,7 @@ from .. import __version__
 from ..common.cli import parse_own_args
 from ..common.input_limits import load_json
 from ..core.commands import BadToggleMessage, CommandSettings
-from ..core.conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
+from ..core.conditions import Conditions, scenario_conditions
 from ..core.landing import LandingReport
 from ..model.canopy import parse_canopy
 from ..model.scenario import parse_scenario
@@ -138,9 +138,7 @@ def resimulate(bag):
             for changed in msg.changed_parameters:
                 params[changed.name] = parameter_value_to_python(changed.value)
             try:
-                session.configure(CommandSettings.from_parameters(params))
-                if names & set(CONDITION_PARAMETERS):
-                    session.set_conditions(Conditions.from_parameters(params))
+                session.apply_parameters(params, names)
             except (KeyError, TypeError, ValueError) as error:  # the node refused such values: not its recording
                 raise BagDamaged(f"a recorded parameter change ({', '.join(sorted(names))}) the node would "
                                  f"have refused: {_why(error)}") from None

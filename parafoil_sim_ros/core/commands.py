@@ -14,6 +14,10 @@ class BadToggleMessage(ValueError):
     """A toggle message that cannot be used at all (it is counted and dropped)."""
 
 
+# The live parameters a CommandSettings is made of (node/parameters.py declares them)
+COMMAND_PARAMETERS = ("toggle_axes", "toggle_input_range", "command_timeout_s")
+
+
 @dataclass(frozen=True)
 class CommandSettings:
     """How console axes map to toggles, and the watchdog; each can change while flying.
@@ -43,7 +47,7 @@ class CommandSettings:
 
     @classmethod
     def from_parameters(cls, parameters):
-        """From the node's parameter values (a mapping with at least these three names)."""
+        """From the node's parameter values (a mapping with at least COMMAND_PARAMETERS)."""
         return cls(tuple(parameters["toggle_axes"]), tuple(parameters["toggle_input_range"]),
                    parameters["command_timeout_s"])
 

@@ -23,8 +23,8 @@ from ..model.jump import ActionRefused
 from ..model.observation import ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, Flight, StepBlock, jumper_heights_m
 from ..model.simulator import SimulationStopped
 from ..model.wind import MEAN_CHANGE_S, DrydenTurbulence
-from .commands import CommandSettings, ToggleCommands
-from .conditions import NO_TURBULENCE
+from .commands import COMMAND_PARAMETERS, CommandSettings, ToggleCommands
+from .conditions import CONDITION_PARAMETERS, NO_TURBULENCE, Conditions
 from .landing import LandingJudge
 
 LANDED = "landed"
@@ -106,6 +106,16 @@ class Session:
     def configure(self, settings):
         """New toggle mapping or watchdog (live parameters); the latest command still holds."""
         self.commands.settings = settings
+
+    def apply_parameters(self, values, changed):
+        """The run's side of a live parameter change: values holds every parameter after it, changed
+        the names it changed. The node hands each accepted change here and re-simulation each recorded
+        one, so a recording replays as it ran. ValueError (or KeyError, TypeError) for values the node
+        would have refused."""
+        if set(changed) & set(COMMAND_PARAMETERS):
+            self.configure(CommandSettings.from_parameters(values))
+        if set(changed) & set(CONDITION_PARAMETERS):
+            self.set_conditions(Conditions.from_parameters(values))
 
     def set_paused(self, paused):
         self.paused = bool(paused)

@@ -9,10 +9,8 @@ from dataclasses import dataclass, field
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
-from ..core.commands import CommandSettings
+from ..core.commands import COMMAND_PARAMETERS, CommandSettings
 from ..core.conditions import CONDITION_PARAMETERS, Conditions
-
-COMMAND_PARAMETERS = ("toggle_axes", "toggle_input_range", "command_timeout_s")
 
 
 def _float_range(low, high):

@@ -47,7 +47,7 @@ from ..model.scenario import ScenarioFileError, load_scenario
 from .diagnostics import simulator_status
 from .log_limits import CauseLog
 from .pacing import Pacer
-from .parameters import COMMAND_PARAMETERS, PARAMETERS, SIM_TIME_REFUSAL, refusal
+from .parameters import PARAMETERS, SIM_TIME_REFUSAL, refusal
 from .sim_control import JUMPER, SimulationControl
 
 STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
@@ -407,10 +407,7 @@ class ParafoilSimNode(Node):
         """Each accepted change takes effect now; it is recorded, so re-simulation honours it."""
         changed = {p.name: plain(p.value) for p in parameters if p.name in self.params}
         self.params.update(changed)
-        if changed.keys() & set(COMMAND_PARAMETERS):
-            self.session.configure(CommandSettings.from_parameters(self.params))
-        if changed.keys() & set(CONDITION_PARAMETERS):
-            self.session.set_conditions(Conditions.from_parameters(self.params))
+        self.session.apply_parameters(self.params, changed)
         if "real_time_factor" in changed:
             self.pacer.real_time_factor = changed["real_time_factor"]
             self.pacer.restart(time.monotonic())
