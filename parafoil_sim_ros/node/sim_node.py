@@ -56,10 +56,6 @@ COMMAND_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 TF_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 PARAMETER_EVENTS_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)  # rclpy's own
-# How each QoS is offered, for the bag's offered_qos_profiles.
-OFFERED = {id(STATE_QOS): ("reliable", "volatile", 10), id(COMMAND_QOS): ("best_effort", "volatile", 10),
-           id(LATCHED_QOS): ("reliable", "transient_local", 1), id(TF_QOS): ("reliable", "volatile", 100),
-           id(PARAMETER_EVENTS_QOS): ("reliable", "volatile", 1000)}
 DIAGNOSTICS_PERIOD_S = 1.0
 UNPACED_MAX_BACKLOG = 5_000  # messages (about 5 sim seconds): at real_time_factor 0 the writer sets the pace
 UNPACED_ACTION_STEPS = 100   # a simulate_steps goal's steps a tick at real_time_factor 0 (1 s of sim time)
@@ -67,6 +63,11 @@ MAX_RECORDED_INPUTS_PER_STEP = 4  # toggle messages a sim step records (bags/run
 LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
 
 RESET = "reset"  # the service that starts a new run (also offered to viewers that may steer)
+
+
+def offered(qos):
+    """(reliability, durability, depth) of a QoS profile, as the bag's offered_qos_profiles name them."""
+    return qos.reliability.name.lower(), qos.durability.name.lower(), qos.depth
 
 
 def plain(value):
@@ -172,7 +173,7 @@ class ParafoilSimNode(Node):
 
     def _publisher(self, msg_type, name, qos):
         publisher = self.create_publisher(msg_type, name, qos)
-        self._offered[publisher] = (publisher.topic_name, OFFERED[id(qos)])  # resolved name, looked up once
+        self._offered[publisher] = (publisher.topic_name, offered(qos))  # resolved name, looked up once
         return publisher
 
     def _open_live_view(self):
@@ -328,7 +329,7 @@ class ParafoilSimNode(Node):
 
     def _record_toggles(self, messages):
         for clock_ns, msg in messages:
-            self.recordings.record(self.sub_toggles.topic_name, Joy, to_cdr(msg), clock_ns, OFFERED[id(COMMAND_QOS)])
+            self.recordings.record(self.sub_toggles.topic_name, Joy, to_cdr(msg), clock_ns, offered(COMMAND_QOS))
 
     def _on_reset(self, _request, response):
         frame = self.start_new_run()
@@ -433,7 +434,7 @@ class ParafoilSimNode(Node):
                                changed_parameters=[p.to_parameter_msg() for p in parameters if p.name in changed])
         event.stamp = stamp(self.session.clock_ns)
         self.recordings.record(PARAMETER_EVENTS_TOPIC, ParameterEvent, to_cdr(event), self.session.clock_ns,
-                               OFFERED[id(PARAMETER_EVENTS_QOS)])
+                               offered(PARAMETER_EVENTS_QOS))
         self.log.info("parameters changed: " + ", ".join(f"{k} = {v}" for k, v in changed.items()))
 
     # -- diagnostics ----------------------------------------------------------------------------
