@@ -16,7 +16,7 @@ CONFIG = REPO / "config"
 
 _running = {}  # the test being set up, run or torn down, for require_tier
 
-# ./dev test runs the suite in two phases (README, "Tests"): every test but the timed ones on parallel
+# ./dev test runs the suite in two phases (README, its second command): every test but the timed ones on parallel
 # workers, then the timed ones in one process, so that no rate or deadline is measured while other
 # workers load the two cores. Unset, pytest runs whatever it is asked.
 PHASE = os.environ.get("PARAFOIL_TEST_PHASE", "")
