@@ -118,7 +118,7 @@ def test_a_diverged_model_holds_its_last_state_and_reports_it(default_scenario):
 def test_a_bag_recorded_by_another_version_is_refused_for_re_simulation_naming_both():
     # the flight model changes between versions: an exact re-flight needs the recording version
     from parafoil_sim_ros import __version__
-    from parafoil_sim_ros.bags.resim import cannot_resimulate
+    from parafoil_sim_ros.bags.recorded_setup import cannot_resimulate
     setup = {"first_stamp_ns": 10, "run_start_stamp_ns": 10, "package_version": __version__}
     assert cannot_resimulate(setup) is None
     reason = cannot_resimulate({**setup, "package_version": "0.2.0"})

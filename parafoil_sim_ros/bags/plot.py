@@ -9,7 +9,7 @@ from ..common.cli import parse_own_args
 from ..core.flight_log import plot_flight
 from ..model.atmosphere import atmosphere_by_name
 from .bag_files import messages_of, setup_of
-from .resim import recorded_scenario
+from .recorded_setup import recorded_scenario
 
 
 def bag_columns(bag, recorded=None):

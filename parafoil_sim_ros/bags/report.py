@@ -19,7 +19,7 @@ from ..core.flight_log import stages
 from ..core.landing import LandingReport
 from .bag_files import PARAMETER_EVENTS_TOPIC, BagDamaged, messages_of, setup_of
 from .plot import bag_columns
-from .resim import recorded_scenario
+from .recorded_setup import recorded_scenario
 
 LANDING_FIELDS = [("score", "score (0-100)", "{:.0f}"), ("grade", "grade", "{}"),
                   ("distance_to_target_m", "distance to the target [m]", "{:.1f}"),

@@ -9,60 +9,11 @@ pose and twist must then match bit for bit.
 import argparse
 import sys
 
-from .. import __version__
 from ..common.cli import parse_own_args
-from ..common.input_limits import load_json
-from ..core.commands import BadToggleMessage, CommandSettings
-from ..core.conditions import Conditions, scenario_conditions
+from ..core.commands import BadToggleMessage
 from ..core.landing import LandingReport
-from ..model.canopy import parse_canopy
-from ..model.scenario import parse_scenario
 from .bag_files import PARAMETER_EVENTS_TOPIC, BagDamaged, messages_of, setup_of
-
-
-def recorded_scenario(setup):
-    """The Scenario a bag's set-up stores, with its canopies as they were loaded."""
-    canopy = parse_canopy(setup["canopy_yaml"], "bag:canopy.yaml")
-    reserve = (parse_canopy(setup["reserve_canopy_yaml"], "bag:reserve_canopy.yaml")
-               if "reserve_canopy_yaml" in setup else None)
-    return parse_scenario(setup["scenario_yaml"], setup["scenario_path"], canopy=canopy, reserve_canopy=reserve)
-
-
-def recorded_session(setup):
-    """A Session of the run a bag's set-up describes, and the node's parameters at its start."""
-    from ..core.session import Session
-    scenario = recorded_scenario(setup)
-    # the conditions' parameters default to the scenario's own (bags of nodes that had none)
-    try:
-        recorded_params = load_json(setup["parameters_json"])
-    except ValueError as error:
-        raise BagDamaged(f"the recorded set-up's parameters_json: {error}") from None
-    if not isinstance(recorded_params, dict):
-        raise BagDamaged("the recorded set-up's parameters_json is not a mapping")
-    params = {**scenario_conditions(scenario), **recorded_params}
-    try:
-        return (Session(scenario, CommandSettings.from_parameters(params),
-                        conditions=Conditions.from_parameters(params)), params)
-    except (KeyError, TypeError, ValueError) as error:  # values the node refuses: not its recording
-        raise BagDamaged(f"the recorded set-up's parameters: {_why(error)}") from None
-
-
-def _why(error):
-    """What a parameter error means to a user: a value's kind, a missing name, or the rule's own words."""
-    if isinstance(error, KeyError):
-        return f"no {error.args[0]}"
-    return "a value of the wrong kind" if isinstance(error, TypeError) else str(error)
-
-
-def cannot_resimulate(setup):
-    """Why a bag's run cannot be re-flown exactly here, or None."""
-    if setup.get("run_start_stamp_ns", setup["first_stamp_ns"]) != setup["first_stamp_ns"]:
-        return "recording was switched on during the run, so its start is not on record and it cannot be re-simulated"
-    recorded = setup.get("package_version")
-    if recorded != __version__:
-        return (f"recorded by parafoil_sim_ros {recorded}; this is {__version__}, so re-simulation is exact "
-                f"only with {recorded}")
-    return None
+from .recorded_setup import cannot_resimulate, parameter_error_text, recorded_session
 
 
 def resimulate(bag):
@@ -141,7 +92,7 @@ def resimulate(bag):
                 session.apply_parameters(params, names)
             except (KeyError, TypeError, ValueError) as error:  # the node refused such values: not its recording
                 raise BagDamaged(f"a recorded parameter change ({', '.join(sorted(names))}) the node would "
-                                 f"have refused: {_why(error)}") from None
+                                 f"have refused: {parameter_error_text(error)}") from None
 
     step, next_input = 0, 0
     while True:

@@ -448,7 +448,7 @@ def read_flight(source):
     if path.is_dir():
         from ..bags.bag_files import setup_of
         from ..bags.plot import bag_columns
-        from ..bags.resim import recorded_scenario
+        from ..bags.recorded_setup import recorded_scenario
         if recorded_scenario(setup_of(path)).turbulence:
             raise IdentifyError(f"{source}: the run flew in turbulence, whose gust loads a recording does not "
                                 "hold: identify needs a run without it")
