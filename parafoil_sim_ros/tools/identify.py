@@ -110,10 +110,15 @@ class Sample:
     beta_dot_radps: float
 
 
-def generalized_loads(aero, samples):
-    """[force; moment] (n, 6) of the canopy at each sample, its angle-rate loads included."""
-    return _generalized_loads(aero, *(np.array([getattr(s, field.name) for s in samples], dtype=float)
-                                      for field in fields(Sample)))
+def sample_columns(samples):
+    """The samples as one array per Sample field (n, ...), in the fields' order, as generalized_loads
+    takes them: built once for all the loads a fit asks for."""
+    return tuple(np.array([getattr(s, field.name) for s in samples], dtype=float) for field in fields(Sample))
+
+
+def generalized_loads(aero, columns):
+    """[force; moment] (n, 6) of the canopy at each sample (sample_columns), its angle-rate loads included."""
+    return _generalized_loads(aero, *columns)
 
 
 @compiled
@@ -149,8 +154,9 @@ def design_matrix(aero, names, samples):
     scales (n, 6)."""
     zero = aero._replace(**{name: 0.0 for name in names})
     scales = np.array([row_scale(aero, s) for s in samples])
-    without = generalized_loads(zero, samples)
-    columns = [((generalized_loads(zero._replace(**{name: 1.0}), samples) - without) * scales).ravel()
+    at_samples = sample_columns(samples)
+    without = generalized_loads(zero, at_samples)
+    columns = [((generalized_loads(zero._replace(**{name: 1.0}), at_samples) - without) * scales).ravel()
                for name in names]
     return np.column_stack(columns), scales
 
@@ -332,7 +338,7 @@ def identify_in_tunnel(canopy, payload_mass_kg, motions="all"):
     names = coefficient_names(canopy)
     samples = tunnel_samples(canopy, aero, float(np.linalg.norm(v_air)), motions)
     x, scales = design_matrix(aero, names, samples)
-    y = (generalized_loads(aero, samples) * scales).ravel()
+    y = (generalized_loads(aero, sample_columns(samples)) * scales).ravel()
     described = ("forced oscillations at 1 Hz, 2 deg: pitch about 6 deg, yaw and roll at 8 deg"
                  + (", plunge and sway" if motions == "all" else "")
                  + ", each hands up, left, right and both toggles at 0.5"
