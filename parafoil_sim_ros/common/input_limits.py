@@ -129,6 +129,13 @@ def load_json(text):
     """json.loads of text within MAX_FILE_BYTES and MAX_YAML_DEPTH; InputTooLarge beyond them,
     ValueError for text that is not JSON (Python's parser recurses: 100,000 brackets would end in
     RecursionError)."""
+    check_json_size(text)
+    return json.loads(text)
+
+
+def check_json_size(text):
+    """InputTooLarge if JSON text is beyond MAX_FILE_BYTES or nested deeper than MAX_YAML_DEPTH, for a
+    reader that parses it itself."""
     if len(text) > MAX_FILE_BYTES:
         raise InputTooLarge(f"JSON text larger than {MAX_FILE_BYTES} bytes")
     depth = deepest = 0
@@ -145,4 +152,3 @@ def load_json(text):
             depth -= 1
     if deepest > MAX_YAML_DEPTH:
         raise InputTooLarge(f"JSON nested deeper than {MAX_YAML_DEPTH} levels")
-    return json.loads(text)

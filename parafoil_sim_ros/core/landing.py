@@ -31,7 +31,7 @@ from typing import Optional
 import numpy as np
 from pydantic import ConfigDict, TypeAdapter, ValidationError
 
-from ..common.input_limits import load_json
+from ..common.input_limits import check_json_size
 from ..common.plain_data import json_text
 from ..model.files import describe
 from ..model.observation import DEPLOYING
@@ -89,7 +89,7 @@ class LandingReport:
         """The report of to_json's text (a bag's landing message), each field checked strictly against
         its annotation (a bool is no number, a number no text); ValueError naming the first field that
         is missing or not of its kind."""
-        load_json(text)  # within the input limits, and JSON at all
+        check_json_size(text)
         try:
             return _LANDING_REPORT.validate_json(text, strict=True)
         except ValidationError as error:
