@@ -68,9 +68,11 @@ def pytest_collection_modifyitems(config, items):
     items.sort(key=lambda item: (LONGEST_FILES.index(item.path.name) if item.path.name in LONGEST_FILES
                                  else len(LONGEST_FILES) + (item.path not in slow_files)))
     if PHASE:
-        kept = [item for item in items if (item.get_closest_marker("timed") is not None) == (PHASE == "timed")]
-        config.hook.pytest_deselected(items=[item for item in items if item not in kept])
-        items[:] = kept
+        phase_of = {True: [], False: []}  # timed or not
+        for item in items:
+            phase_of[item.get_closest_marker("timed") is not None].append(item)
+        config.hook.pytest_deselected(items=phase_of[PHASE != "timed"])
+        items[:] = phase_of[PHASE == "timed"]
 
 
 def require_tier(marker):
