@@ -52,7 +52,7 @@ def test_froude_scaled_pair_fly_as_the_scaling_law_says(pair):
     # model stepping at dt / sqrt(M), so that the two runs step at corresponding instants.
     sims = [scenario.build_simulator() for scenario in pair]
     for sim in sims:
-        sim.atmosphere_law = UNIFORM_SEA_LEVEL
+        sim.environment.atmosphere_law = UNIFORM_SEA_LEVEL
         sim.reset()
     model, full = sims
     assert model.dt_s * math.sqrt(RATIO) == pytest.approx(full.dt_s)
@@ -81,7 +81,7 @@ def test_the_drogue_trails_the_cargo_and_it_falls_at_the_closed_form_terminal_sp
     # body falls at the speed where drag balances weight: W = 1/2 rho V^2 (CT0 S0 + CD S_payload).
     model, _ = pair
     sim = model.build_simulator()
-    sim.atmosphere_law = UNIFORM_SEA_LEVEL
+    sim.environment.atmosphere_law = UNIFORM_SEA_LEVEL
     sim.initial = (400.0,) + sim.initial[1:]
     sim.reset()
     for _ in range(8000):  # 20 s

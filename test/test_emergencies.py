@@ -317,8 +317,7 @@ def test_after_a_cutaway_the_jumper_falls_at_the_closed_form_terminal_speed_of_p
                              events="events: [[40, cutaway]]", altitude_m=9000)
     session = Session(scenario, schedule=scenario.toggles)
     simulator = session.simulator
-    for canopy in (simulator.main, simulator.reserve):
-        canopy.atmosphere_law = UNIFORM_SEA_LEVEL
+    simulator.environment.atmosphere_law = UNIFORM_SEA_LEVEL
     session.start()
     while session.frame.observation.t_s < 100.0:
         session.step()

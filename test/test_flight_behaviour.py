@@ -6,6 +6,7 @@ import pytest
 
 from parafoil_sim_ros.model.aerodynamics import StallState, aero_parameters, canopy_angle_of_attack, stall_angle
 from parafoil_sim_ros.model.mass_properties import system_mass_properties
+from parafoil_sim_ros.model.environment import Environment
 from parafoil_sim_ros.model.simulator import ParafoilSimulator, SimulationDiverged, trim_glide
 from parafoil_sim_ros.model.wind import WindField
 
@@ -39,7 +40,8 @@ def test_galilean_invariance_a_constant_wind_leaves_the_air_relative_flight_unch
     turn_and_brake = lambda t: (0.3, 0.3) if t < 20.0 else (0.1, 0.7)  # noqa: E731
     runs = []
     for wind in (np.zeros(3), wind_ned):
-        sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, heading_rad=0.5, wind=WindField(wind))
+        sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, heading_rad=0.5,
+                                environment=Environment(wind=WindField(wind)))
         runs.append(fly(sim, turn_and_brake, 60.0))
     still, windy = runs
     for a, b in zip(still[::250], windy[::250]):
@@ -52,7 +54,7 @@ def test_galilean_invariance_a_constant_wind_leaves_the_air_relative_flight_unch
 
 
 def test_seed_demo_half_brakes_slow_the_glide_and_it_recovers_after_release(ra1):
-    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, atmosphere="seed_linear")
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, environment=Environment("seed_linear"))
     before = ground_speed(sim.observation)
 
     def ramp(t):
@@ -65,7 +67,7 @@ def test_seed_demo_half_brakes_slow_the_glide_and_it_recovers_after_release(ra1)
 
 
 def test_seed_demo_asymmetric_right_toggle_gives_a_steady_right_spiral(ra1):
-    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, atmosphere="seed_linear")
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, environment=Environment("seed_linear"))
     observations = fly(sim, lambda t: (0.0, 0.5), 120.0)
     heading = np.unwrap([compass_heading(o) for o in observations])
     rate = np.gradient(heading, sim.dt_s)[int(60 / sim.dt_s):]
@@ -457,7 +459,7 @@ def test_stepping_is_deterministic(ra1):
 
 
 def test_apparent_mass_trim_is_a_true_equilibrium(ra1):
-    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, wind=WindField([2.0, -1.0, 0.0]))
+    sim = ParafoilSimulator(ra1, 80.0, altitude_m=1000.0, environment=Environment(wind=WindField([2.0, -1.0, 0.0])))
     x0 = sim.x.copy()
     o = fly(sim, lambda t: (0.0, 0.0), 5.0)[-1]
     np.testing.assert_allclose(o.x[7:13], x0[7:13], atol=5e-3)  # body velocity and rates stay put

@@ -49,7 +49,7 @@ def test_freefall_reaches_the_closed_form_terminal_speed_in_air_of_one_density()
     # (100 s from 9000 m: the exit's horizontal speed decays about as exp(-g t / V_t), to 1e-6 m/s)
     sim = scenario(jump_text(**{"deploy_altitude_m: 1000": "deploy_altitude_m: 10",
                                 "altitude_m: 4000": "altitude_m: 9000"})).build_simulator()
-    sim.main.atmosphere_law = UNIFORM_SEA_LEVEL
+    sim.environment.atmosphere_law = UNIFORM_SEA_LEVEL
     sim.reset()
     for _ in range(10000):
         observation = sim.step(0.0, 0.0)
@@ -91,7 +91,7 @@ def test_the_jump_goes_through_its_phases_in_order_and_lands(jump):
                    "wind_enu_mps: [0, 0, 0]": "wind_enu_mps: [3, 1, 0]\nturbulence: {intensity: moderate, seed: 8}"})])
 def test_a_jump_in_blocks_gives_the_same_floats_as_one_step_a_call(name, changes):
     # The runner's and a batch's blocks (jump.advance_freefall, opening.advance_opening) against the
-    # node's single steps, through the turbulence's noise refills, the pull, line stretch, the opening
+    # node's blocks of one step, through the turbulence's noise refills, the pull, line stretch, the opening
     # and the wing model's take-over, for the cutaway scenario a malfunction, the cutaway and the
     # reserve, and a slider hang-up that lands under its drag body: the same states, bit for bit.
     text = (CONFIG / "scenarios" / name).read_text()

@@ -145,9 +145,10 @@ def test_calibration_g12_swings_up_by_itself_from_a_small_disturbance_into_knack
 def test_g12_in_light_turbulence_swings_within_knackes_10_to_40_deg(g12):
     # The air's gusts are disturbance enough: descending from rest in light turbulence, the swing builds
     # into the band and stays there.
+    from parafoil_sim_ros.model.environment import Environment
     from parafoil_sim_ros.model.wind import DrydenTurbulence, WindField
     sim = ParafoilSimulator(g12, LOAD_KG, altitude_m=3000.0,
-                            wind=WindField(np.zeros(3), None, DrydenTurbulence("light", 4)))
+                            environment=Environment(wind=WindField(np.zeros(3), None, DrydenTurbulence("light", 4))))
     rows, taken = [], 0
     while taken < 26000:
         block = sim.advance(np.zeros((26000 - taken, 2)))

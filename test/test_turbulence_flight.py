@@ -51,11 +51,12 @@ def test_default_jump_in_light_turbulence_longest_flight_within_1_5_times_the_sh
 
 def load_factors(dt_s, seed):
     from parafoil_sim_ros.model.observation import ROW_LOAD_FACTOR
+    from parafoil_sim_ros.model.environment import Environment
     from parafoil_sim_ros.model.simulator import ParafoilSimulator
     from parafoil_sim_ros.model.wind import DrydenTurbulence, WindField
     scenario = load_scenario(resolve_config_path("scenarios/default.yaml"))
-    sim = ParafoilSimulator(scenario.canopy, 80.0, altitude_m=1500.0, dt_s=dt_s,
-                            wind=WindField(np.zeros(3), None, DrydenTurbulence("moderate", seed)))
+    sim = ParafoilSimulator(scenario.canopy, 80.0, altitude_m=1500.0, environment=Environment(
+        wind=WindField(np.zeros(3), None, DrydenTurbulence("moderate", seed)), dt_s=dt_s))
     commands, rows, taken = np.zeros((int(round(200.0 / dt_s)), 2)), [], 0
     while taken < len(commands):
         block = sim.advance(commands[taken:])

@@ -19,9 +19,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..model.jump import ActionRefused
 from ..model.observation import ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, Flight, StepBlock, jumper_heights_m
-from ..model.simulator import SimulationStopped
+from ..model.simulator import ActionRefused, SimulationStopped
 from ..model.wind import MEAN_CHANGE_S, DrydenTurbulence
 from .commands import COMMAND_PARAMETERS, CommandSettings, ToggleCommands
 from .conditions import CONDITION_PARAMETERS, NO_TURBULENCE, Conditions
@@ -91,7 +90,7 @@ class Session:
     @property
     def is_jump(self):
         """A jump scenario (model/jump.py: exit, freefall, actions), not a start under canopy."""
-        return hasattr(self.simulator, "act")
+        return self.scenario.jump is not None
 
     @property
     def origin_enu_m(self):
@@ -149,8 +148,6 @@ class Session:
         """A jump action (deploy, cutaway, deploy_reserve: jump.py) taken now, between steps:
         (taken, what happened or why not). Either way the next frame carries it as an event."""
         try:
-            if not self.is_jump:
-                raise ActionRefused(f"{action}: this scenario starts under canopy (it has no jump section)")
             taken, detail = True, self.simulator.act(action)
         except ActionRefused as refusal:
             taken, detail = False, str(refusal)
@@ -201,9 +198,9 @@ class Session:
         self.clock_ns += len(block) * self.dt_ns
         if stopped is not None:
             events.append(Event(stopped.kind, self.clock_ns, str(stopped)))
-        model_events = getattr(self.simulator, "events", [])  # a jump's own: an AAD firing, a malfunction
-        events += [Event(kind, self.clock_ns, detail) for kind, detail in model_events]
-        model_events.clear()
+        # the model's own: an AAD firing, a malfunction, a brake released
+        events += [Event(kind, self.clock_ns, detail) for kind, detail in self.simulator.events]
+        self.simulator.events.clear()
         self._take(block, start_ns, events)
         return block
 

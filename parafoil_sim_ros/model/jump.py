@@ -55,12 +55,12 @@ from .malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
 from .observation import DEPLOYING, FREEFALL, ROW_AIRSPEED, ROW_WIDTH, StepBlock, Touchdown, point_mass_row
 from .opening import Opening, WingTrim, advance_opening, opening_row
 from .rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler
-from .simulator import EVENT_DUE, NOISE_USED, RAN, TOUCHED_DOWN, load_factor
+from .simulator import EVENT_DUE, NOISE_USED, RAN, TOUCHED_DOWN, ActionRefused, Simulator, load_factor
 from .state import OMEGA, QUATERNION, VELOCITY
-from .toggles import TogglePositions, check_toggle, deflections
+from .toggles import TogglePositions, deflections
 from .trailing import (ATTITUDE_PITCH, ATTITUDE_ROLL, TARGET_LEVEL, TARGET_LINES, attitude_at, body_rates_frd,
                        lines_along_relative_wind, settle)
-from .wind import advance_wind, wind_at
+from .wind import KEPT_WIND_WIDTH, WIND_TURBULENT, advance_wind, keep_wind_step, wind_at
 
 AAD_DESCENT_MPS = 35.0   # Cypres 2 Expert: fires below its altitude when descending faster than 35 m/s
 # The pilot chute fills over about 8 of its diameters of travel (0.9 m at 50 m/s): an assumption, of
@@ -69,10 +69,6 @@ PILOT_CHUTE_FILL_S = 0.15
 ACTIONS = ("deploy", "cutaway", "deploy_reserve")
 # A canopy's stage: packed -> deploying -> open (-> released, the main after a cutaway).
 PACKED, ON_ITS_WAY, OPEN, RELEASED = "packed", "deploying", "open", "released"
-
-
-class ActionRefused(ValueError):
-    """A jump action that cannot be taken now; the message says why."""
 
 
 @dataclass(frozen=True)
@@ -97,25 +93,28 @@ class JumpSettings:
     aad_altitude_m: Optional[float] = 225.0     # none: no AAD
 
 
-class JumpSimulator:
+class JumpSimulator(Simulator):
     """A jump from the aircraft door: freefall, then the canopy model of ``main`` (a
-    ParafoilSimulator) once its lines are stretched, or of ``reserve``. Steps like a
-    ParafoilSimulator; ``act`` takes the jumper's actions between steps."""
+    ParafoilSimulator) once its lines are stretched, or of ``reserve``; both fly in the jump's
+    Environment (environment.py). A Simulator (simulator.py); ``act`` takes the jumper's actions
+    between steps."""
 
     def __init__(self, main, settings, reserve=None):
+        if reserve is not None and reserve.environment is not main.environment:
+            raise ValueError("a jump's main and reserve fly in one environment")
+        self.environment = main.environment
         self.main = main
         self.reserve = reserve
         if reserve is not None:
             reserve.role = "reserve"
         self.settings = settings
         self._trims = {}             # (canopy, stowed delta_s) -> opening.WingTrim, its glide in brakes
-        self.dt_s = main.dt_s
         self.mass_props = main.mass_props
+        # The turbulence's gusts are averaged over the main's span (wind.span_averaged) until a
+        # canopy flies: the point mass has no span of its own.
+        self.gust_span_m = float(main.canopy.geometry.span_m)
+        self._kept_wind = np.zeros(KEPT_WIND_WIDTH)  # the last freefall step's WindStep (a line stretch's)
         self.reset()
-
-    @property
-    def wind(self):
-        return self.main.wind
 
     def reset(self):
         """Back to the aircraft door."""
@@ -220,20 +219,25 @@ class JumpSimulator:
 
     # -- steps ---------------------------------------------------------------------------------
     def advance(self, commands):
-        """Steps as ParafoilSimulator.advance takes them: the flying canopy's; in freefall, a block
-        up to the next step at which the jumper's own logic acts (the pull altitude, the AAD, a line
-        stretch: that step is taken on its own); in the opening, a block up to the step at which the
-        wing model takes over, taken on its own."""
-        if self.flying is None:
-            if self.touchdown is None and len(commands) > 1:
-                block = (self._freefall_block(len(commands)) if self.opening is None
-                         else self._opening_block(len(commands)))
-                if block is not None:
-                    return block
-            return StepBlock.of(self.step(*commands[0]), self.dt_s)
-        block = self.flying.advance(commands)
-        self._follow_flying()
-        return block
+        """Steps as Simulator.advance takes them, each phase's frame loop run for a block: the flying
+        canopy's (simulator.advance_canopy); in freefall, before a block, the jumper's own logic at
+        the present state (the pull altitude, the AAD), and a block (advance_freefall) up to the step
+        at whose end a line stretch falls, which is a block of one after which the opening takes over;
+        in the opening, a block (opening.advance_opening) up to the step after which the wing model
+        takes over, likewise a block of one. The toggle commands act only once a canopy flies."""
+        if self.flying is not None:
+            block = self.flying.advance(commands)
+            self._follow_flying()
+            return block
+        if self.touchdown is not None:
+            self.step_index += 1
+            self.observation = (self._opening_observation(self.wind.now(), 0.0, 1.0) if self.opening is not None
+                                else self._freefall_observation(self.wind.now(), 0.0, 1.0))
+            return StepBlock.of(self.observation, self.dt_s)
+        if self.opening is not None:
+            return self._opening_block(len(commands)) or self._opening_block(1, hand_over=True)
+        self._jumper_logic()
+        return self._freefall_block(len(commands)) or self._line_stretch_step()
 
     def _follow_flying(self):
         flying = self.flying
@@ -241,48 +245,14 @@ class JumpSimulator:
         self.events += flying.events
         flying.events.clear()
 
-    def step(self, left_command, right_command):
-        """One dt_s; the toggle commands act only once a canopy flies."""
-        if self.flying is not None:
-            self.flying.step(left_command, right_command)
-            self._follow_flying()
-            return self.observation
-        check_toggle("left", left_command)
-        check_toggle("right", right_command)
-        if self.touchdown is not None:
-            self.step_index += 1
-            self.observation = (self._opening_observation(self.wind.now(), 0.0, 1.0) if self.opening is not None
-                                else self._freefall_observation(self.wind.now(), 0.0, 1.0))
-            return self.observation
-        if self.opening is not None:
-            return self._opening_step()
-        sim, dt = self.main, self.dt_s
+    def _jumper_logic(self):
+        """What the falling jumper does before a step: pull at the deploy altitude, and the AAD's firing."""
         height = -self.position_ned_m[2]
         if (self.settings.deploy_altitude_m is not None and height <= self.settings.deploy_altitude_m
                 and self.stages["main"] == PACKED and self.stages["reserve"] == PACKED):
             before = len(self.events)
             self.events.insert(before, ("jump_action", self.act("deploy")))  # before what the pull brings
         self._automatic_activation(height)
-        air = sim.atmosphere(height + sim.ground_elevation_m)
-        wind = self.wind.step(height, self.observation.airspeed_mps, self.heading_rad, sim.canopy.geometry.span_m, dt)
-        v_before = self.velocity_ned_mps
-        drag_area_m2 = self.settings.freefall_drag_area_m2 + towed_drag_area_m2(
-            self.towed_drag_area_m2, self.towed_since_s, self.t_s)
-        y = freefall_step(np.concatenate((self.position_ned_m, self.velocity_ned_mps)), wind, air.rho_kgpm3,
-                          drag_area_m2, self.freefall_mass_kg, sim.kernel_table, dt)
-        freefall_attitude_step(self.attitude, y, wind, self._trailing(), self.heading_rad, dt)
-        self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
-        self.step_index += 1
-        load = load_factor(v_before, self.velocity_ned_mps, dt)
-        if self.position_ned_m[2] >= 0.0:
-            self.position_ned_m[2] = 0.0
-            self._touch_down(self.velocity_ned_mps)
-        for canopy, stretch_s in list(self.line_stretch_at_s.items()):
-            if self.touchdown is None and self.t_s >= stretch_s - 1e-9:
-                self._line_stretch(canopy, wind)
-                return self.observation
-        self.observation = self._freefall_observation(wind, dt, load)
-        return self.observation
 
     def _touch_down(self, velocity_ned_mps):
         """The jumper is on the ground now, arriving at velocity_ned_mps."""
@@ -298,8 +268,21 @@ class JumpSimulator:
                                              f"{self.velocity_ned_mps[2]:.0f} m/s"))
             self._pull("reserve")
 
-    def _line_stretch(self, canopy, wind):
-        """The canopy's lines are stretched: its opening (opening.py) takes over the jumper."""
+    def _line_stretch_step(self):
+        """The freefall step at whose end a canopy's lines stretch, as a block of one; unless it
+        touched down, the canopy's opening then takes over the jumper and the step's observation is
+        the opening's, with the load factor of the step before (its row is the first of the opening)."""
+        load = self.observation.load_factor
+        block = self._freefall_block(1, line_stretch=False)
+        due = [canopy for canopy, stretch_s in self.line_stretch_at_s.items() if self.t_s >= stretch_s - 1e-9]
+        if self.touchdown is not None or not due:
+            return block
+        self._line_stretch(due[0], self.wind.kept_step(self._kept_wind), load)
+        return StepBlock.of(self.observation, self.dt_s)
+
+    def _line_stretch(self, canopy, wind, load):
+        """The canopy's lines are stretched at the end of a step in the wind (wind.WindStep) of that step:
+        its opening (opening.py) takes over the jumper, observed with the load factor load."""
         del self.line_stretch_at_s[canopy]
         self.stages[canopy] = OPEN
         # the main's pilot chute and bag stay on its lines while it fills (the reserve's: not modelled)
@@ -321,7 +304,7 @@ class JumpSimulator:
         # as the wing model will fly it with the toggles up
         stowed_s = deflections(TogglePositions(*self._stowed_brakes(simulator)),
                                simulator.canopy.controls.brake_mapping)[0]
-        rho = simulator.atmosphere(-self.position_ned_m[2] + simulator.ground_elevation_m).rho_kgpm3
+        rho = self.environment.air_at(-self.position_ned_m[2]).rho_kgpm3
         if (canopy, stowed_s) not in self._trims:
             self._trims[canopy, stowed_s] = WingTrim(simulator, stowed_s, rho)
         wind_ned = wind_at(wind, -self.position_ned_m[2], -self.velocity_ned_mps[2], self.dt_s)[0]
@@ -330,34 +313,19 @@ class JumpSimulator:
                                settings.inflation_s if canopy == "main" else settings.reserve_inflation_s, stowed_s,
                                self._trims[canopy, stowed_s], 1.0 if model is None else model.area_fraction,
                                flies=model is None or not model.flow_separated, towed_drag_area_m2=towed_m2)
-        self.observation = self._opening_observation(wind, 0.0, self.observation.load_factor)
+        self.observation = self._opening_observation(wind, 0.0, load)
 
-    def _opening_step(self):
-        opening, simulator, dt = self.opening, self.opening.simulator, self.dt_s
-        height = opening.height_m
-        air = simulator.atmosphere(height + simulator.ground_elevation_m)
-        wind = self.wind.step(height, self.observation.airspeed_mps, self.heading_rad,
-                              simulator.canopy.geometry.span_m, dt)
-        load = opening.step(wind, air.rho_kgpm3, dt)
-        self.step_index += 1
-        if opening.landed:
-            self._touch_down(opening.velocity_ned_mps)
-        elif opening.flying:
-            return self._hand_over()
-        self.observation = self._opening_observation(wind, dt, load)
-        return self.observation
-
-    def _hand_over(self):
+    def _hand_over(self, load):
         """The opened canopy flies: its wing model takes over at the opening's attitude (by now the
-        trim's angle of attack on the present path) with the impulse of body and carried air."""
+        trim's angle of attack on the present path) with the impulse of body and carried air; the
+        step's block of one, observed with the load factor load (the opening's step before)."""
         opening, simulator = self.opening, self.opening.simulator
-        load = self.observation.load_factor
         self.opening = None
         self.flying = simulator
         simulator.begin_flight(opening.position_ned_m, opening.attitude(), opening.impulse_ned, opening.wind_ned_mps,
                                self.step_index, self._stowed_brakes(simulator), self.malfunction)
         self.observation = replace(simulator.observation, load_factor=load)
-        return self.observation
+        return StepBlock.of(self.observation, self.dt_s)
 
     def _stowed_brakes(self, simulator):
         """(left, right) brake settings a canopy opens with: its file's stowed setting on both sides,
@@ -379,24 +347,25 @@ class JumpSimulator:
         towing = malfunction.kind if self._in_tow("main") and malfunction is not None else "none"
         return DEPLOYING if self._trailing() else FREEFALL, towing
 
-    def _freefall_block(self, max_steps):
-        """Up to max_steps freefall steps in one compiled call (advance_freefall), stopping before a
-        step at which the jumper's logic acts; None when that is the next step."""
-        settings, sim, stages = self.settings, self.main, self.stages
+    def _freefall_block(self, max_steps, line_stretch=True):
+        """Up to max_steps freefall steps in one call of its frame loop (advance_freefall), stopping
+        before a step at which the jumper's logic acts or (with line_stretch) at whose end a line
+        stretch falls; None when that is the next step."""
+        settings, stages = self.settings, self.stages
         pull_below_m = (settings.deploy_altitude_m if settings.deploy_altitude_m is not None
                         and stages["main"] == PACKED and stages["reserve"] == PACKED else -math.inf)
         aad_below_m = (settings.aad_altitude_m if settings.aad_altitude_m is not None and self.reserve is not None
                        and stages["reserve"] == PACKED and "main" not in self.line_stretch_at_s else -math.inf)
-        stretch_at_s = min(self.line_stretch_at_s.values(), default=math.inf)
+        stretch_at_s = min(self.line_stretch_at_s.values(), default=math.inf) if line_stretch else math.inf
         y = np.concatenate((self.position_ned_m, self.velocity_ned_mps))
         rows = np.empty((max_steps, ROW_WIDTH))
         wind_state, noise = self.wind.kernel_state()
         steps, status = advance_freefall(
-            y, rows, wind_state, noise, self.wind.turbulence is not None, sim.atmosphere_law, sim.ground_elevation_m,
+            y, rows, wind_state, noise, self.environment.kernel_values,
             (self.settings.freefall_drag_area_m2, self.towed_drag_area_m2, self.towed_since_s),
-            self.freefall_mass_kg, self.attitude, self._trailing(), self.heading_rad,
-            float(sim.canopy.geometry.span_m), sim.kernel_table, self.observation.airspeed_mps,
-            (pull_below_m, aad_below_m, stretch_at_s), self.step_index, self.dt_s)
+            self.freefall_mass_kg, self.attitude, self._trailing(), self.heading_rad, self.gust_span_m,
+            self.observation.airspeed_mps, (pull_below_m, aad_below_m, stretch_at_s), self.step_index,
+            self._kept_wind)
         self.wind.used_noise(steps)
         self.position_ned_m, self.velocity_ned_mps = y[:3], y[3:]
 
@@ -422,17 +391,18 @@ class JumpSimulator:
     def _freefall_observation(self, wind, tau_s, load):
         row = np.empty(ROW_WIDTH)
         freefall_row(row, np.concatenate((self.position_ned_m, self.velocity_ned_mps)), self.attitude,
-                     self.heading_rad, wind, self.main.atmosphere_law, self.main.ground_elevation_m, load, tau_s)
+                     self.heading_rad, wind, self.environment.atmosphere_law, self.environment.ground_elevation_m, load,
+                     tau_s)
         phase, towing = self._freefall_labels()
         block = StepBlock(self.step_index, self.dt_s, row[None, :], phase, "none", towing,
                           0 if self.touchdown is not None else 1, self.touchdown)
         return block.observation(0)
 
     def _opening_observation(self, wind, tau_s, load):
-        opening, simulator = self.opening, self.opening.simulator
+        opening, environment = self.opening, self.environment
         row = np.empty(ROW_WIDTH)
-        opening_row(row, opening.state, opening.constants, wind, simulator.atmosphere_law, simulator.ground_elevation_m,
-                    load, self.touchdown is not None, tau_s)
+        opening_row(row, opening.state, opening.constants, wind, environment.atmosphere_law,
+                    environment.ground_elevation_m, load, self.touchdown is not None, tau_s)
         block = self._opening_block_of(self.step_index, row[None, :], 0 if self.touchdown is not None else 1)
         return block.observation(0)
 
@@ -441,17 +411,21 @@ class JumpSimulator:
         return StepBlock(first_step_index, self.dt_s, rows, DEPLOYING, self.opening.simulator.role, malfunction,
                          landed_from, self.touchdown)
 
-    def _opening_block(self, max_steps):
-        """Up to max_steps opening steps in one compiled call (opening.advance_opening), stopping before
-        the step at which the wing model takes over; None when that is the next step."""
+    def _opening_block(self, max_steps, hand_over=False):
+        """Up to max_steps opening steps in one call of its frame loop (opening.advance_opening),
+        stopping before the step after which the wing model takes over; None when that is the next
+        step. With hand_over that step is taken and the wing model takes over (_hand_over)."""
         opening, simulator = self.opening, self.opening.simulator
+        load = self.observation.load_factor
         rows = np.empty((max_steps, ROW_WIDTH))
         wind_state, noise = self.wind.kernel_state()
         steps, status = advance_opening(
-            opening.state, tuple(opening.constants), rows, wind_state, noise, self.wind.turbulence is not None,
-            simulator.atmosphere_law, simulator.ground_elevation_m, float(simulator.canopy.geometry.span_m),
-            simulator.kernel_table, self.observation.airspeed_mps, self.dt_s)
+            opening.state, tuple(opening.constants), rows, wind_state, noise, self.environment.kernel_values,
+            float(simulator.canopy.geometry.span_m), self.observation.airspeed_mps, hand_over)
         self.wind.used_noise(steps)
+        if hand_over and status == EVENT_DUE:
+            self.step_index += steps
+            return self._hand_over(load)
         return self._block_taken(steps, status, opening.velocity_ned_mps,
                                  lambda first, landed_from: self._opening_block_of(first, rows[:steps], landed_from))
 
@@ -512,8 +486,8 @@ def towed_drag_area_m2(full_m2, since_s, t_s):
 
 
 @compiled
-def advance_freefall(y, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m, drag_areas, mass_kg,
-                     attitude, trailing, heading_rad, span_m, table_values, airspeed_mps, stops, step_index, dt_s):
+def advance_freefall(y, rows, wind_state, noise, environment, drag_areas, mass_kg, attitude, trailing, heading_rad,
+                     span_m, airspeed_mps, stops, step_index, kept_wind):
     """Up to len(rows) freefall steps of the jumper at (position, velocity) y and attitude (settled as
     freefall_attitude_step does), advanced in place with the wind state, writing row k of step k: the
     wind over the step, freefall_step, touchdown (the payload on the ground) and the step's
@@ -522,7 +496,10 @@ def advance_freefall(y, rows, wind_state, noise, turbulent, atmosphere_law, grou
     at or below the pull altitude, below the AAD's while descending faster than AAD_DESCENT_MPS, or a
     line stretch at its end; stops are those (pull altitude, AAD altitude, line-stretch time), -inf or
     inf when none is armed). drag_areas are the jumper's, the full towed one and when it began to
-    inflate (towed_drag_area_m2)."""
+    inflate (towed_drag_area_m2); environment is Environment.kernel_values (environment.py); the last
+    step's WindStep is kept in kept_wind (wind.keep_wind_step)."""
+    atmosphere_law, ground_elevation_m, table_values, dt_s = environment
+    turbulent = wind_state[WIND_TURBULENT]
     pull_below_m, aad_below_m, stretch_at_s = stops
     jumper_m2, towed_m2, towed_since_s = drag_areas
     for k in range(rows.shape[0]):
@@ -534,6 +511,7 @@ def advance_freefall(y, rows, wind_state, noise, turbulent, atmosphere_law, grou
             return k, NOISE_USED
         rho = air_values(atmosphere_law, height + ground_elevation_m)[0]
         wind = advance_wind(wind_state, noise[k if turbulent else 0], height, airspeed_mps, heading_rad, span_m, dt_s)
+        keep_wind_step(kept_wind, wind)
         drag_area_m2 = jumper_m2 + towed_drag_area_m2(towed_m2, towed_since_s, (step_index + k) * dt_s)
         y_next = freefall_step(y, wind, rho, drag_area_m2, mass_kg, table_values, dt_s)
         load = load_factor(y[3:6], y_next[3:6], dt_s)

@@ -42,8 +42,9 @@ The attitude is held over a step (zero-order hold, as the stepper holds its inpu
 air density: the fluid mass changes with density between steps as the wing model's does.
 
 The step is compiled (opening_step) and carried in one array (Opening.state, OPENING_*); the jump
-takes the opening in blocks (advance_opening) that end at the step the wing model takes over, which
-is taken on its own, so a jump gives the same floats however its steps are taken.
+takes the opening in blocks of its frame loop (advance_opening) that end before the step after which
+the wing model takes over; that step is a block of one, after which the jump hands over. So a jump
+gives the same floats however its steps are taken, one at a time (the live node) or thousands.
 """
 import math
 from typing import NamedTuple
@@ -58,7 +59,7 @@ from .rotation import cross, dcm_rows, dot, matvec, matvec_transposed, quaternio
 from .simulator import EVENT_DUE, NOISE_USED, RAN, TOUCHED_DOWN, load_factor, trim_glide
 from .trailing import (ATTITUDE_PITCH, ATTITUDE_ROLL, ATTITUDE_TARGET, ATTITUDE_WIDTH, TARGET_NONE, TARGET_OPENING,
                        body_rates_frd, settle, trailing_angles)
-from .wind import WIND_SNAPSHOT, advance_wind, restore_wind, save_wind, wind_at
+from .wind import WIND_SNAPSHOT, WIND_TURBULENT, advance_wind, restore_wind, save_wind, wind_at
 
 HANDOVER_ATTACHED = 0.95   # attached share of the flow at which the wing model takes over
 # The fill follows x^2 up to this x, then eases (a choice): the last 0.19 of the area fills over 0.21
@@ -280,13 +281,17 @@ def opening_row(row, state, constants, wind, atmosphere_law, ground_elevation_m,
 
 
 @compiled
-def advance_opening(state, constant_values, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m,
-                    span_m, table_values, airspeed_mps, dt_s):
+def advance_opening(state, constant_values, rows, wind_state, noise, environment, span_m, airspeed_mps, hand_over):
     """Up to len(rows) steps of an opening, its state (OPENING_*) and the wind state advanced in place,
     writing row k of step k: the wind over the step, opening_step, touchdown (the jumper on the
     ground) and the step's row. Returns (steps taken, how it ended: RAN, NOISE_USED, TOUCHED_DOWN, or
-    EVENT_DUE before the step after which the flow is attached enough for the wing model to take over:
-    that step is taken back, the wind's with it, to be taken on its own)."""
+    EVENT_DUE at the step after which the flow is attached enough for the wing model to take over:
+    with hand_over that step is taken and ends the call (its row unwritten: the wing's is the step's
+    observation), the caller to hand over; without, it is taken
+    back, the wind's with it, to be taken as a block of its own). environment is
+    Environment.kernel_values (environment.py)."""
+    atmosphere_law, ground_elevation_m, table_values, dt_s = environment
+    turbulent = wind_state[WIND_TURBULENT]
     constants, table = OpeningConstants(*constant_values), ButcherTable(*table_values)
     saved_state, saved_wind = np.empty(OPENING_WIDTH), np.empty(WIND_SNAPSHOT)
     for k in range(rows.shape[0]):
@@ -303,6 +308,8 @@ def advance_opening(state, constant_values, rows, wind_state, noise, turbulent, 
             opening_row(rows[k], state, constants, wind, atmosphere_law, ground_elevation_m, load, True, dt_s)
             return k + 1, TOUCHED_DOWN
         if state[OPENING_ATTACHED] >= HANDOVER_ATTACHED:
+            if hand_over:
+                return k + 1, EVENT_DUE
             state[:] = saved_state
             restore_wind(wind_state, saved_wind)
             return k, EVENT_DUE
@@ -342,7 +349,7 @@ class Opening:
         state[OPENING_ATTITUDE] = attitude
         state[OPENING_ATTITUDE_AT + ATTITUDE_TARGET] = TARGET_NONE  # offsets from the opening's target: formed next
         state[OPENING_POSITION] = np.asarray(payload_ned_m, dtype=float) - self.payload_offset_ned_m()
-        rho = simulator.atmosphere(self.height_m + simulator.ground_elevation_m).rho_kgpm3
+        rho = simulator.environment.air_at(self.height_m).rho_kgpm3
         state[OPENING_IMPULSE] = impulse_of(self.constants, self.attitude(), velocity, wind_ned, rho,
                                             area_fraction(self.constants, 0.0))
 
@@ -407,4 +414,4 @@ class Opening:
     def step(self, wind, rho_kgpm3, dt_s):
         """Advance dt_s in the wind of the step (wind.WindStep) at density rho_kgpm3 (held over the
         step); returns the load factor of the step."""
-        return opening_step(self.state, self.constants, wind, rho_kgpm3, self.simulator.table, dt_s)
+        return opening_step(self.state, self.constants, wind, rho_kgpm3, self.simulator.environment.table, dt_s)

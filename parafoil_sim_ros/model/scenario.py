@@ -36,7 +36,8 @@ from .canopy import CanopyFileError, load_canopy, symmetric_positive_semidefinit
 from .files import FileSection, Integer, Number, Vector3, bounded, read_text, validate, yaml_mapping
 from .jump import ACTIONS, JumpSettings, JumpSimulator, MalfunctionSettings
 from .malfunctions import KINDS, SIDES
-from .simulator import DEFAULT_STEP_S, ParafoilSimulator
+from .environment import DEFAULT_STEP_S, Environment
+from .simulator import ParafoilSimulator
 from .wind import W20_KT, DrydenTurbulence, WindField, WindShear
 
 
@@ -96,14 +97,15 @@ class Scenario:
         shear = WindShear(**self.wind_shear) if self.wind_shear else None
         turbulence = (DrydenTurbulence(self.turbulence["intensity"], self.turbulence.get("seed", 0))
                       if self.turbulence else None)
-        wind = WindField([n, e, -u], shear, turbulence)
+        environment = Environment(self.atmosphere, WindField([n, e, -u], shear, turbulence), self.ground_elevation_m,
+                                  self.dt_s)
 
         def canopy_simulator(canopy):
             return ParafoilSimulator(
                 canopy, self.payload_mass_kg, payload_inertia_kgm2=self.payload_inertia_kgm2,
                 altitude_m=self.altitude_m,
                 heading_rad=math.radians(self.heading_deg), north_m=self.north_m, east_m=self.east_m,
-                atmosphere=self.atmosphere, wind=wind, dt_s=self.dt_s, ground_elevation_m=self.ground_elevation_m,
+                environment=environment,
                 initial_velocity_ned_mps=None if release is None else [release[1], release[0], -release[2]])
 
         if self.jump is None:

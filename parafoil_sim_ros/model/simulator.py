@@ -29,10 +29,11 @@ from .compiled import compiled
 
 from .aerodynamics import (ATTACHED, ROUND, AeroParameters, StallState, aero_parameters, canopy_angle_of_attack,
                            payload_loads, stall_law, stall_step)
-from .atmosphere import G0_MPS2, AirState, air_values, atmosphere_law
+from .atmosphere import G0_MPS2, air_values
+from .environment import Environment
 from .equations_of_motion import (StepInputs, air_data, form_generalized_mass, generalized_mass, point_wind,
                                   state_derivative, step_inputs)
-from .integrator import CLASSIC_RK4, ButcherTable, propagate_into
+from .integrator import ButcherTable, propagate_into
 from .mass_properties import MassProperties, system_mass_properties
 from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_INFLATED_SHARE, ROW_LOAD_FACTOR,
                           ROW_PRESSURE, ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT,
@@ -41,9 +42,8 @@ from .rotation import (add, cross, dcm_body_to_ned, dcm_rows, dot, heading_of, m
                        quaternion_from_euler, sub)
 from .state import OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
-from .wind import WindField, advance_wind
+from .wind import WIND_TURBULENT, advance_wind
 
-DEFAULT_STEP_S = 0.01
 # The generalized mass is re-inverted when rho has changed by more than this fraction since the
 # last inversion (about every metre of altitude in the ISA): apparent mass tracks rho to 1e-4.
 RHO_REFACTOR_TOLERANCE = 1e-4
@@ -92,8 +92,47 @@ class LinesSlack(SimulationStopped):
                                           "them taut is kept")
 
 
-class ParafoilSimulator:
-    """Canopy + payload over flat ground at height 0, stepped at a fixed dt_s.
+class ActionRefused(ValueError):
+    """A jump action that cannot be taken now; the message says why."""
+
+
+class Simulator:
+    """What the run core steps (core/session.py): a start under canopy (ParafoilSimulator) or a whole
+    jump (jump.JumpSimulator), in an Environment (environment.py). A simulator keeps
+
+        observation    the Observation of the present state (observation.py)
+        step_index     the steps taken since reset; touchdown, a Touchdown once landed
+        events         (kind, detail) pairs since the run core last took them (it clears them)
+
+    and takes
+        reset()            back to the run's start, its Observation
+        advance(commands)  up to len(commands) steps, the StepBlock of those taken: each phase's
+                           frame loop, compiled, runs for a block; a live step is a block of one
+        act(action)        a jump action between steps, a sentence, or ActionRefused
+    """
+
+    environment: Environment
+
+    @property
+    def dt_s(self):
+        return self.environment.dt_s
+
+    @property
+    def wind(self):
+        return self.environment.wind
+
+    def step(self, left_command, right_command):
+        """Advance one dt_s with the given toggle commands in [0, 1]; return the Observation."""
+        self.advance(np.array([[check_toggle("left", left_command), check_toggle("right", right_command)]]))
+        return self.observation
+
+    def act(self, action):
+        raise ActionRefused(f"{action}: this scenario starts under canopy (it has no jump section)")
+
+
+class ParafoilSimulator(Simulator):
+    """Canopy + payload over flat ground at height 0, a Simulator in an Environment (environment.py:
+    the air, the wind, the ground and the step; ISA, calm, 0.01 s by default).
 
     heading_rad is the NED yaw (compass bearing). Positions are NED metres of the c.g. with the
     ground at down = 0; altitude_m, north_m, east_m place the jumper (the payload's c.g.) at the
@@ -105,14 +144,10 @@ class ParafoilSimulator:
     """
 
     def __init__(self, canopy, payload_mass_kg, *, altitude_m, heading_rad=0.0, north_m=0.0, east_m=0.0,
-                 atmosphere="isa", wind=None, dt_s=DEFAULT_STEP_S, ground_elevation_m=0.0,
-                 payload_inertia_kgm2=None, initial_velocity_ned_mps=None, table=CLASSIC_RK4):
+                 environment=None, payload_inertia_kgm2=None, initial_velocity_ned_mps=None):
         if not (math.isfinite(altitude_m) and altitude_m > 0):
             raise ValueError(f"initial altitude_m must be finite and > 0, got {altitude_m}")
-        if not (math.isfinite(dt_s) and 0 < dt_s <= 0.1):
-            raise ValueError(f"dt_s must be in (0, 0.1] s, got {dt_s}")
-        for name, value in (("heading", heading_rad), ("north_m", north_m), ("east_m", east_m),
-                            ("ground_elevation_m", ground_elevation_m)):
+        for name, value in (("heading", heading_rad), ("north_m", north_m), ("east_m", east_m)):
             if not math.isfinite(value):
                 raise ValueError(f"{name} must be finite, got {value}")
         if initial_velocity_ned_mps is not None:
@@ -122,12 +157,7 @@ class ParafoilSimulator:
         self.canopy = canopy
         self.aero = aero_parameters(canopy)
         self.mass_props = system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2)
-        self.atmosphere_law = atmosphere_law(atmosphere)
-        self.wind = wind if wind is not None else WindField(np.zeros(3))
-        self.dt_s = dt_s
-        self.table = table
-        self.kernel_table = tuple(table)  # the Butcher table as the compiled steps take it (advance_canopy)
-        self.ground_elevation_m = ground_elevation_m
+        self.environment = environment if environment is not None else Environment()
         self.initial = (altitude_m, heading_rad, north_m, east_m)
         self.initial_velocity_ned_mps = initial_velocity_ned_mps
         controls = canopy.controls
@@ -139,10 +169,6 @@ class ParafoilSimulator:
         self.carried = np.zeros(CARRIED)
         self.role = "main"  # or "reserve" (jump.py): what the observations call this canopy
         self.reset()
-
-    def atmosphere(self, altitude_m):
-        """The AirState of this simulator's atmosphere law at altitude_m."""
-        return AirState(*air_values(self.atmosphere_law, altitude_m))
 
     # -- a canopy that has opened (jump.py) ---------------------------------------------------------
     def begin_flight(self, cg_ned_m, q_b2n, impulse_ned, wind_ned_mps, step_index, stowed_brakes, malfunction=None):
@@ -157,7 +183,7 @@ class ParafoilSimulator:
         self.carried[CARRY_STOWED_LEFT], self.carried[CARRY_STOWED_RIGHT] = stowed_brakes
         self.malfunction = malfunction
         self._set_area_fraction(1.0 if malfunction is None else malfunction.model.area_fraction)
-        air = self.atmosphere(-float(cg_ned_m[2]) + self.ground_elevation_m)
+        air = self.environment.air_at(-float(cg_ned_m[2]))
         self._refresh_mass(air.rho_kgpm3)
         c_b2n = dcm_body_to_ned(q_b2n)
         wind_frd = c_b2n.T @ np.asarray(wind_ned_mps, dtype=float)
@@ -209,7 +235,7 @@ class ParafoilSimulator:
         self.events = []   # (kind, detail) since the session last took them: a brake released
         self.carried[CARRY_STOWED_LEFT] = self.carried[CARRY_STOWED_RIGHT] = 0.0
         self._set_area_fraction(1.0)
-        air = self.atmosphere(altitude_m + self.ground_elevation_m)
+        air = self.environment.air_at(altitude_m)
         self._refresh_mass(air.rho_kgpm3)
         if self.initial_velocity_ned_mps is None:
             v_air, pitch = trim_glide(self.aero, self.mass_props, air.rho_kgpm3)
@@ -246,12 +272,6 @@ class ParafoilSimulator:
     def stall(self, state):
         self.carried[CARRY_SEPARATED], self.carried[CARRY_STALL_FRACTION] = float(state.separated), state.fraction
 
-    def step(self, left_command, right_command):
-        """Advance one dt_s with the given toggle commands in [0, 1]; return the Observation."""
-        commands = np.array([[check_toggle("left", left_command), check_toggle("right", right_command)]])
-        self.advance(commands)
-        return self.observation
-
     def advance(self, commands):
         """Take up to len(commands) steps, step i with the toggle commands commands[i] (an (n, 2)
         array of numbers in [0, 1], checked by the caller); the StepBlock of those taken. At least
@@ -275,9 +295,8 @@ class ParafoilSimulator:
             wind_state, noise = self.wind.kernel_state()
             steps, status = advance_canopy(
                 self.x, self.carried, commands[taken:wanted], rows[taken:], wind_state, noise,
-                self.wind.turbulence is not None, self.atmosphere_law, self.ground_elevation_m,
-                *self.kernel_bodies, self._mass, self.kernel_table,
-                self.kernel_controls, self.kernel_stall, self._kernel_edges(), self.dt_s)
+                self.environment.kernel_values, *self.kernel_bodies, self._mass, self.kernel_controls,
+                self.kernel_stall, self._kernel_edges())
             self.wind.used_noise(steps)
             taken += steps
             if status == NOISE_USED:
@@ -367,7 +386,7 @@ CARRIED = 14
 # written to the next row, the state keeps the last finite one); the last step released a stowed
 # brake (the block ends there, so its event is stamped with that step however the steps are taken);
 # the jump's blocks (jump.advance_freefall, opening.advance_opening) stop before a step at which the
-# jumper's own logic acts, which is taken on its own.
+# jumper's own logic acts, which the jump then takes as a block of one (EVENT_DUE).
 # A ram-air canopy's step that would take it below its jumper's horizon, or leave its lines pushing,
 # ends the call like a diverged one, keeping the state before it (LINES_SLACK; canopy_elevation_rad,
 # line_tension_n).
@@ -427,20 +446,24 @@ def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s):
 
 
 @compiled
-def advance_canopy(x, carried, commands, rows, wind_state, noise, turbulent, atmosphere_law, ground_elevation_m,
-                   mass_values, aero_values, mass, table_values, controls, stall, edges, dt_s):
+def advance_canopy(x, carried, commands, rows, wind_state, noise, environment, mass_values, aero_values, mass,
+                   controls, stall, edges):
     """The frame, compiled: up to len(commands) steps of the models in order (module docstring),
     advancing x, carried and the wind state in place and writing row k (ROW_*) of step k; returns
     (steps taken, how it ended: RAN, NOISE_USED, TOUCHED_DOWN, DIVERGED, BRAKE_RELEASED or LINES_SLACK).
 
-    mass_values, aero_values and table_values are the MassProperties, AeroParameters and ButcherTable
-    as plain tuples: numba types a namedtuple argument in Python, field by field (5 us a call for the
-    canopy's 70), a plain tuple in C, and the kernel names the fields again at no cost.
+    environment is Environment.kernel_values (environment.py); wind_state and noise a WindField's
+    kernel_state. mass_values and aero_values are the MassProperties and AeroParameters, and the
+    environment's Butcher table, as plain tuples: numba types a namedtuple argument in Python, field
+    by field (5 us a call for the canopy's 70), a plain tuple in C, and the kernel names the fields
+    again at no cost.
     mass is the generalized mass (M_a, I_a, inverse) formed at carried[CARRY_MASS_RHO], re-formed in
     place when the density has moved RHO_REFACTOR_TOLERANCE from it; controls are (toggle
     rate limit [1/s], toggle lag [s], brake mapping, span [m]); stall is (has a stall model,
     aerodynamics.stall_law); edges are a malfunction's (_kernel_edges).
     """
+    atmosphere_law, ground_elevation_m, table_values, dt_s = environment
+    turbulent = wind_state[WIND_TURBULENT]
     mass_props, aero, table = MassProperties(*mass_values), AeroParameters(*aero_values), ButcherTable(*table_values)
     rate_limit_per_s, lag_s, brake_mapping, span_m = controls
     has_stall, law = stall

@@ -437,6 +437,12 @@ class WindField:
         if self.turbulence is not None:
             self.turbulence.noise_used += steps
 
+    def kept_step(self, kept):
+        """The WindStep of a step whose vectors keep_wind_step kept, with the field's mean and shear."""
+        shear = self.shear or NO_SHEAR
+        return WindStep(self.mean_ned_mps, shear.roughness_length_m, shear.reference_height_m, kept[0:3].copy(),
+                        kept[3:6].copy(), kept[6:9].copy())
+
     def step(self, height_m, airspeed_mps, heading_rad, span_m, dt_s):
         """The WindStep for the next dt_s (advances the turbulence and a mean-wind change by one step)."""
         state, noise = self.kernel_state()
@@ -446,9 +452,12 @@ class WindField:
 
 
 NO_SHEAR = WindShear(0.0, 0.0)
+# A kernel_state's entry saying whether the field is turbulent: a frame loop then takes a row of noise a step.
+WIND_TURBULENT = 7
 # What advance_wind changes in place of a kernel_state: the mean-wind change still to come, the gust
 # and the Dryden filters (save_wind, restore_wind).
 WIND_SNAPSHOT = 6 + FILTER_STATES
+KEPT_WIND_WIDTH = 9  # a WindStep's gust, its rate and the rotational gust (keep_wind_step)
 CALM_NOISE = np.zeros((NOISE_BLOCK_STEPS, 4))  # no turbulence: no limit on the steps of one kernel call
 
 
@@ -485,6 +494,15 @@ def advance_wind(state, noise, height_m, airspeed_mps, heading_rad, span_m, dt_s
         gust_rate, rotation = np.array(change_rate), np.zeros(3)
     change_ned[0], change_ned[1], change_ned[2] = after
     return WindStep(mean_ned, roughness_length_m, reference_height_m, start, gust_rate, rotation)
+
+
+@compiled
+def keep_wind_step(kept, wind):
+    """Copy a WindStep's three vectors into kept (KEPT_WIND_WIDTH,): a frame loop keeps the last step's,
+    for what follows it outside the loop (jump.py: a line stretch; WindField.kept_step)."""
+    kept[0:3] = wind.gust_ned_mps
+    kept[3:6] = wind.gust_rate_ned_mps2
+    kept[6:9] = wind.gust_rotation_frd_radps
 
 
 @compiled
