@@ -4,6 +4,7 @@ One table serves both the headless runner and the bag tools, so the columns are 
 """
 import csv
 import io
+from typing import Callable, NamedTuple
 
 import numpy as np
 
@@ -12,10 +13,52 @@ from ..model.observation import (ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FAC
                                                 ROW_STALL_FRACTION, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT)
 from .frames import enu_states
 
-COLUMNS = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad",
-           "vel_east_mps", "vel_north_mps", "vel_up_mps", "p_radps", "q_radps", "r_radps",
-           "airspeed_mps", "alpha_rad", "beta_rad", "rho_kgpm3", "toggle_left", "toggle_right", "landed",
-           "stall_fraction", "wind_east_mps", "wind_north_mps", "wind_up_mps", "load_factor"]
+
+
+class Column(NamedTuple):
+    name: str
+    frame: str         # where a vector's component is taken: ENU, FLU; empty for a scalar
+    values: Callable   # (Flight, its EnuState (frames.enu_states)) -> (n,) array
+
+
+def _row(index):
+    return lambda flight, state: flight.rows[:, index]
+
+
+def _enu(field, axis):
+    return lambda flight, state: getattr(state, field)[:, axis]
+
+
+# The CSV's numbers, in order (docs/tools.md): the unit ends the name (_m, _mps, _rad, ...), a vector's
+# component says its frame.
+NUMBER_COLUMNS = (
+    Column("t_s", "", lambda flight, state: flight.t_s),
+    Column("east_m", "ENU", _enu("position_enu_m", 0)),
+    Column("north_m", "ENU", _enu("position_enu_m", 1)),
+    Column("up_m", "ENU", _enu("position_enu_m", 2)),
+    Column("roll_rad", "FLU->ENU", lambda flight, state: state.roll_rad),
+    Column("pitch_rad", "FLU->ENU", lambda flight, state: state.pitch_rad),
+    Column("yaw_rad", "FLU->ENU", lambda flight, state: state.yaw_rad),
+    Column("vel_east_mps", "ENU", _enu("velocity_enu_mps", 0)),
+    Column("vel_north_mps", "ENU", _enu("velocity_enu_mps", 1)),
+    Column("vel_up_mps", "ENU", _enu("velocity_enu_mps", 2)),
+    Column("p_radps", "FLU", _enu("omega_flu_radps", 0)),
+    Column("q_radps", "FLU", _enu("omega_flu_radps", 1)),
+    Column("r_radps", "FLU", _enu("omega_flu_radps", 2)),
+    Column("airspeed_mps", "", _row(ROW_AIRSPEED)),
+    Column("alpha_rad", "", _row(ROW_ALPHA)),
+    Column("beta_rad", "", _row(ROW_BETA)),
+    Column("rho_kgpm3", "", _row(ROW_RHO)),
+    Column("toggle_left", "", _row(ROW_TOGGLE_LEFT)),
+    Column("toggle_right", "", _row(ROW_TOGGLE_RIGHT)),
+    Column("landed", "", lambda flight, state: flight.landed),
+    Column("stall_fraction", "", _row(ROW_STALL_FRACTION)),
+    Column("wind_east_mps", "ENU", _enu("wind_enu_mps", 0)),
+    Column("wind_north_mps", "ENU", _enu("wind_enu_mps", 1)),
+    Column("wind_up_mps", "ENU", _enu("wind_enu_mps", 2)),
+    Column("load_factor", "", _row(ROW_LOAD_FACTOR)),
+)
+COLUMNS = [column.name for column in NUMBER_COLUMNS]
 # Words, after the numbers: the run's phase (freefall, deploying, flying, landed), the canopy
 # overhead (none, main, reserve) and the malfunction in force (none, or its kind: malfunctions.py).
 TEXT_COLUMNS = ["phase", "canopy", "malfunction"]
@@ -24,12 +67,8 @@ TEXT_COLUMNS = ["phase", "canopy", "malfunction"]
 def table(flight):
     """(numbers (n, len(COLUMNS)) in ENU / FLU, words (n, len(TEXT_COLUMNS))) of a Flight
     (model.observation)."""
-    rows = flight.rows
-    s = enu_states(flight.t_s, rows)
-    numbers = np.column_stack((flight.t_s, s.position_enu_m, s.roll_rad, s.pitch_rad, s.yaw_rad, s.velocity_enu_mps,
-                               s.omega_flu_radps, rows[:, ROW_AIRSPEED], rows[:, ROW_ALPHA], rows[:, ROW_BETA],
-                               rows[:, ROW_RHO], rows[:, ROW_TOGGLE_LEFT], rows[:, ROW_TOGGLE_RIGHT], flight.landed,
-                               rows[:, ROW_STALL_FRACTION], s.wind_enu_mps, rows[:, ROW_LOAD_FACTOR]))
+    state = enu_states(flight.t_s, flight.rows)
+    numbers = np.column_stack([column.values(flight, state) for column in NUMBER_COLUMNS])
     words = np.column_stack((np.where(flight.landed, "landed", flight.phase), flight.canopy, flight.malfunction))
     return numbers, words
 

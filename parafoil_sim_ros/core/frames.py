@@ -12,6 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.compiled import compiled
+from ..model.layout import Field, Layout
+from ..model.observation import ROW_JUMPER_FROM_CG, ROW_V_AIR, ROW_VELOCITY_NED, ROW_WIND
+from ..model.state import OMEGA, POSITION, QUATERNION, VELOCITY
 from ..model.rotation import (add, cross, dcm_rows, euler_angles, euler_from_quaternion, matvec, quaternion_multiply,
                               quaternion_product)
 
@@ -89,12 +92,23 @@ class EnuState:
     wind_enu_mps: np.ndarray
 
 
-# Columns of enu_table: position, attitude quaternion, roll / pitch / yaw, velocity ENU, velocity FLU,
-# rates FLU, air velocity FLU, wind ENU.
-ENU_POSITION, ENU_Q, ENU_ROLL, ENU_PITCH, ENU_YAW = slice(0, 3), slice(3, 7), 7, 8, 9
-ENU_VELOCITY, ENU_VELOCITY_FLU, ENU_OMEGA, ENU_V_AIR, ENU_WIND = (slice(10, 13), slice(13, 16), slice(16, 19),
-                                                               slice(19, 22), slice(22, 25))
-ENU_WIDTH = 25
+# Columns of enu_table, named as EnuState's fields after t_s.
+ENU = Layout(
+    Field("position_enu_m", 3, "m", "ENU", "the jumper's, from the map origin"),
+    Field("q_flu2enu", 4, "-", "FLU->ENU"),
+    Field("roll_rad", 1, "rad", "FLU->ENU"), Field("pitch_rad", 1, "rad", "FLU->ENU"),
+    Field("yaw_rad", 1, "rad", "FLU->ENU"),
+    Field("velocity_enu_mps", 3, "m/s", "ENU", "the jumper's over the ground"),
+    Field("velocity_flu_mps", 3, "m/s", "FLU", "the jumper's over the ground"),
+    Field("omega_flu_radps", 3, "rad/s", "FLU"),
+    Field("v_air_flu_mps", 3, "m/s", "FLU", "the c.g.'s relative to the air"),
+    Field("wind_enu_mps", 3, "m/s", "ENU"),
+)
+ENU_POSITION, ENU_Q, ENU_ROLL, ENU_PITCH = ENU["position_enu_m"], ENU["q_flu2enu"], ENU["roll_rad"], ENU["pitch_rad"]
+ENU_YAW, ENU_VELOCITY, ENU_VELOCITY_FLU = ENU["yaw_rad"], ENU["velocity_enu_mps"], ENU["velocity_flu_mps"]
+ENU_OMEGA, ENU_V_AIR, ENU_WIND = ENU["omega_flu_radps"], ENU["v_air_flu_mps"], ENU["wind_enu_mps"]
+ENU_WIDTH = ENU.width
+ENU_FIELDS = tuple(ENU[name] for name in ENU.names())  # in EnuState's order after t_s
 
 
 @compiled
@@ -105,20 +119,20 @@ def enu_table(rows, origin_enu_m):
     table = np.empty((rows.shape[0], ENU_WIDTH))
     for i in range(rows.shape[0]):
         row, out = rows[i], table[i]
-        c_b2n = dcm_rows(row[3:7])
-        r = row[33:36]                               # ROW_JUMPER_FROM_CG
-        swing_frd = cross(row[10:13], r)             # omega x r, body FRD
-        q_enu = _q_flu_to_enu(row[3:7])
-        out[0:3] = _ned_to_enu(np.array(add(row[0:3], matvec(c_b2n, r)))) - origin_enu_m
-        out[3:7] = q_enu
+        c_b2n = dcm_rows(row[QUATERNION])
+        r = row[ROW_JUMPER_FROM_CG]
+        swing_frd = cross(row[OMEGA], r)             # omega x r, body FRD
+        q_enu = _q_flu_to_enu(row[QUATERNION])
+        out[ENU_POSITION] = _ned_to_enu(np.array(add(row[POSITION], matvec(c_b2n, r)))) - origin_enu_m
+        out[ENU_Q] = q_enu
         # REP-103 Euler angles: roll about x-forward, pitch about y-left, yaw about z-up, from the
         # same 3-2-1 extraction applied to the ENU/FLU quaternion.
         out[ENU_ROLL], out[ENU_PITCH], out[ENU_YAW] = euler_angles(q_enu)
-        out[10:13] = _ned_to_enu(np.array(add(row[29:32], matvec(c_b2n, swing_frd))))   # ROW_VELOCITY_NED
-        out[13:16] = _frd_to_flu(np.array(add(row[7:10], swing_frd)))
-        out[16:19] = _frd_to_flu(row[10:13])
-        out[19:22] = _frd_to_flu(row[19:22])   # ROW_V_AIR
-        out[22:25] = _ned_to_enu(row[22:25])   # ROW_WIND
+        out[ENU_VELOCITY] = _ned_to_enu(np.array(add(row[ROW_VELOCITY_NED], matvec(c_b2n, swing_frd))))
+        out[ENU_VELOCITY_FLU] = _frd_to_flu(np.array(add(row[VELOCITY], swing_frd)))
+        out[ENU_OMEGA] = _frd_to_flu(row[OMEGA])
+        out[ENU_V_AIR] = _frd_to_flu(row[ROW_V_AIR])
+        out[ENU_WIND] = _ned_to_enu(row[ROW_WIND])
     return table
 
 
@@ -126,14 +140,11 @@ def enu_states(t_s, rows, origin_enu_m=(0.0, 0.0, 0.0)):
     """EnuState of steps' rows (model.observation ROW_*), shape (n, ROW_WIDTH), at run times t_s
     (each field with a leading axis of n)."""
     table = enu_table(rows, np.asarray(origin_enu_m, dtype=float))
-    return EnuState(t_s, table[:, ENU_POSITION], table[:, ENU_Q], table[:, ENU_ROLL], table[:, ENU_PITCH],
-                    table[:, ENU_YAW], table[:, ENU_VELOCITY], table[:, ENU_VELOCITY_FLU], table[:, ENU_OMEGA],
-                    table[:, ENU_V_AIR], table[:, ENU_WIND])
+    return EnuState(t_s, *[table[:, at] for at in ENU_FIELDS])
 
 
 def enu_state(observation, origin_enu_m=(0.0, 0.0, 0.0)):
     """EnuState of one model Observation (parafoil_sim_ros.model.observation.Observation)."""
     out = enu_table(observation.row()[None, :], np.asarray(origin_enu_m, dtype=float))[0]
-    return EnuState(observation.t_s, out[ENU_POSITION], out[ENU_Q], float(out[ENU_ROLL]), float(out[ENU_PITCH]),
-                    float(out[ENU_YAW]), out[ENU_VELOCITY], out[ENU_VELOCITY_FLU], out[ENU_OMEGA], out[ENU_V_AIR],
-                    out[ENU_WIND])
+    values = out.tolist()  # a float of each scalar at once; the vectors as arrays
+    return EnuState(observation.t_s, *[out[at] if isinstance(at, slice) else values[at] for at in ENU_FIELDS])

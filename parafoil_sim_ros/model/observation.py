@@ -13,24 +13,42 @@ import numpy as np
 from .aerodynamics import air_angles
 from .atmosphere import air_values
 from .compiled import compiled
+from .layout import Field, Layout
 from .rotation import dcm_rows, dot, euler_from_quaternion, matvec, matvec_transposed, sub
-from .state import QUATERNION, VELOCITY
+from .state import OMEGA, POSITION, QUATERNION, STATE, VELOCITY
 from .toggles import TogglePositions
 from .wind import wind_at
 
 # The phases of a run before it lands (jump.py has the first two).
 FREEFALL, DEPLOYING, FLYING = "freefall", "deploying", "flying"
 
-# One step's row: the state x, then what an Observation reports of the step.
-ROW_X = slice(0, 13)
-ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_STALL_FRACTION = range(13, 19)
-ROW_V_AIR = slice(19, 22)
-ROW_WIND = slice(22, 25)
-ROW_RHO, ROW_PRESSURE, ROW_TEMPERATURE, ROW_LOAD_FACTOR = range(25, 29)
-ROW_VELOCITY_NED = slice(29, 32)   # the c.g.'s over the ground, NED (of x, for outputs)
-ROW_INFLATED_SHARE = 32            # Observation.inflated_share
-ROW_JUMPER_FROM_CG = slice(33, 36)  # Observation.jumper_from_cg_frd_m
-ROW_WIDTH = 36
+# One step's row (layout.py): the state x, then what an Observation reports of the step.
+ROW = Layout(
+    *STATE.fields,
+    Field("toggle_left", 1, "-", "", "toggle position, 0 up to 1 full"),
+    Field("toggle_right", 1, "-"),
+    Field("airspeed", 1, "m/s", "", "at the c.g."),
+    Field("alpha", 1, "rad", "FRD", "angle of attack at the c.g."),
+    Field("beta", 1, "rad", "FRD", "sideslip at the c.g."),
+    Field("stall_fraction", 1, "-", "", "separated share of the flow"),
+    Field("v_air", 3, "m/s", "FRD", "the c.g.'s velocity relative to the air"),
+    Field("wind", 3, "m/s", "NED", "at the jumper, or the canopy under a wing"),
+    Field("rho", 1, "kg/m^3"),
+    Field("pressure", 1, "Pa"),
+    Field("temperature", 1, "K"),
+    Field("load_factor", 1, "-", "", "|a - g| / g over the step"),
+    Field("velocity_ned", 3, "m/s", "NED", "the c.g.'s over the ground (of x, for outputs)"),
+    Field("inflated_share", 1, "-", "", "Observation.inflated_share"),
+    Field("jumper_from_cg", 3, "m", "FRD", "Observation.jumper_from_cg_frd_m"),
+)
+ROW_X = ROW.span("p_cg_ned", "omega_frd")
+ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT = ROW["toggle_left"], ROW["toggle_right"]
+ROW_AIRSPEED, ROW_ALPHA, ROW_BETA = ROW["airspeed"], ROW["alpha"], ROW["beta"]
+ROW_STALL_FRACTION, ROW_V_AIR, ROW_WIND = ROW["stall_fraction"], ROW["v_air"], ROW["wind"]
+ROW_RHO, ROW_PRESSURE, ROW_TEMPERATURE = ROW["rho"], ROW["pressure"], ROW["temperature"]
+ROW_LOAD_FACTOR, ROW_VELOCITY_NED = ROW["load_factor"], ROW["velocity_ned"]
+ROW_INFLATED_SHARE, ROW_JUMPER_FROM_CG = ROW["inflated_share"], ROW["jumper_from_cg"]
+ROW_WIDTH = ROW.width
 
 
 @dataclass(frozen=True)
@@ -81,7 +99,7 @@ class Observation:
     @property
     def jumper_ned_m(self):
         """The jumper's (the payload's c.g.'s) position, NED."""
-        return self.x[:3] + matvec(dcm_rows(self.x[QUATERNION]), self.jumper_from_cg_frd_m)
+        return self.x[POSITION] + matvec(dcm_rows(self.x[QUATERNION]), self.jumper_from_cg_frd_m)
 
     @property
     def euler_ned_rad(self):
@@ -89,10 +107,16 @@ class Observation:
 
     def row(self):
         """This observation as a row of floats (ROW_*)."""
-        return np.concatenate((self.x, [self.toggles.left, self.toggles.right, self.airspeed_mps, self.alpha_rad,
-                                        self.beta_rad, self.stall_fraction], self.v_air_frd_mps, self.wind_ned_mps,
-                               [self.rho_kgpm3, self.pressure_pa, self.temperature_k, self.load_factor],
-                               self.velocity_ned_mps, [self.inflated_share], self.jumper_from_cg_frd_m))
+        row = np.empty(ROW_WIDTH)
+        row[ROW_X] = self.x
+        row[ROW_TOGGLE_LEFT], row[ROW_TOGGLE_RIGHT] = self.toggles.left, self.toggles.right
+        row[ROW_AIRSPEED], row[ROW_ALPHA], row[ROW_BETA] = self.airspeed_mps, self.alpha_rad, self.beta_rad
+        row[ROW_STALL_FRACTION] = self.stall_fraction
+        row[ROW_V_AIR], row[ROW_WIND] = self.v_air_frd_mps, self.wind_ned_mps
+        row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = self.rho_kgpm3, self.pressure_pa, self.temperature_k
+        row[ROW_LOAD_FACTOR], row[ROW_VELOCITY_NED] = self.load_factor, self.velocity_ned_mps
+        row[ROW_INFLATED_SHARE], row[ROW_JUMPER_FROM_CG] = self.inflated_share, self.jumper_from_cg_frd_m
+        return row
 
 
 OBSERVATION_FIELDS = tuple(field.name for field in fields(Observation))
@@ -195,7 +219,7 @@ def jumper_heights_m(rows):
     heights = np.empty(rows.shape[0])
     for i in range(rows.shape[0]):
         row = rows[i]
-        heights[i] = -(row[2] + dot(dcm_rows(row[3:7])[2], row[33:36]))  # ROW_JUMPER_FROM_CG
+        heights[i] = -(row[2] + dot(dcm_rows(row[QUATERNION])[2], row[ROW_JUMPER_FROM_CG]))
     return heights
 
 
@@ -211,17 +235,17 @@ def point_mass_row(row, position_ned_m, velocity_ned_mps, q_b2n, omega_frd, jump
     c_b2n = dcm_rows(q_b2n)
     v_air = matvec_transposed(c_b2n, sub(velocity_ned_mps, wind_ned))
     v_frd = matvec_transposed(c_b2n, velocity_ned_mps)
-    row[0:3] = position_ned_m
-    row[3:7] = q_b2n
-    row[7:10] = v_frd
-    row[10:13] = omega_frd
+    row[POSITION] = position_ned_m
+    row[QUATERNION] = q_b2n
+    row[VELOCITY] = v_frd
+    row[OMEGA] = omega_frd
     row[ROW_TOGGLE_LEFT], row[ROW_TOGGLE_RIGHT] = 0.0, 0.0
     row[ROW_AIRSPEED], row[ROW_ALPHA], row[ROW_BETA] = air_angles(v_air)
     row[ROW_STALL_FRACTION] = stall_fraction
-    row[19:22] = v_air
-    row[22:25] = wind_ned
+    row[ROW_V_AIR] = v_air
+    row[ROW_WIND] = wind_ned
     row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature
     row[ROW_LOAD_FACTOR] = load
-    row[29:32] = matvec(c_b2n, v_frd)
+    row[ROW_VELOCITY_NED] = matvec(c_b2n, v_frd)
     row[ROW_INFLATED_SHARE] = inflated_share
-    row[33:36] = jumper_from_cg_frd_m
+    row[ROW_JUMPER_FROM_CG] = jumper_from_cg_frd_m

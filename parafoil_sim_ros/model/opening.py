@@ -53,6 +53,7 @@ import numpy as np
 
 from .atmosphere import G0_MPS2, air_values
 from .compiled import compiled
+from .layout import Field, Layout
 from .integrator import ButcherTable, combined_stages_into, stage_input
 from .observation import ROW_AIRSPEED, point_mass_row
 from .rotation import cross, dcm_rows, dot, matvec, matvec_transposed, quaternion_from_euler, scale, sub
@@ -70,10 +71,20 @@ MIN_LAG_AIRSPEED_MPS = 0.5  # the lag's c / V at no less than this, as the stall
 # What an opening carries from step to step (Opening.state): the c.g. and the impulse of body and
 # carried air, NED; the c.g.'s velocity and the wind at it as the last step ended; the time since line
 # stretch, the attached share of the flow and the attitude held over the next step (trailing.ATTITUDE_*).
-OPENING_POSITION, OPENING_IMPULSE, OPENING_VELOCITY, OPENING_WIND = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
-OPENING_ELAPSED, OPENING_ATTACHED, OPENING_ATTITUDE_AT = 12, 13, 14
-OPENING_ATTITUDE = slice(OPENING_ATTITUDE_AT, OPENING_ATTITUDE_AT + ATTITUDE_WIDTH)
-OPENING_WIDTH = OPENING_ATTITUDE_AT + ATTITUDE_WIDTH
+OPENING = Layout(
+    Field("position", 3, "m", "NED", "the c.g."),
+    Field("impulse", 3, "N s", "NED", "of body and carried air"),
+    Field("velocity", 3, "m/s", "NED", "the c.g.'s over the ground"),
+    Field("wind", 3, "m/s", "NED", "at the c.g."),
+    Field("elapsed", 1, "s", "", "since line stretch"),
+    Field("attached", 1, "-", "", "the attached share of the flow"),
+    Field("attitude", ATTITUDE_WIDTH, "", "", "trailing.ATTITUDE"),
+)
+OPENING_POSITION, OPENING_IMPULSE, OPENING_VELOCITY = OPENING["position"], OPENING["impulse"], OPENING["velocity"]
+OPENING_WIND, OPENING_ELAPSED, OPENING_ATTACHED = OPENING["wind"], OPENING["elapsed"], OPENING["attached"]
+OPENING_ATTITUDE = OPENING["attitude"]
+OPENING_INTEGRATED = OPENING.span("position", "impulse")  # what the Runge-Kutta method steps
+OPENING_WIDTH = OPENING.width
 
 
 class WingTrim:
@@ -134,8 +145,8 @@ def area_fraction(constants, elapsed_s):
 @compiled
 def held_attitude(constants, state):
     """q body FRD -> NED of an opening's state (OPENING_*): the attitude held over its next step."""
-    return quaternion_from_euler(state[OPENING_ATTITUDE_AT + ATTITUDE_ROLL],
-                                 state[OPENING_ATTITUDE_AT + ATTITUDE_PITCH], constants.heading_rad)
+    attitude = state[OPENING_ATTITUDE]
+    return quaternion_from_euler(attitude[ATTITUDE_ROLL], attitude[ATTITUDE_PITCH], constants.heading_rad)
 
 
 @compiled
@@ -234,31 +245,33 @@ def opening_step(state, constants, wind, rho_kgpm3, table, dt_s):
     start_s = state[OPENING_ELAPSED]
     attached = state[OPENING_ATTACHED]
     q_held = held_attitude(constants, state)
-    climb_rate_mps = -state[8]
-    v_before = (state[6], state[7], state[8])
-    y = state[0:6].copy()
-    stages = np.empty((table.b.shape[0], 6))
-    y_stage = np.empty(6)
+    velocity_before = state[OPENING_VELOCITY]
+    climb_rate_mps = -velocity_before[2]
+    v_before = (velocity_before[0], velocity_before[1], velocity_before[2])
+    y = state[OPENING_INTEGRATED].copy()
+    stages = np.empty((table.b.shape[0], y.shape[0]))
+    y_stage = np.empty(y.shape[0])
     for i in range(table.b.shape[0]):
         stage_input(y_stage, y, dt_s, table, stages, i)
         tau_s = table.c[i] * dt_s
         stages[i] = opening_rates(y_stage, constants, q_held, attached, wind, rho_kgpm3,
                                   area_fraction(constants, start_s + tau_s), climb_rate_mps, tau_s)
-    combined_stages_into(state[0:6], y, dt_s, table, stages)
+    combined_stages_into(state[OPENING_INTEGRATED], y, dt_s, table, stages)
     elapsed_s = start_s + dt_s
     state[OPENING_ELAPSED] = elapsed_s
     fraction = area_fraction(constants, elapsed_s)
-    wind_ned, _ = wind_at(wind, -state[2], climb_rate_mps, dt_s)
-    state[9:12] = wind_ned
-    v_air = sub(velocity_of(constants, q_held, state[3:6], wind_ned, rho_kgpm3, fraction), wind_ned)
+    wind_ned, _ = wind_at(wind, -state[OPENING_POSITION][2], climb_rate_mps, dt_s)
+    state[OPENING_WIND] = wind_ned
+    v_air = sub(velocity_of(constants, q_held, state[OPENING_IMPULSE], wind_ned, rho_kgpm3, fraction), wind_ned)
     if constants.flies and fraction >= constants.area_limit:
         speed = max(math.sqrt(dot(v_air, v_air)), MIN_LAG_AIRSPEED_MPS)
         time_constant_s = constants.lag_chords * constants.chord_m / speed
         state[OPENING_ATTACHED] = 1.0 - (1.0 - attached) * math.exp(-dt_s / time_constant_s)
     target_pitch, target_roll = attitude_target(constants, state[OPENING_ATTACHED], v_air)
-    settle(state[OPENING_ATTITUDE_AT:OPENING_WIDTH], TARGET_OPENING, target_pitch, target_roll, dt_s)
-    velocity = velocity_of(constants, held_attitude(constants, state), state[3:6], wind_ned, rho_kgpm3, fraction)
-    state[6:9] = velocity
+    settle(state[OPENING_ATTITUDE], TARGET_OPENING, target_pitch, target_roll, dt_s)
+    velocity = velocity_of(constants, held_attitude(constants, state), state[OPENING_IMPULSE], wind_ned, rho_kgpm3,
+                           fraction)
+    state[OPENING_VELOCITY] = velocity
     return load_factor(v_before, velocity, dt_s)
 
 
@@ -266,18 +279,19 @@ def opening_step(state, constants, wind, rho_kgpm3, table, dt_s):
 def payload_down_m(state, constants):
     """NED down coordinate of the jumper under an opening canopy [m]."""
     c_b2n = dcm_rows(held_attitude(constants, state))
-    return state[2] + dot(c_b2n[2], constants.r_payload_from_cg_m)
+    return state[OPENING_POSITION][2] + dot(c_b2n[2], constants.r_payload_from_cg_m)
 
 
 @compiled
 def opening_row(row, state, constants, wind, atmosphere_law, ground_elevation_m, load, landed, tau_s):
     """Write an opening's observation row (ROW_*): its attitude, the separated share of its flow as the
     stall fraction, its inflated share; at rest once landed."""
-    velocity = (0.0, 0.0, 0.0) if landed else (state[6], state[7], state[8])
-    rates = (0.0, 0.0, 0.0) if landed else body_rates_frd(state[OPENING_ATTITUDE_AT:OPENING_WIDTH])
-    point_mass_row(row, state[0:3], velocity, held_attitude(constants, state), rates, constants.r_payload_from_cg_m,
-                   wind, atmosphere_law, ground_elevation_m, load, 1.0 - state[OPENING_ATTACHED],
-                   area_fraction(constants, state[OPENING_ELAPSED]), tau_s)
+    moving = state[OPENING_VELOCITY]
+    velocity = (0.0, 0.0, 0.0) if landed else (moving[0], moving[1], moving[2])
+    rates = (0.0, 0.0, 0.0) if landed else body_rates_frd(state[OPENING_ATTITUDE])
+    point_mass_row(row, state[OPENING_POSITION], velocity, held_attitude(constants, state), rates,
+                   constants.r_payload_from_cg_m, wind, atmosphere_law, ground_elevation_m, load,
+                   1.0 - state[OPENING_ATTACHED], area_fraction(constants, state[OPENING_ELAPSED]), tau_s)
 
 
 @compiled
@@ -299,7 +313,7 @@ def advance_opening(state, constant_values, rows, wind_state, noise, environment
             return k, NOISE_USED
         saved_state[:] = state
         save_wind(wind_state, saved_wind)
-        height = -state[2]
+        height = -state[OPENING_POSITION][2]
         rho = air_values(atmosphere_law, height + ground_elevation_m)[0]
         wind = advance_wind(wind_state, noise[k if turbulent else 0], height, airspeed_mps, constants.heading_rad,
                             span_m, dt_s)
@@ -347,7 +361,7 @@ class Opening:
         state[OPENING_VELOCITY] = velocity
         state[OPENING_WIND] = wind_ned
         state[OPENING_ATTITUDE] = attitude
-        state[OPENING_ATTITUDE_AT + ATTITUDE_TARGET] = TARGET_NONE  # offsets from the opening's target: formed next
+        state[OPENING_ATTITUDE][ATTITUDE_TARGET] = TARGET_NONE  # offsets from the opening's target: formed next
         state[OPENING_POSITION] = np.asarray(payload_ned_m, dtype=float) - self.payload_offset_ned_m()
         rho = simulator.environment.air_at(self.height_m).rho_kgpm3
         state[OPENING_IMPULSE] = impulse_of(self.constants, self.attitude(), velocity, wind_ned, rho,
@@ -381,7 +395,7 @@ class Opening:
 
     @property
     def height_m(self):
-        return -float(self.state[2])
+        return -float(self.state[OPENING_POSITION][2])
 
     @property
     def inflated_share(self):

@@ -34,13 +34,15 @@ from .environment import Environment
 from .equations_of_motion import (StepInputs, air_data, form_generalized_mass, generalized_mass, point_wind,
                                   state_derivative, step_inputs)
 from .integrator import ButcherTable, propagate_into
+from .layout import Field, Layout
 from .mass_properties import MassProperties, system_mass_properties
-from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_INFLATED_SHARE, ROW_LOAD_FACTOR,
-                          ROW_PRESSURE, ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT,
-                          ROW_TOGGLE_RIGHT, ROW_WIDTH, ROW_X, Observation, StepBlock, Touchdown)
+from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_INFLATED_SHARE, ROW_JUMPER_FROM_CG,
+                          ROW_LOAD_FACTOR, ROW_PRESSURE, ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE,
+                          ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_V_AIR, ROW_VELOCITY_NED, ROW_WIDTH, ROW_WIND, ROW_X,
+                          Observation, StepBlock, Touchdown)
 from .rotation import (add, cross, dcm_body_to_ned, dcm_rows, dot, heading_of, matvec, matvec_transposed, point_down_m,
                        quaternion_from_euler, sub)
-from .state import OMEGA, QUATERNION, VELOCITY, make_state
+from .state import MOTION, OMEGA, QUATERNION, VELOCITY, make_state
 from .toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
 from .wind import WIND_TURBULENT, advance_wind
 
@@ -308,7 +310,7 @@ class ParafoilSimulator(Simulator):
         elif status == LINES_SLACK:
             props = self.mass_props
             self.stopped = LinesSlack(first + taken, (first + taken) * self.dt_s,
-                                      canopy_elevation_rad(dcm_rows(rows[taken, 3:7]),
+                                      canopy_elevation_rad(dcm_rows(rows[taken][QUATERNION]),
                                                            sub(props.r_canopy_from_cg_m, props.r_payload_from_cg_m)),
                                       self.carried[CARRY_LINE_TENSION_N])
         if self.stopped is not None and taken == 0:
@@ -377,10 +379,30 @@ class ParafoilSimulator(Simulator):
 # A stowed brake's setting (0 once released) is carried too: it holds that trailing edge down until
 # the toggle is pulled to it, which releases it (docs/model.md section 10). So is the lines' tension
 # over the last step (line_tension_n), which a LinesSlack reports.
-(CARRY_TOGGLE_LEFT, CARRY_TOGGLE_RIGHT, CARRY_SEPARATED, CARRY_STALL_FRACTION, CARRY_AIRSPEED, CARRY_CANOPY_AIRSPEED,
- CARRY_CANOPY_ALPHA, CARRY_TOUCHDOWN_FRACTION, CARRY_TOUCHDOWN_DOWN_MPS, CARRY_TOUCHDOWN_HORIZONTAL_MPS,
- CARRY_STOWED_LEFT, CARRY_STOWED_RIGHT, CARRY_MASS_RHO, CARRY_LINE_TENSION_N) = range(14)
-CARRIED = 14
+CARRY = Layout(
+    Field("toggle_left", 1, "-"), Field("toggle_right", 1, "-"),
+    Field("separated", 1, "-", "", "1 while the flow is separated (aerodynamics.StallState)"),
+    Field("stall_fraction", 1, "-"),
+    Field("airspeed", 1, "m/s", "", "at the c.g., as the step ended"),
+    Field("canopy_airspeed", 1, "m/s", "", "at the canopy, as the step ended"),
+    Field("canopy_alpha", 1, "rad", "FRD", "the canopy's angle of attack, as the step ended"),
+    Field("touchdown_fraction", 1, "-", "", "of the last step, to the payload's ground crossing"),
+    Field("touchdown_down", 1, "m/s", "NED", "the payload's at touchdown"),
+    Field("touchdown_horizontal", 1, "m/s", "", "the payload's at touchdown"),
+    Field("stowed_left", 1, "-", "", "a stowed brake's setting, 0 once released"),
+    Field("stowed_right", 1, "-"),
+    Field("mass_rho", 1, "kg/m^3", "", "the density the generalized mass was last formed at"),
+    Field("line_tension", 1, "N", "", "the lines' pull over the last step (line_tension_n)"),
+)
+CARRY_TOGGLE_LEFT, CARRY_TOGGLE_RIGHT = CARRY["toggle_left"], CARRY["toggle_right"]
+CARRY_SEPARATED, CARRY_STALL_FRACTION = CARRY["separated"], CARRY["stall_fraction"]
+CARRY_AIRSPEED, CARRY_CANOPY_AIRSPEED, CARRY_CANOPY_ALPHA = (CARRY["airspeed"], CARRY["canopy_airspeed"],
+                                                             CARRY["canopy_alpha"])
+CARRY_TOUCHDOWN_FRACTION, CARRY_TOUCHDOWN_DOWN_MPS = CARRY["touchdown_fraction"], CARRY["touchdown_down"]
+CARRY_TOUCHDOWN_HORIZONTAL_MPS = CARRY["touchdown_horizontal"]
+CARRY_STOWED_LEFT, CARRY_STOWED_RIGHT = CARRY["stowed_left"], CARRY["stowed_right"]
+CARRY_MASS_RHO, CARRY_LINE_TENSION_N = CARRY["mass_rho"], CARRY["line_tension"]
+CARRIED = CARRY.width
 # How a call of advance_canopy ended: every step taken; stopped before a step because the drawn
 # noise is used up; the last step touched down; the step after the last would make the state non-finite (it is
 # written to the next row, the state keeps the last finite one); the last step released a stowed
@@ -407,7 +429,7 @@ def canopy_elevation_rad(c_b2n, canopy_from_payload_frd_m):
 @compiled
 def payload_velocity_ned(x, c_b2n, r_payload_from_cg_m):
     """The payload's velocity over the ground, NED: C (v + omega x r) (a tuple)."""
-    return matvec(c_b2n, add(x[7:10], cross(x[10:13], r_payload_from_cg_m)))
+    return matvec(c_b2n, add(x[VELOCITY], cross(x[OMEGA], r_payload_from_cg_m)))
 
 
 @compiled
@@ -490,7 +512,7 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, environment, m
             if carried[CARRY_STOWED_RIGHT] > 0.0 and right >= carried[CARRY_STOWED_RIGHT]:
                 carried[CARRY_STOWED_RIGHT], released = 0.0, True
         wind = advance_wind(wind_state, noise[k if turbulent else 0], height, carried[CARRY_AIRSPEED],
-                            heading_of(x[3:7]), span_m, dt_s)
+                            heading_of(x[QUATERNION]), span_m, dt_s)
         edge_left = max(left if toggles_act else 0.0, held_left, carried[CARRY_STOWED_LEFT])
         edge_right = max(right if toggles_act else 0.0, held_right, carried[CARRY_STOWED_RIGHT])
         delta_s, delta_a = deflection_values(edge_left, edge_right, brake_mapping)
@@ -503,46 +525,46 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, environment, m
                             mass_matrix_inverse, True, ZERO_3, ZERO_3, G0_MPS2)
         propagate_into(x_next, stages, x_stage, x, dt_s, table, mass_props, aero, inputs)
         if not np.isfinite(np.sum(x_next)):  # a sum is finite only when every entry is
-            rows[k, 0:13] = x_next
+            rows[k][ROW_X] = x_next
             return k, DIVERGED
-        c_now, c_next = dcm_rows(x[3:7]), dcm_rows(x_next[3:7])
+        c_now, c_next = dcm_rows(x[QUATERNION]), dcm_rows(x_next[QUATERNION])
         if aero.form != ROUND:
             carried[CARRY_LINE_TENSION_N] = line_tension_n(mass_props, aero, x, c_now, x_next, c_next, wind, rho,
                                                            dt_s)
             if canopy_elevation_rad(c_next, canopy_from_payload) < 0.0 or carried[CARRY_LINE_TENSION_N] < 0.0:
-                rows[k, 0:13] = x_next
+                rows[k][ROW_X] = x_next
                 return k, LINES_SLACK
-        v_after_ned = matvec(c_next, x_next[7:10])
-        load = load_factor(matvec(c_now, x[7:10]), v_after_ned, dt_s)
+        v_after_ned = matvec(c_next, x_next[VELOCITY])
+        load = load_factor(matvec(c_now, x[VELOCITY]), v_after_ned, dt_s)
         down_before, down_after = point_down_m(x, r_payload), point_down_m(x_next, r_payload)
         touched_down = down_after >= 0.0
         if touched_down:
             # Interpolated to the payload's ground crossing; the system then rests there until reset.
             fraction = down_before / (down_before - down_after)
             x[:] = x + fraction * (x_next - x)
-            x[3:7] /= np.sqrt(np.sum(x[3:7] ** 2))
-            v_ned = payload_velocity_ned(x, dcm_rows(x[3:7]), r_payload)
+            x[QUATERNION] /= np.sqrt(np.sum(x[QUATERNION] ** 2))
+            v_ned = payload_velocity_ned(x, dcm_rows(x[QUATERNION]), r_payload)
             carried[CARRY_TOUCHDOWN_FRACTION] = fraction
             carried[CARRY_TOUCHDOWN_DOWN_MPS] = v_ned[2]
             carried[CARRY_TOUCHDOWN_HORIZONTAL_MPS] = math.hypot(v_ned[0], v_ned[1])
-            x[7:13] = 0.0
+            x[MOTION] = 0.0
             v_after_ned = (0.0, 0.0, 0.0)
         else:
             x[:] = x_next
         wind_ned, v_air, angles, canopy = air_data(x, mass_props, wind, dt_s)
         carried[CARRY_AIRSPEED] = angles[0]
         carried[CARRY_CANOPY_AIRSPEED], carried[CARRY_CANOPY_ALPHA] = canopy
-        row = rows[k]  # the ROW_* layout; its slices written out, as the compiled code needs
-        row[0:13] = x
+        row = rows[k]
+        row[ROW_X] = x
         row[ROW_TOGGLE_LEFT], row[ROW_TOGGLE_RIGHT] = left, right
         row[ROW_AIRSPEED], row[ROW_ALPHA], row[ROW_BETA] = angles
         row[ROW_STALL_FRACTION] = carried[CARRY_STALL_FRACTION]
-        row[19:22] = v_air
-        row[22:25] = wind_ned
+        row[ROW_V_AIR] = v_air
+        row[ROW_WIND] = wind_ned
         row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature
         row[ROW_LOAD_FACTOR] = load
-        row[29:32] = v_after_ned
-        row[33:36] = r_payload
+        row[ROW_VELOCITY_NED] = v_after_ned
+        row[ROW_JUMPER_FROM_CG] = r_payload
         if touched_down:
             return k + 1, TOUCHED_DOWN
         if released:

@@ -26,14 +26,23 @@ import math
 import numpy as np
 
 from .compiled import compiled
+from .layout import Field, Layout
 from .rotation import dot
 
 # A choice: about the time a stable jumper takes to turn to a new relative wind, and short beside
 # a line stretch's 0.5-1 s, so a pull's attitude has reached the lines' before the canopy opens.
 ATTITUDE_SETTLE_S = 0.25
-(ATTITUDE_PITCH, ATTITUDE_ROLL, ATTITUDE_PITCH_RATE, ATTITUDE_ROLL_RATE, ATTITUDE_PITCH_OFFSET, ATTITUDE_ROLL_OFFSET,
- ATTITUDE_TARGET) = range(7)
-ATTITUDE_WIDTH = 7
+ATTITUDE = Layout(
+    Field("pitch", 1, "rad", "FRD->NED"), Field("roll", 1, "rad", "FRD->NED"),
+    Field("pitch_rate", 1, "rad/s", "", "over the last step"), Field("roll_rate", 1, "rad/s"),
+    Field("pitch_offset", 1, "rad", "", "from the target, decaying"), Field("roll_offset", 1, "rad"),
+    Field("target", 1, "-", "", "the kind of target the offsets are from (TARGET_*)"),
+)
+ATTITUDE_PITCH, ATTITUDE_ROLL = ATTITUDE["pitch"], ATTITUDE["roll"]
+ATTITUDE_PITCH_RATE, ATTITUDE_ROLL_RATE = ATTITUDE["pitch_rate"], ATTITUDE["roll_rate"]
+ATTITUDE_PITCH_OFFSET, ATTITUDE_ROLL_OFFSET = ATTITUDE["pitch_offset"], ATTITUDE["roll_offset"]
+ATTITUDE_TARGET = ATTITUDE["target"]
+ATTITUDE_WIDTH = ATTITUDE.width
 # Kinds of target (ATTITUDE_TARGET): none yet (the offsets are formed on the next step), level, the
 # lines along the relative wind (a pilot chute pulling), an opening's.
 TARGET_NONE, TARGET_LEVEL, TARGET_LINES, TARGET_OPENING = -1.0, 0.0, 1.0, 2.0

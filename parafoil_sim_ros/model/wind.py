@@ -37,6 +37,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .compiled import compiled
+from .layout import Field, Layout
 from .rotation import add, scale, sub
 
 FT_M = 0.3048
@@ -421,8 +422,8 @@ class WindField:
                         self.gust_ned_mps + self.change_ned_mps, np.zeros(3), np.zeros(3))
 
     def kernel_state(self):
-        """(the field's state as advance_wind takes it, the noise rows drawn and not yet used): the
-        arrays are the field's own, which advance_wind advances in place."""
+        """(the field's state as advance_wind takes it, its entries WIND_*; the noise rows drawn and
+        not yet used): the arrays are the field's own, which advance_wind advances in place."""
         shear, turbulence = self.shear or NO_SHEAR, self.turbulence
         if turbulence is None:
             filters, parameters, noise = np.zeros(FILTER_STATES), dryden_parameters("light"), CALM_NOISE
@@ -440,8 +441,8 @@ class WindField:
     def kept_step(self, kept):
         """The WindStep of a step whose vectors keep_wind_step kept, with the field's mean and shear."""
         shear = self.shear or NO_SHEAR
-        return WindStep(self.mean_ned_mps, shear.roughness_length_m, shear.reference_height_m, kept[0:3].copy(),
-                        kept[3:6].copy(), kept[6:9].copy())
+        return WindStep(self.mean_ned_mps, shear.roughness_length_m, shear.reference_height_m,
+                        kept[KEPT_GUST].copy(), kept[KEPT_GUST_RATE].copy(), kept[KEPT_ROTATION].copy())
 
     def step(self, height_m, airspeed_mps, heading_rad, span_m, dt_s):
         """The WindStep for the next dt_s (advances the turbulence and a mean-wind change by one step)."""
@@ -452,12 +453,21 @@ class WindField:
 
 
 NO_SHEAR = WindShear(0.0, 0.0)
-# A kernel_state's entry saying whether the field is turbulent: a frame loop then takes a row of noise a step.
-WIND_TURBULENT = 7
-# What advance_wind changes in place of a kernel_state: the mean-wind change still to come, the gust
-# and the Dryden filters (save_wind, restore_wind).
-WIND_SNAPSHOT = 6 + FILTER_STATES
-KEPT_WIND_WIDTH = 9  # a WindStep's gust, its rate and the rotational gust (keep_wind_step)
+# The entries of a kernel_state (a tuple: numba indexes it by these constants). WIND_TURBULENT says
+# whether the field is turbulent: a frame loop then takes a row of noise a step.
+(WIND_MEAN, WIND_CHANGE, WIND_CHANGE_RATE, WIND_GUST, WIND_ROUGHNESS, WIND_REFERENCE_HEIGHT, WIND_GUST_AXES,
+ WIND_TURBULENT, WIND_FILTERS, WIND_PARAMETERS) = range(10)
+# What advance_wind changes in place of a kernel_state (save_wind, restore_wind).
+SNAPSHOT = Layout(Field("change", 3, "m/s", "NED", "the mean-wind change still to come"),
+                  Field("gust", 3, "m/s", "NED"),
+                  Field("filters", FILTER_STATES, "", "", "the Dryden filters' states"))
+SNAPSHOT_CHANGE, SNAPSHOT_GUST, SNAPSHOT_FILTERS = SNAPSHOT["change"], SNAPSHOT["gust"], SNAPSHOT["filters"]
+WIND_SNAPSHOT = SNAPSHOT.width
+# A WindStep's vectors as a frame loop keeps the last step's (keep_wind_step).
+KEPT = Layout(Field("gust", 3, "m/s", "NED"), Field("gust_rate", 3, "m/s^2", "NED"),
+              Field("rotation", 3, "rad/s", "FRD", "the rotational gust"))
+KEPT_GUST, KEPT_GUST_RATE, KEPT_ROTATION = KEPT["gust"], KEPT["gust_rate"], KEPT["rotation"]
+KEPT_WIND_WIDTH = KEPT.width
 CALM_NOISE = np.zeros((NOISE_BLOCK_STEPS, 4))  # no turbulence: no limit on the steps of one kernel call
 
 
@@ -500,23 +510,23 @@ def advance_wind(state, noise, height_m, airspeed_mps, heading_rad, span_m, dt_s
 def keep_wind_step(kept, wind):
     """Copy a WindStep's three vectors into kept (KEPT_WIND_WIDTH,): a frame loop keeps the last step's,
     for what follows it outside the loop (jump.py: a line stretch; WindField.kept_step)."""
-    kept[0:3] = wind.gust_ned_mps
-    kept[3:6] = wind.gust_rate_ned_mps2
-    kept[6:9] = wind.gust_rotation_frd_radps
+    kept[KEPT_GUST] = wind.gust_ned_mps
+    kept[KEPT_GUST_RATE] = wind.gust_rate_ned_mps2
+    kept[KEPT_ROTATION] = wind.gust_rotation_frd_radps
 
 
 @compiled
 def save_wind(state, saved):
     """Copy what advance_wind advances in place of a kernel_state into saved (WIND_SNAPSHOT,), so that
     a step can be taken back (opening.advance_opening)."""
-    saved[0:3] = state[1]
-    saved[3:6] = state[3]
-    saved[6:] = state[8]
+    saved[SNAPSHOT_CHANGE] = state[WIND_CHANGE]
+    saved[SNAPSHOT_GUST] = state[WIND_GUST]
+    saved[SNAPSHOT_FILTERS] = state[WIND_FILTERS]
 
 
 @compiled
 def restore_wind(state, saved):
     """The kernel_state as save_wind found it."""
-    state[1][:] = saved[0:3]
-    state[3][:] = saved[3:6]
-    state[8][:] = saved[6:]
+    state[WIND_CHANGE][:] = saved[SNAPSHOT_CHANGE]
+    state[WIND_GUST][:] = saved[SNAPSHOT_GUST]
+    state[WIND_FILTERS][:] = saved[SNAPSHOT_FILTERS]
