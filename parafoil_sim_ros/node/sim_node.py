@@ -63,6 +63,12 @@ MAX_RECORDED_INPUTS_PER_STEP = 4  # toggle messages a sim step records (bags/run
 LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
 
 RESET = "reset"  # the service that starts a new run (also offered to viewers that may steer)
+# What a live change of each of the node's own parameters does: a method of the node, called once the
+# change is in self.params. The run's own parameters (the toggle mapping, the watchdog, the conditions)
+# are the session's (Session.apply_parameters); any other parameter is fixed_because (parameters.py).
+NODE_PARAMETER_EFFECTS = {"real_time_factor": "_retime", "rate_hz": "_retime", "max_catch_up_steps": "_set_catch_up",
+                          "foxglove_client_publish": "_set_client_publish", "bag_dir": "_set_bag_dir",
+                          "bag_dir_max_mb": "_set_bag_dir_max_mb", "record": "_set_record"}
 
 
 def offered(qos):
@@ -404,31 +410,39 @@ class ParafoilSimNode(Node):
             current[parameter.name] = parameter.value
         return SetParametersResult(successful=True)
 
+    def _retime(self):
+        self.pacer.real_time_factor = self.params["real_time_factor"]
+        self.pacer.restart(time.monotonic())
+        self.tick_timer.timer_period_ns = int(self._tick_period_s() * 1e9)
+        self.pacer.tick_period_s = 1.0 / self.params["rate_hz"]
+        self.pacer.stats.clear_periods()  # period percentiles describe the new timer only
+
+    def _set_catch_up(self):
+        self.pacer.max_catch_up_steps = self.params["max_catch_up_steps"]
+
+    def _set_client_publish(self):
+        if self.live_view is not None:
+            self.live_view.client_publish = self.params["foxglove_client_publish"]
+
+    def _set_bag_dir(self):
+        self.recordings.set_bag_dir(self.params["bag_dir"])
+
+    def _set_bag_dir_max_mb(self):
+        self.recordings.set_max_mb(self.params["bag_dir_max_mb"])
+
+    def _set_record(self):
+        if not self.params["record"]:
+            self.recordings.finish()
+        elif not self.recordings.active and not self.session.run_complete:
+            self._start_recording(self.session.frame)
+
     def _apply_parameters(self, parameters):
         """Each accepted change takes effect now; it is recorded, so re-simulation honours it."""
         changed = {p.name: plain(p.value) for p in parameters if p.name in self.params}
         self.params.update(changed)
         self.session.apply_parameters(self.params, changed)
-        if "real_time_factor" in changed:
-            self.pacer.real_time_factor = changed["real_time_factor"]
-            self.pacer.restart(time.monotonic())
-        if "foxglove_client_publish" in changed and self.live_view is not None:
-            self.live_view.client_publish = changed["foxglove_client_publish"]
-        if "max_catch_up_steps" in changed:
-            self.pacer.max_catch_up_steps = changed["max_catch_up_steps"]
-        if changed.keys() & {"rate_hz", "real_time_factor"}:
-            self.tick_timer.timer_period_ns = int(self._tick_period_s() * 1e9)
-            self.pacer.tick_period_s = 1.0 / self.params["rate_hz"]
-            self.pacer.stats.clear_periods()  # period percentiles describe the new timer only
-        if "bag_dir" in changed:
-            self.recordings.set_bag_dir(changed["bag_dir"])
-        if "bag_dir_max_mb" in changed:
-            self.recordings.set_max_mb(changed["bag_dir_max_mb"])
-        if "record" in changed:
-            if not changed["record"]:
-                self.recordings.finish()
-            elif not self.recordings.active and not self.session.run_complete:
-                self._start_recording(self.session.frame)
+        for effect in dict.fromkeys(NODE_PARAMETER_EFFECTS[name] for name in changed if name in NODE_PARAMETER_EFFECTS):
+            getattr(self, effect)()  # each once, however many of its parameters changed
         self._record_toggles(self.toggles_recorded.due())  # toggles taken under the old settings come first
         event = ParameterEvent(node=self.get_fully_qualified_name(),
                                changed_parameters=[p.to_parameter_msg() for p in parameters if p.name in changed])
