@@ -1,9 +1,10 @@
 """``parafoil-sim [--ros-args ...]``: the live 100 Hz backend node (node name ``parafoil_sim``).
 
 ROS wiring only. The run core (core/session.py) holds the commands, the sim clock, the steps and the
-events; pacing.py decides how many fixed steps a timer tick owes; each frame goes out as messages
-(msg_adapters/state.py) and into the run's bag (bags/runs.py). Parameters (parameters.py) apply live or
-are refused with a reason. Every topic name is relative except /clock, /diagnostics, /tf and
+events; pacing.py decides how many fixed steps a timer tick owes; frame_outputs.py forms each frame's
+messages once, which the node publishes, records into the run's bag (bags/runs.py) and relays to the
+live view. Parameters (parameters.py) apply live (the node's own through NODE_PARAMETER_EFFECTS) or are
+refused with a reason. Every topic name is relative except /clock, /diagnostics, /tf and
 /parameter_events, so ``--ros-args -r __ns:=/jumper1`` runs another trainee beside the first.
 """
 import array
@@ -29,8 +30,8 @@ from tf2_msgs.msg import TFMessage  # built from its definition at set-up (inter
 from visualization_msgs.msg import MarkerArray
 
 from msg_adapters.cdr import to_cdr
-from msg_adapters.markers import MARKER_PERIOD_S, SceneMarkers
-from msg_adapters.state import StateMessages, stamp
+from msg_adapters.markers import SceneMarkers
+from msg_adapters.state import stamp
 
 from .. import __version__
 from ..bags.bag_files import PARAMETER_EVENTS_TOPIC
@@ -45,6 +46,7 @@ from ..model.canopy import CanopyFileError
 from ..model.jump import ACTIONS as JUMP_ACTIONS
 from ..model.scenario import ScenarioFileError, load_scenario
 from .diagnostics import simulator_status
+from .frame_outputs import LATCHED_WORDS, FrameOutputs
 from .log_limits import CauseLog
 from .pacing import Pacer
 from .parameters import PARAMETERS, SIM_TIME_REFUSAL, refusal
@@ -81,6 +83,15 @@ def plain(value):
     return list(value) if isinstance(value, (array.array, tuple)) else value
 
 
+def target_in_map(scenario):
+    """The scenario's landing target as (east, north, radius) in the map frame (its origin on the ground
+    below the start: Session.origin_enu_m), or None."""
+    if scenario.target is None:
+        return None
+    return (scenario.target["east_m"] - scenario.east_m, scenario.target["north_m"] - scenario.north_m,
+            scenario.target["radius_m"])
+
+
 class StartupError(RuntimeError):
     """A parameter or file that stops start-up; the message names it."""
 
@@ -110,31 +121,27 @@ class ParafoilSimNode(Node):
         self._rate_sample = None  # (wall time, steps) at the last diagnostics, for achieved rates
 
         self._offered = {}
-        self.pub_pose = self._publisher(PoseStamped, "pose", STATE_QOS)
-        self.pub_twist = self._publisher(TwistStamped, "twist", STATE_QOS)
-        self.pub_odom = self._publisher(Odometry, "odom", STATE_QOS)
-        self.pub_air_velocity = self._publisher(Vector3Stamped, "air_data/velocity", STATE_QOS)
-        self.pub_wind = self._publisher(Vector3Stamped, "air_data/wind", STATE_QOS)
-        self.pub_pressure = self._publisher(FluidPressure, "air_data/static_pressure", STATE_QOS)
-        self.pub_temperature = self._publisher(Temperature, "air_data/temperature", STATE_QOS)
-        self.pub_toggles = self._publisher(Joy, "toggles/applied", STATE_QOS)
-        self.pub_phase = self._publisher(String, "phase", LATCHED_QOS)
-        # which canopy carries the jumper (none, main, reserve) and the malfunction in force: latched, on change
-        self.pub_canopy = self._publisher(String, "canopy", LATCHED_QOS)
-        self.pub_malfunction = self._publisher(String, "malfunction", LATCHED_QOS)
-        self.pub_landing = self._publisher(String, "landing", LATCHED_QOS)  # JSON: landing.LandingReport
-        self._latched_words = {}  # publisher -> the last word it published
+        self._publisher_by_name = {}  # by the name each was created with (frame_outputs.py names them so)
+        for msg_type, name in ((PoseStamped, "pose"), (TwistStamped, "twist"), (Odometry, "odom"),
+                               (Vector3Stamped, "air_data/velocity"), (Vector3Stamped, "air_data/wind"),
+                               (FluidPressure, "air_data/static_pressure"), (Temperature, "air_data/temperature"),
+                               (Joy, "toggles/applied"), (MarkerArray, "markers")):
+            self._publisher(msg_type, name, STATE_QOS)
+        # the phase, which canopy carries the jumper (none, main, reserve), the malfunction in force and the
+        # landing report (JSON: landing.LandingReport): latched, sent on change
+        for name in (*LATCHED_WORDS, "landing"):
+            self._publisher(String, name, LATCHED_QOS)
         self.pub_jump_actions = self._publisher(String, "jump_actions", STATE_QOS)
-        self.pub_markers = self._publisher(MarkerArray, "markers", STATE_QOS)
         simulator = self.session.simulator
         canopies = {"main": (scenario.canopy, canopy_offset_flu(simulator.mass_props))}
         if scenario.reserve_canopy is not None:
             canopies["reserve"] = (scenario.reserve_canopy, canopy_offset_flu(simulator.reserve.mass_props))
         self.scene = SceneMarkers(canopies)
-        self._markers_due_ns = None
-        self.pub_clock = self._publisher(Clock, "/clock", STATE_QOS) if p["publish_clock"] else None
+        if p["publish_clock"]:
+            self._publisher(Clock, "/clock", STATE_QOS)
         self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", STATE_QOS)
-        self.pub_tf = self._publisher(TFMessage, "/tf", TF_QOS)
+        self._publisher(TFMessage, "/tf", TF_QOS)
+        self.frame_outputs = FrameOutputs(self.scene, p["publish_clock"], target_in_map(scenario))
         self._log_input = CauseLog(self.log.warning)  # refused input: one line a second per cause
         self.toggles_recorded = StepInputCap(MAX_RECORDED_INPUTS_PER_STEP)
         self.sub_toggles = self.create_subscription(Joy, "toggles", self._on_toggles, COMMAND_QOS)
@@ -180,6 +187,7 @@ class ParafoilSimNode(Node):
     def _publisher(self, msg_type, name, qos):
         publisher = self.create_publisher(msg_type, name, qos)
         self._offered[publisher] = (publisher.topic_name, offered(qos))  # resolved name, looked up once
+        self._publisher_by_name[name] = publisher
         return publisher
 
     def _open_live_view(self):
@@ -203,7 +211,7 @@ class ParafoilSimNode(Node):
             return None
         for publisher, (topic, _) in self._offered.items():
             view.offer(topic, publisher.msg_type,
-                       latched=publisher in (self.pub_phase, self.pub_canopy, self.pub_malfunction, self.pub_landing))
+                       latched=publisher.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL)
         self.log.info(f"Foxglove live view: ws://{p['foxglove_address']}:{view.port}"
                       + (" (viewers may steer: toggles, jump actions, reset)" if p["foxglove_client_publish"] else ""))
         return view
@@ -247,35 +255,13 @@ class ParafoilSimNode(Node):
                 and self.recordings.backlog() < UNPACED_MAX_BACKLOG)
 
     def _output(self, frame):
-        """Publish and record one frame, then act on its events."""
+        """Publish and record one frame's messages (frame_outputs.py), then act on its events."""
         self._record_toggles(self.toggles_recorded.due(frame.clock_ns))  # the last step's last valid toggles
-        m = StateMessages(enu_state(frame.observation, self.session.origin_enu_m), frame.observation, frame.clock_ns)
-        outputs = [(self.pub_pose, m.pose), (self.pub_twist, m.twist), (self.pub_odom, m.odom),
-                   (self.pub_air_velocity, m.air_velocity), (self.pub_wind, m.wind),
-                   (self.pub_pressure, m.static_pressure), (self.pub_temperature, m.temperature),
-                   (self.pub_toggles, m.toggles)]
-        if self.pub_clock is not None:
-            outputs.insert(0, (self.pub_clock, m.clock))
-        outputs.append((self.pub_tf, TFMessage(transforms=[m.transform])))
-        run_started = any(event.kind == "run_started" for event in frame.events)
-        for publisher, word in ((self.pub_phase, frame.phase), (self.pub_canopy, frame.observation.canopy),
-                                (self.pub_malfunction, frame.observation.malfunction)):
-            if run_started or self._latched_words.get(publisher) != word:
-                outputs.append((publisher, String(data=word)))
-                self._latched_words[publisher] = word
-        if any(event.kind == "touchdown" for event in frame.events):
-            outputs.append((self.pub_landing, String(data=self.session.landing.to_json())))
-        if run_started or frame.clock_ns >= self._markers_due_ns:
-            if run_started:
-                self.scene.reset()
-            outputs.append((self.pub_markers, self.scene.markers(m.enu, frame.clock_ns, (0.0, 0.0),
-                                                                 self._target_in_map(), frame.observation.canopy,
-                                                                 frame.observation.inflated_share)))
-            self._markers_due_ns = frame.clock_ns + round(MARKER_PERIOD_S * 1e9)
+        outputs = self.frame_outputs.messages(frame, self.session.origin_enu_m, self.session.landing)
         if self.live_view is not None:
             self.live_view.begin_frame(frame.clock_ns)
-        for publisher, msg in outputs:
-            self._emit(publisher, msg)
+        for topic, msg in outputs:
+            self._emit(self._publisher_by_name[topic], msg)
         if self.live_view is not None:
             self.live_view.flush()
         for event in frame.events:
@@ -287,14 +273,6 @@ class ParafoilSimNode(Node):
                 self.log.error(f"{event.detail}; holding the last state until reset")
             elif event.kind == "run_complete":
                 self.recordings.finish()  # the run, start to touchdown and one second after, is on record
-
-    def _target_in_map(self):
-        """The scenario's landing target as (east, north, radius) in the map frame, or None."""
-        target = self.session.scenario.target
-        if target is None:
-            return None
-        origin = self.session.origin_enu_m
-        return target["east_m"] - origin[0], target["north_m"] - origin[1], target["radius_m"]
 
     # -- recording ------------------------------------------------------------------------------
     def _emit(self, publisher, msg):
