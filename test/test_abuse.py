@@ -62,7 +62,7 @@ def test_step_input_cap_records_a_few_a_step_and_always_the_steps_last_valid_one
         recorded += cap.offer(10, i, valid=i % 4 == 3)
     recorded += cap.offer(20, "next step", valid=True)
     assert recorded == [(10, 0), (10, 1), (10, 2), (10, 3), (10, 99), (20, "next step")]
-    assert cap.cut == 100 - 5
+    assert cap.not_recorded == 100 - 5
     assert cap.due() == [] and cap.offer(20, "bad", valid=False) == [(20, "bad")]
 
 

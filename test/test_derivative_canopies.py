@@ -180,7 +180,7 @@ def test_closed_form_the_line_tension_of_a_steady_glide_carries_the_payloads_wei
     drag_frd, _ = payload_loads(sim.aero, props.r_payload_from_cg_m, observation.v_air_frd_mps, x[10:13],
                                 observation.rho_kgpm3)
     expected = payload_mass * 9.80665 * -line_ned[2] - (np.array(c_b2n) @ np.array(drag_frd)) @ line_ned
-    assert sim.carried[CARRY_LINE_TENSION_N] == pytest.approx(expected, rel=0.01)
+    assert sim.carry[CARRY_LINE_TENSION_N] == pytest.approx(expected, rel=0.01)
 
 
 def test_runner_flies_the_open_inlet_turn_scenario_to_the_ground(tmp_path):

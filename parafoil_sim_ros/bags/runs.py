@@ -162,11 +162,11 @@ class StepInputCap:
     flood cannot grow the bag without bound, and always the step's last valid one, which alone
     decides the command (commands.ToggleCommands: the latest valid message holds, stamped with the
     step's clock), so re-simulation stays exact. A valid message beyond the cap waits as the step's
-    last; ``due(clock_ns)`` hands it over once the clock has moved on. ``cut`` counts those left out."""
+    last; ``due(clock_ns)`` hands it over once the clock has moved on. ``not_recorded`` counts those left out."""
 
     def __init__(self, per_step):
         self.per_step = per_step
-        self.cut = 0
+        self.not_recorded = 0
         self._clock_ns = None
         self._taken = 0
         self._waiting = None         # (clock_ns, item): the step's last valid message beyond the cap
@@ -181,10 +181,10 @@ class StepInputCap:
             out.append((clock_ns, item))
         elif valid:
             if self._waiting is not None:
-                self.cut += 1
+                self.not_recorded += 1
             self._waiting = (clock_ns, item)
         else:
-            self.cut += 1
+            self.not_recorded += 1
         return out
 
     def due(self, clock_ns=None):

@@ -11,13 +11,13 @@ import math
 import numpy as np
 
 
-def plain(value):
+def python_values(value):
     """value with numpy scalars and arrays as Python numbers and lists, recursively; a non-finite
     float becomes None (JSON's null: "no value")."""
     if isinstance(value, dict):
-        return {key: plain(item) for key, item in value.items()}
+        return {key: python_values(item) for key, item in value.items()}
     if isinstance(value, (list, tuple, np.ndarray)):
-        return [plain(item) for item in value]
+        return [python_values(item) for item in value]
     if isinstance(value, np.generic):
         value = value.item()
     if isinstance(value, float) and not math.isfinite(value):
@@ -26,13 +26,13 @@ def plain(value):
 
 
 def json_text(value, **options):
-    """Standard JSON of value (json.dumps of plain(value), NaN refused)."""
-    return json.dumps(plain(value), allow_nan=False, **options)
+    """Standard JSON of value (json.dumps of python_values(value), NaN refused)."""
+    return json.dumps(python_values(value), allow_nan=False, **options)
 
 
 def csv_cell(value):
     """A CSV cell: a float as its shortest exact decimal (repr of a Python float), '' for no value."""
-    value = plain(value)
+    value = python_values(value)
     if value is None:
         return ""
     return repr(value) if isinstance(value, float) else value

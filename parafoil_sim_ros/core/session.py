@@ -201,7 +201,7 @@ class Session:
         # the model's own: an AAD firing, a malfunction, a brake released
         events += [Event(kind, self.clock_ns, detail) for kind, detail in self.simulator.events]
         self.simulator.events.clear()
-        self._take(block, start_ns, events)
+        self._follow_block(block, start_ns, events)
         return block
 
     def _apply_scenario_events(self):
@@ -245,11 +245,11 @@ class Session:
         self._events = []
         self.landing_judge.reset()
         self.landing = None
-        self._take(StepBlock.of(observation, self.scenario.dt_s), self.clock_ns - self.dt_ns,
+        self._follow_block(StepBlock.of(observation, self.scenario.dt_s), self.clock_ns - self.dt_ns,
                    [Event("run_started", self.clock_ns, f"run {self.run_index}")])
         return self.frame
 
-    def _take(self, block, start_ns, events):
+    def _follow_block(self, block, start_ns, events):
         """Phases, the landing and the run's completion from a block of steps stamped from start_ns
         on; self.frame becomes its last step's."""
         flying = block.rows[:block.landed_from]

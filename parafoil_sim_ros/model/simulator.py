@@ -162,13 +162,14 @@ class ParafoilSimulator(Simulator):
         self.environment = environment if environment is not None else Environment()
         self.initial = (altitude_m, heading_rad, north_m, east_m)
         self.initial_velocity_ned_mps = initial_velocity_ned_mps
-        controls = canopy.controls
-        self.kernel_controls = (float(controls.toggle_rate_limit_per_s), float(controls.toggle_lag_s),
-                                BRAKE_MAPPINGS[controls.brake_mapping], float(canopy.geometry.span_m))
+        # The toggles' and the stall's values as advance_canopy takes them, plain tuples made once.
         # A round canopy's flow is separated by design: no stall model, the flow state stays ATTACHED.
-        self.kernel_stall = ((True, tuple(float(v) for v in stall_law(canopy.stall))) if canopy.stall is not None
+        controls = canopy.controls
+        self.control_values = (float(controls.toggle_rate_limit_per_s), float(controls.toggle_lag_s),
+                               BRAKE_MAPPINGS[controls.brake_mapping], float(canopy.geometry.span_m))
+        self.stall_values = ((True, tuple(float(v) for v in stall_law(canopy.stall))) if canopy.stall is not None
                              else (False, (0.0,) * 5))
-        self.carried = np.zeros(CARRIED)
+        self.carry = np.zeros(CARRY.width)
         self.role = "main"  # or "reserve" (jump.py): what the observations call this canopy
         self.reset()
 
@@ -182,7 +183,7 @@ class ParafoilSimulator(Simulator):
         self.touchdown = self.stopped = None
         self.toggles = TogglePositions(0.0, 0.0)
         self.stall = ATTACHED
-        self.carried[CARRY_STOWED_LEFT], self.carried[CARRY_STOWED_RIGHT] = stowed_brakes
+        self.carry[CARRY_STOWED_LEFT], self.carry[CARRY_STOWED_RIGHT] = stowed_brakes
         self.malfunction = malfunction
         self._set_area_fraction(1.0 if malfunction is None else malfunction.model.area_fraction)
         air = self.environment.air_at(-float(cg_ned_m[2]))
@@ -205,11 +206,12 @@ class ParafoilSimulator(Simulator):
         fluid_share = fraction ** 1.5
         self.flown_mass_props = props._replace(fluid_mass_per_rho_m3=props.fluid_mass_per_rho_m3 * fluid_share,
                                                fluid_inertia_per_rho_m5=props.fluid_inertia_per_rho_m5 * fluid_share)
-        # As the kernel takes them (advance_canopy), made once: a live step would make them again each call.
-        self.kernel_bodies = tuple(self.flown_mass_props), tuple(self.flown_aero)
+        # (mass properties, aerodynamic parameters) flown, as advance_canopy takes them: plain tuples made
+        # once, not at each live step.
+        self.body_values = tuple(self.flown_mass_props), tuple(self.flown_aero)
 
     def _refresh_mass(self, rho_kgpm3):
-        self.carried[CARRY_MASS_RHO] = rho_kgpm3
+        self.carry[CARRY_MASS_RHO] = rho_kgpm3
         self._mass = generalized_mass(self.flown_mass_props, rho_kgpm3)
 
     def _change_area_fraction(self, fraction):
@@ -218,7 +220,7 @@ class ParafoilSimulator(Simulator):
         _, _, inverse_before = self._mass
         matrix_before = np.linalg.inv(inverse_before)
         self._set_area_fraction(fraction)
-        self._refresh_mass(self.carried[CARRY_MASS_RHO])
+        self._refresh_mass(self.carry[CARRY_MASS_RHO])
         x = self.x
         wind_frd = dcm_body_to_ned(x[QUATERNION]).T @ self.observation.wind_ned_mps
         relative = np.concatenate((x[VELOCITY] - wind_frd, x[OMEGA]))
@@ -235,7 +237,7 @@ class ParafoilSimulator(Simulator):
         self.touchdown = self.stopped = None
         self.malfunction = None
         self.events = []   # (kind, detail) since the session last took them: a brake released
-        self.carried[CARRY_STOWED_LEFT] = self.carried[CARRY_STOWED_RIGHT] = 0.0
+        self.carry[CARRY_STOWED_LEFT] = self.carry[CARRY_STOWED_RIGHT] = 0.0
         self._set_area_fraction(1.0)
         air = self.environment.air_at(altitude_m)
         self._refresh_mass(air.rho_kgpm3)
@@ -260,19 +262,19 @@ class ParafoilSimulator(Simulator):
     # -- steps ----------------------------------------------------------------------------
     @property
     def toggles(self):
-        return TogglePositions(float(self.carried[CARRY_TOGGLE_LEFT]), float(self.carried[CARRY_TOGGLE_RIGHT]))
+        return TogglePositions(float(self.carry[CARRY_TOGGLE_LEFT]), float(self.carry[CARRY_TOGGLE_RIGHT]))
 
     @toggles.setter
     def toggles(self, positions):
-        self.carried[CARRY_TOGGLE_LEFT], self.carried[CARRY_TOGGLE_RIGHT] = positions.left, positions.right
+        self.carry[CARRY_TOGGLE_LEFT], self.carry[CARRY_TOGGLE_RIGHT] = positions.left, positions.right
 
     @property
     def stall(self):
-        return StallState(bool(self.carried[CARRY_SEPARATED]), float(self.carried[CARRY_STALL_FRACTION]))
+        return StallState(bool(self.carry[CARRY_SEPARATED]), float(self.carry[CARRY_STALL_FRACTION]))
 
     @stall.setter
     def stall(self, state):
-        self.carried[CARRY_SEPARATED], self.carried[CARRY_STALL_FRACTION] = float(state.separated), state.fraction
+        self.carry[CARRY_SEPARATED], self.carry[CARRY_STALL_FRACTION] = float(state.separated), state.fraction
 
     def advance(self, commands):
         """Take up to len(commands) steps, step i with the toggle commands commands[i] (an (n, 2)
@@ -292,13 +294,13 @@ class ParafoilSimulator(Simulator):
         wanted = len(commands) if steady else 1
         rows = np.empty((wanted, ROW_WIDTH))
         first, taken, status = self.step_index + 1, 0, RAN
-        stowed_before = (self.carried[CARRY_STOWED_LEFT], self.carried[CARRY_STOWED_RIGHT])
+        stowed_before = (self.carry[CARRY_STOWED_LEFT], self.carry[CARRY_STOWED_RIGHT])
         while taken < wanted and status == RAN:
             wind_state, noise = self.wind.kernel_state()
             steps, status = advance_canopy(
-                self.x, self.carried, commands[taken:wanted], rows[taken:], wind_state, noise,
-                self.environment.kernel_values, *self.kernel_bodies, self._mass, self.kernel_controls,
-                self.kernel_stall, self._kernel_edges())
+                self.x, self.carry, commands[taken:wanted], rows[taken:], wind_state, noise,
+                self.environment.kernel_values, *self.body_values, self._mass, self.control_values,
+                self.stall_values, self._held_edge_values())
             self.wind.used_noise(steps)
             taken += steps
             if status == NOISE_USED:
@@ -312,16 +314,16 @@ class ParafoilSimulator(Simulator):
             self.stopped = LinesSlack(first + taken, (first + taken) * self.dt_s,
                                       canopy_elevation_rad(dcm_rows(rows[taken][QUATERNION]),
                                                            sub(props.r_canopy_from_cg_m, props.r_payload_from_cg_m)),
-                                      self.carried[CARRY_LINE_TENSION_N])
+                                      self.carry[CARRY_LINE_TENSION_N])
         if self.stopped is not None and taken == 0:
             raise self.stopped
         self.step_index += taken
         for side, before, now in zip(("left", "right"), stowed_before,
-                                     (self.carried[CARRY_STOWED_LEFT], self.carried[CARRY_STOWED_RIGHT])):
+                                     (self.carry[CARRY_STOWED_LEFT], self.carry[CARRY_STOWED_RIGHT])):
             if before > 0.0 and now == 0.0:
                 self.events.append(("brake_released", f"{side} brake released at {-self.x[2]:.0f} m"))
         if status == TOUCHED_DOWN:
-            c = self.carried
+            c = self.carry
             self.touchdown = Touchdown((self.step_index - 1 + c[CARRY_TOUCHDOWN_FRACTION]) * self.dt_s,
                                        float(c[CARRY_TOUCHDOWN_DOWN_MPS]), float(c[CARRY_TOUCHDOWN_HORIZONTAL_MPS]))
         rows[:taken, ROW_INFLATED_SHARE] = self.area_fraction
@@ -336,15 +338,16 @@ class ParafoilSimulator(Simulator):
     @property
     def brakes_stowed(self):
         """(left, right): a brake still stowed (held at its setting until its toggle is pulled to it)."""
-        return self.carried[CARRY_STOWED_LEFT] > 0.0, self.carried[CARRY_STOWED_RIGHT] > 0.0
+        return self.carry[CARRY_STOWED_LEFT] > 0.0, self.carry[CARRY_STOWED_RIGHT] > 0.0
 
     def _malfunction_after(self, malfunction):
         if malfunction is None and self.area_fraction != 1.0:
             self._change_area_fraction(1.0)
         self.malfunction = malfunction
 
-    def _kernel_edges(self):
-        """(held left edge, held right edge, toggles act) of the malfunction in force."""
+    def _held_edge_values(self):
+        """(left, right trailing-edge deflection a malfunction holds down, whether the toggles act) as
+        advance_canopy takes them: none held and the toggles acting without a malfunction."""
         if self.malfunction is None:
             return NO_MALFUNCTION
         malfunction = self.malfunction
@@ -354,8 +357,8 @@ class ParafoilSimulator(Simulator):
     def _observe(self, air, wind, tau_s):
         """The Observation of the present state, with the wind at the canopy tau_s into the step."""
         wind_ned, v_air, (airspeed, alpha, beta), canopy = air_data(self.x, self.mass_props, wind, tau_s)
-        self.carried[CARRY_AIRSPEED] = airspeed
-        self.carried[CARRY_CANOPY_AIRSPEED], self.carried[CARRY_CANOPY_ALPHA] = canopy
+        self.carry[CARRY_AIRSPEED] = airspeed
+        self.carry[CARRY_CANOPY_AIRSPEED], self.carry[CARRY_CANOPY_ALPHA] = canopy
         return Observation(self.step_index, self.step_index * self.dt_s, self.x.copy(), self.toggles,
                            airspeed, alpha, beta, self.stall.fraction, np.array(v_air), np.array(wind_ned),
                            air.rho_kgpm3, air.pressure_pa, air.temperature_k, False, None,
@@ -372,7 +375,7 @@ class ParafoilSimulator(Simulator):
                            inflated_share=previous.inflated_share, jumper_from_cg_frd_m=previous.jumper_from_cg_frd_m)
 
 
-# What one step carries to the next besides the state x and the wind (ParafoilSimulator.carried):
+# What one step carries to the next besides the state x and the wind (ParafoilSimulator.carry):
 # the toggle positions, the stall state, the airspeeds and canopy angle of attack of the step's end
 # (the next step's turbulence and stall are judged by them), a touchdown's interpolation, and the
 # density at which the generalized mass was last formed.
@@ -402,7 +405,6 @@ CARRY_TOUCHDOWN_FRACTION, CARRY_TOUCHDOWN_DOWN_MPS = CARRY["touchdown_fraction"]
 CARRY_TOUCHDOWN_HORIZONTAL_MPS = CARRY["touchdown_horizontal"]
 CARRY_STOWED_LEFT, CARRY_STOWED_RIGHT = CARRY["stowed_left"], CARRY["stowed_right"]
 CARRY_MASS_RHO, CARRY_LINE_TENSION_N = CARRY["mass_rho"], CARRY["line_tension"]
-CARRIED = CARRY.width
 # How a call of advance_canopy ended: every step taken; stopped before a step because the drawn
 # noise is used up; the last step touched down; the step after the last would make the state non-finite (it is
 # written to the next row, the state keeps the last finite one); the last step released a stowed
@@ -468,10 +470,10 @@ def load_factor(v_before_ned_mps, v_after_ned_mps, dt_s):
 
 
 @compiled
-def advance_canopy(x, carried, commands, rows, wind_state, noise, environment, mass_values, aero_values, mass,
+def advance_canopy(x, carry, commands, rows, wind_state, noise, environment, mass_values, aero_values, mass,
                    controls, stall, edges):
     """The frame, compiled: up to len(commands) steps of the models in order (module docstring),
-    advancing x, carried and the wind state in place and writing row k (ROW_*) of step k; returns
+    advancing x, carry (CARRY) and the wind state in place and writing row k (ROW_*) of step k; returns
     (steps taken, how it ended: RAN, NOISE_USED, TOUCHED_DOWN, DIVERGED, BRAKE_RELEASED or LINES_SLACK).
 
     environment is Environment.kernel_values (environment.py); wind_state and noise a WindField's
@@ -479,10 +481,10 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, environment, m
     environment's Butcher table, as plain tuples: numba types a namedtuple argument in Python, field
     by field (5 us a call for the canopy's 70), a plain tuple in C, and the kernel names the fields
     again at no cost.
-    mass is the generalized mass (M_a, I_a, inverse) formed at carried[CARRY_MASS_RHO], re-formed in
+    mass is the generalized mass (M_a, I_a, inverse) formed at carry[CARRY_MASS_RHO], re-formed in
     place when the density has moved RHO_REFACTOR_TOLERANCE from it; controls are (toggle
     rate limit [1/s], toggle lag [s], brake mapping, span [m]); stall is (has a stall model,
-    aerodynamics.stall_law); edges are a malfunction's (_kernel_edges).
+    aerodynamics.stall_law); edges are a malfunction's (_held_edge_values).
     """
     atmosphere_law, ground_elevation_m, table_values, dt_s = environment
     turbulent = wind_state[WIND_TURBULENT]
@@ -499,29 +501,29 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, environment, m
             return k, NOISE_USED
         height = -x[2]
         rho, pressure, temperature = air_values(atmosphere_law, height + ground_elevation_m)
-        if abs(rho / carried[CARRY_MASS_RHO] - 1.0) > RHO_REFACTOR_TOLERANCE:
+        if abs(rho / carry[CARRY_MASS_RHO] - 1.0) > RHO_REFACTOR_TOLERANCE:
             form_generalized_mass(mass_props, rho, fluid_mass, fluid_inertia, mass_matrix_inverse)
-            carried[CARRY_MASS_RHO] = rho
-        left, right = follow_commands(carried[CARRY_TOGGLE_LEFT], carried[CARRY_TOGGLE_RIGHT], commands[k, 0],
+            carry[CARRY_MASS_RHO] = rho
+        left, right = follow_commands(carry[CARRY_TOGGLE_LEFT], carry[CARRY_TOGGLE_RIGHT], commands[k, 0],
                                       commands[k, 1], rate_limit_per_s, dt_s, lag_s)
-        carried[CARRY_TOGGLE_LEFT], carried[CARRY_TOGGLE_RIGHT] = left, right
+        carry[CARRY_TOGGLE_LEFT], carry[CARRY_TOGGLE_RIGHT] = left, right
         released = False
         if toggles_act:
-            if carried[CARRY_STOWED_LEFT] > 0.0 and left >= carried[CARRY_STOWED_LEFT]:
-                carried[CARRY_STOWED_LEFT], released = 0.0, True
-            if carried[CARRY_STOWED_RIGHT] > 0.0 and right >= carried[CARRY_STOWED_RIGHT]:
-                carried[CARRY_STOWED_RIGHT], released = 0.0, True
-        wind = advance_wind(wind_state, noise[k if turbulent else 0], height, carried[CARRY_AIRSPEED],
+            if carry[CARRY_STOWED_LEFT] > 0.0 and left >= carry[CARRY_STOWED_LEFT]:
+                carry[CARRY_STOWED_LEFT], released = 0.0, True
+            if carry[CARRY_STOWED_RIGHT] > 0.0 and right >= carry[CARRY_STOWED_RIGHT]:
+                carry[CARRY_STOWED_RIGHT], released = 0.0, True
+        wind = advance_wind(wind_state, noise[k if turbulent else 0], height, carry[CARRY_AIRSPEED],
                             heading_of(x[QUATERNION]), span_m, dt_s)
-        edge_left = max(left if toggles_act else 0.0, held_left, carried[CARRY_STOWED_LEFT])
-        edge_right = max(right if toggles_act else 0.0, held_right, carried[CARRY_STOWED_RIGHT])
+        edge_left = max(left if toggles_act else 0.0, held_left, carry[CARRY_STOWED_LEFT])
+        edge_right = max(right if toggles_act else 0.0, held_right, carry[CARRY_STOWED_RIGHT])
         delta_s, delta_a = deflection_values(edge_left, edge_right, brake_mapping)
         if has_stall:
-            alpha_c = canopy_angle_of_attack(aero, carried[CARRY_CANOPY_ALPHA], delta_s)
-            separated, fraction = stall_step(law, carried[CARRY_SEPARATED] != 0.0, carried[CARRY_STALL_FRACTION],
-                                             alpha_c, delta_s, carried[CARRY_CANOPY_AIRSPEED], aero.chord_m, dt_s)
-            carried[CARRY_SEPARATED], carried[CARRY_STALL_FRACTION] = 1.0 if separated else 0.0, fraction
-        inputs = StepInputs(wind, rho, delta_s, delta_a, carried[CARRY_STALL_FRACTION], fluid_mass, fluid_inertia,
+            alpha_c = canopy_angle_of_attack(aero, carry[CARRY_CANOPY_ALPHA], delta_s)
+            separated, fraction = stall_step(law, carry[CARRY_SEPARATED] != 0.0, carry[CARRY_STALL_FRACTION],
+                                             alpha_c, delta_s, carry[CARRY_CANOPY_AIRSPEED], aero.chord_m, dt_s)
+            carry[CARRY_SEPARATED], carry[CARRY_STALL_FRACTION] = 1.0 if separated else 0.0, fraction
+        inputs = StepInputs(wind, rho, delta_s, delta_a, carry[CARRY_STALL_FRACTION], fluid_mass, fluid_inertia,
                             mass_matrix_inverse, True, ZERO_3, ZERO_3, G0_MPS2)
         propagate_into(x_next, stages, x_stage, x, dt_s, table, mass_props, aero, inputs)
         if not np.isfinite(np.sum(x_next)):  # a sum is finite only when every entry is
@@ -529,9 +531,9 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, environment, m
             return k, DIVERGED
         c_now, c_next = dcm_rows(x[QUATERNION]), dcm_rows(x_next[QUATERNION])
         if aero.form != ROUND:
-            carried[CARRY_LINE_TENSION_N] = line_tension_n(mass_props, aero, x, c_now, x_next, c_next, wind, rho,
+            carry[CARRY_LINE_TENSION_N] = line_tension_n(mass_props, aero, x, c_now, x_next, c_next, wind, rho,
                                                            dt_s)
-            if canopy_elevation_rad(c_next, canopy_from_payload) < 0.0 or carried[CARRY_LINE_TENSION_N] < 0.0:
+            if canopy_elevation_rad(c_next, canopy_from_payload) < 0.0 or carry[CARRY_LINE_TENSION_N] < 0.0:
                 rows[k][ROW_X] = x_next
                 return k, LINES_SLACK
         v_after_ned = matvec(c_next, x_next[VELOCITY])
@@ -544,21 +546,21 @@ def advance_canopy(x, carried, commands, rows, wind_state, noise, environment, m
             x[:] = x + fraction * (x_next - x)
             x[QUATERNION] /= np.sqrt(np.sum(x[QUATERNION] ** 2))
             v_ned = payload_velocity_ned(x, dcm_rows(x[QUATERNION]), r_payload)
-            carried[CARRY_TOUCHDOWN_FRACTION] = fraction
-            carried[CARRY_TOUCHDOWN_DOWN_MPS] = v_ned[2]
-            carried[CARRY_TOUCHDOWN_HORIZONTAL_MPS] = math.hypot(v_ned[0], v_ned[1])
+            carry[CARRY_TOUCHDOWN_FRACTION] = fraction
+            carry[CARRY_TOUCHDOWN_DOWN_MPS] = v_ned[2]
+            carry[CARRY_TOUCHDOWN_HORIZONTAL_MPS] = math.hypot(v_ned[0], v_ned[1])
             x[MOTION] = 0.0
             v_after_ned = (0.0, 0.0, 0.0)
         else:
             x[:] = x_next
         wind_ned, v_air, angles, canopy = air_data(x, mass_props, wind, dt_s)
-        carried[CARRY_AIRSPEED] = angles[0]
-        carried[CARRY_CANOPY_AIRSPEED], carried[CARRY_CANOPY_ALPHA] = canopy
+        carry[CARRY_AIRSPEED] = angles[0]
+        carry[CARRY_CANOPY_AIRSPEED], carry[CARRY_CANOPY_ALPHA] = canopy
         row = rows[k]
         row[ROW_X] = x
         row[ROW_TOGGLE_LEFT], row[ROW_TOGGLE_RIGHT] = left, right
         row[ROW_AIRSPEED], row[ROW_ALPHA], row[ROW_BETA] = angles
-        row[ROW_STALL_FRACTION] = carried[CARRY_STALL_FRACTION]
+        row[ROW_STALL_FRACTION] = carry[CARRY_STALL_FRACTION]
         row[ROW_V_AIR] = v_air
         row[ROW_WIND] = wind_ned
         row[ROW_RHO], row[ROW_PRESSURE], row[ROW_TEMPERATURE] = rho, pressure, temperature

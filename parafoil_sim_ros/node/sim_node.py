@@ -78,7 +78,7 @@ def offered(qos):
     return qos.reliability.name.lower(), qos.durability.name.lower(), qos.depth
 
 
-def plain(value):
+def parameter_value(value):
     """A parameter value as plain Python (rclpy gives arrays as array.array), so it stores as JSON."""
     return list(value) if isinstance(value, (array.array, tuple)) else value
 
@@ -181,7 +181,7 @@ class ParafoilSimNode(Node):
                 self.declare_parameter(parameter.name, default, parameter.descriptor())
             except ParameterException as error:
                 raise StartupError(f"parameter {parameter.name}: {error}") from None
-            values[parameter.name] = plain(self.get_parameter(parameter.name).value)
+            values[parameter.name] = parameter_value(self.get_parameter(parameter.name).value)
         return values
 
     def _publisher(self, msg_type, name, qos):
@@ -416,7 +416,7 @@ class ParafoilSimNode(Node):
 
     def _apply_parameters(self, parameters):
         """Each accepted change takes effect now; it is recorded, so re-simulation honours it."""
-        changed = {p.name: plain(p.value) for p in parameters if p.name in self.params}
+        changed = {p.name: parameter_value(p.value) for p in parameters if p.name in self.params}
         self.params.update(changed)
         self.session.apply_parameters(self.params, changed)
         for effect in dict.fromkeys(NODE_PARAMETER_EFFECTS[name] for name in changed if name in NODE_PARAMETER_EFFECTS):
@@ -434,7 +434,7 @@ class ParafoilSimNode(Node):
         pacing = {k: f"{v:.3f}" for k, v in self.pacer.stats.summary().items()}
         pacing.update(steps=self.pacer.stats.steps, overruns=self.pacer.stats.overruns, **self._rate_figures(),
                       real_time_factor_asked=self.pacer.real_time_factor,
-                      toggles_not_recorded=self.toggles_recorded.cut)
+                      toggles_not_recorded=self.toggles_recorded.not_recorded)
         level, message, values = simulator_status(self.session.status(), self.recordings.status(), pacing)
         status = DiagnosticStatus(level=LEVELS[level], name=f"{self.get_fully_qualified_name()}: simulator",
                                   hardware_id=self.session.scenario.canopy.name, message=message,
