@@ -9,7 +9,7 @@ def _launcher(module):
         # Ctrl-C during start-up, before StopRequest, has nothing to close yet. It is raised as usual,
         # and remembered: landing inside a compiled extension's initialisation, it surfaces as that
         # import's ImportError, which then ends as quietly as the interrupt (numba's own import is
-        # guarded in model/__init__.py, since numba also prints it).
+        # guarded in model/compiled.py, since numba also prints it).
         interrupted = []
 
         def on_interrupt(_signum, _frame):

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy
+from parafoil_sim_ros.model.files.canopy import CanopyFileError, load_canopy, parse_canopy
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config"

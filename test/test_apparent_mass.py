@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from parafoil_sim_ros.model.canopy import Geometry
-from parafoil_sim_ros.model.mass_properties import lissaman_brown_per_rho
+from parafoil_sim_ros.model.files.canopy import Geometry
+from parafoil_sim_ros.model.physics.mass_properties import lissaman_brown_per_rho
 
 RHO = 1.225
 

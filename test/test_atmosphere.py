@@ -1,7 +1,7 @@
 """ISA 1976 against its published tables, and the seed's linear law against the ISA (docs/model.md section 5)."""
 import pytest
 
-from parafoil_sim_ros.model.atmosphere import atmosphere_by_name, isa_1976, seed_linear
+from parafoil_sim_ros.model.physics.atmosphere import atmosphere_by_name, isa_1976, seed_linear
 
 
 @pytest.mark.parametrize("altitude_m, temperature_k, pressure_pa, rho", [

@@ -142,7 +142,7 @@ def test_a_bad_sweep_file_is_named_without_a_traceback(tmp_path, text, named):
 
 @pytest.mark.parametrize("name", sorted(p.name for p in (CONFIG / "sweeps").glob("*.yaml")))
 def test_a_shipped_sweep_resolves_to_a_valid_scenario_for_its_runs(name):
-    from parafoil_sim_ros.model.scenario import parse_scenario
+    from parafoil_sim_ros.model.files.scenario import parse_scenario
     from parafoil_sim_ros.tools.batch import Sweep
     plan = Sweep(CONFIG / "sweeps" / name)
     for run in (0, plan.runs - 1):

@@ -4,8 +4,8 @@ import pytest
 import yaml
 
 from conftest import CONFIG
-from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy
-from parafoil_sim_ros.model.mass_properties import system_mass_properties
+from parafoil_sim_ros.model.files.canopy import CanopyFileError, load_canopy, parse_canopy
+from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 
 RA1_TEXT = (CONFIG / "canopies" / "ra1.yaml").read_text()
 

@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 from conftest import CONFIG
+from parafoil_sim_ros.model import build_simulator
 from parafoil_sim_ros.core.flight_log import read_csv
-from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
-from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned
-from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
+from parafoil_sim_ros.model.physics.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
+from parafoil_sim_ros.model.files.canopy import CanopyFileError, load_canopy, parse_canopy
+from parafoil_sim_ros.model.physics.rotation import dcm_body_to_ned
+from parafoil_sim_ros.model.files.scenario import ScenarioFileError, load_scenario, parse_scenario
 from test_scenario_runner import run
 
 RATIO = 16.0
@@ -26,7 +27,7 @@ def pair():
 
 def test_dlr_model_is_the_seeds_wind_tunnel_body(pair):
     model, _ = pair
-    sim = model.build_simulator()
+    sim = build_simulator(model)
     assert sim.mass_props.mass_kg == pytest.approx(0.369)  # 335 g cuboid + 22 g canopy + 12 g rods
     assert model.canopy.geometry.projected_diameter_m == 0.130
 
@@ -50,7 +51,7 @@ def test_froude_scaled_pair_fly_as_the_scaling_law_says(pair):
     # as far, with the same attitude, as the model at t. Checked in air of one density (the law
     # holds in the same air; the scenarios' ISA differs by 3 % between 20 m and 320 m) and with the
     # model stepping at dt / sqrt(M), so that the two runs step at corresponding instants.
-    sims = [scenario.build_simulator() for scenario in pair]
+    sims = [build_simulator(scenario) for scenario in pair]
     for sim in sims:
         sim.environment.atmosphere_law = UNIFORM_SEA_LEVEL
         sim.reset()
@@ -70,7 +71,7 @@ def test_froude_scaled_pair_fly_as_the_scaling_law_says(pair):
 
 def test_a_release_starts_level_at_its_heading_with_the_given_velocity(pair):
     model, _ = pair
-    sim = model.build_simulator()
+    sim = build_simulator(model)
     np.testing.assert_allclose(sim.observation.velocity_ned_mps, [16.75, 0.0, 0.0], atol=1e-12)
     np.testing.assert_allclose(sim.observation.euler_ned_rad, [0.0, 0.0, 0.0], atol=1e-12)
     np.testing.assert_allclose(sim.x[10:13], 0.0)
@@ -80,7 +81,7 @@ def test_the_drogue_trails_the_cargo_and_it_falls_at_the_closed_form_terminal_sp
     # Held long enough, the drogue's axis lines up with the flight path behind the cargo and the
     # body falls at the speed where drag balances weight: W = 1/2 rho V^2 (CT0 S0 + CD S_payload).
     model, _ = pair
-    sim = model.build_simulator()
+    sim = build_simulator(model)
     sim.environment.atmosphere_law = UNIFORM_SEA_LEVEL
     sim.initial = (400.0,) + sim.initial[1:]
     sim.reset()

@@ -14,8 +14,8 @@ from msg_adapters.state import ground_velocity_enu
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.core.conditions import Conditions, scenario_conditions
 from parafoil_sim_ros.core.session import Session
-from parafoil_sim_ros.model.scenario import load_scenario, parse_scenario
-from parafoil_sim_ros.model.wind import MEAN_CHANGE_S, WindField, wind_at
+from parafoil_sim_ros.model.files.scenario import load_scenario, parse_scenario
+from parafoil_sim_ros.model.physics.wind import MEAN_CHANGE_S, WindField, wind_at
 
 CALM = REPO / "test" / "data" / "calm_glide.yaml"
 DT_S = 0.01

@@ -17,8 +17,8 @@ from conftest import CONFIG, REPO
 from helpers.fuzz_bag_tools import BOMB as ALIAS_BOMB
 from parafoil_sim_ros.bags.schema import message_class
 from parafoil_sim_ros.common import input_limits
-from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy
-from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
+from parafoil_sim_ros.model.files.canopy import CanopyFileError, load_canopy
+from parafoil_sim_ros.model.files.scenario import ScenarioFileError, load_scenario, parse_scenario
 
 SAMPLE = REPO / "bags" / "sample_toggles"
 FUZZ = REPO / "test" / "helpers" / "fuzz_bag_tools.py"
@@ -255,7 +255,7 @@ def test_extreme_canopy_values_end_the_runner_with_one_line_never_a_traceback(ca
 
 
 def test_a_scenario_is_bounded_in_steps_since_a_run_keeps_every_one():
-    from parafoil_sim_ros.model.scenario import MAX_STEPS
+    from parafoil_sim_ros.model.files.scenario import MAX_STEPS
     text = (CONFIG / "scenarios" / "default.yaml").read_text()
     assert "duration_s: 3600" in text
     longest = text.replace("duration_s: 3600", f"duration_s: {MAX_STEPS * 0.01:g}")

@@ -8,13 +8,13 @@ import pytest
 
 from conftest import CONFIG, REPO, assert_edit_refused_naming_the_key
 from parafoil_sim_ros.core.flight_log import read_csv
-from parafoil_sim_ros.model.aerodynamics import aero_parameters
-from parafoil_sim_ros.model.canopy import load_canopy
-from parafoil_sim_ros.model.equations_of_motion import state_derivative, step_inputs
-from parafoil_sim_ros.model.mass_properties import system_mass_properties
-from parafoil_sim_ros.model.rotation import dcm_rows
-from parafoil_sim_ros.model.simulator import LinesSlack, ParafoilSimulator, canopy_elevation_rad, trim_glide
-from parafoil_sim_ros.model.state import make_state
+from parafoil_sim_ros.model.files.canopy import aero_parameters
+from parafoil_sim_ros.model.files.canopy import load_canopy
+from parafoil_sim_ros.model.physics.equations_of_motion import state_derivative, step_inputs
+from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
+from parafoil_sim_ros.model.physics.rotation import dcm_rows
+from parafoil_sim_ros.model.executive.simulator import LinesSlack, ParafoilSimulator, canopy_elevation_rad, trim_glide
+from parafoil_sim_ros.model.physics.state import make_state
 from test_scenario_runner import run
 
 RHO, G, MASS_KG = 1.225, 9.80665, 80.0
@@ -65,7 +65,7 @@ def test_open_inlet_glides_worse_than_the_closed_inlet():
 
 def wing_loads_about_the_quarter_chord(aero, alpha_rad, beta_rad, airspeed_mps=9.0):
     """(force [N], moment about the quarter chord [N m]) of the wing alone in steady flow, body FRD."""
-    from parafoil_sim_ros.model.stability_derivatives import derivative_canopy_loads, moment_reference_from_cg
+    from parafoil_sim_ros.model.physics.stability_derivatives import derivative_canopy_loads, moment_reference_from_cg
     mu = aero.rigging_angle_rad
     v = airspeed_mps * np.array([math.cos(alpha_rad - mu) * math.cos(beta_rad), math.sin(beta_rad),
                                  math.sin(alpha_rad - mu) * math.cos(beta_rad)])
@@ -165,8 +165,8 @@ def test_closed_inlet_with_table_1s_yaw_damping_is_laterally_unstable_until_its_
 def test_closed_form_the_line_tension_of_a_steady_glide_carries_the_payloads_weight_less_its_drag():
     """In a steady glide the payload does not accelerate: the lines carry its weight less its drag,
     m g + D along the line, which hangs near vertical: within 1 % of m g cos(line's tilt) - D . line."""
-    from parafoil_sim_ros.model.aerodynamics import payload_loads
-    from parafoil_sim_ros.model.simulator import CARRY_LINE_TENSION_N
+    from parafoil_sim_ros.model.physics.aerodynamics import payload_loads
+    from parafoil_sim_ros.model.executive.simulator import CARRY_LINE_TENSION_N
     sim = ParafoilSimulator(canopy("ghoreyshi_open_inlet"), MASS_KG, altitude_m=1500.0)
     for _ in range(3000):
         observation = sim.step(0.0, 0.0)

@@ -1,4 +1,4 @@
-"""Malfunctions, the cutaway, the reserve and the AAD (model/malfunctions.py, model/jump.py): each
+"""Malfunctions, the cutaway, the reserve and the AAD (model/physics/malfunctions.py, model/executive/jump.py): each
 malfunction's signature against a normal opening, the emergency procedures flown headless and
 through the node's services over DDS, and their recording re-simulated exactly."""
 import math
@@ -13,16 +13,16 @@ from conftest import CONFIG, REPO
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.core.flight_log import columns
 from parafoil_sim_ros.core.session import Session
-from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
-from parafoil_sim_ros.model.jump import AAD_DESCENT_MPS
-from parafoil_sim_ros.model.malfunctions import (END_CELL_REINFLATION_S, LINE_OVER_HELD_EDGE, LINE_OVER_TIGHT_EDGE,
-                                                 LINE_TWISTS_AREA_FRACTION, LINE_TWISTS_KICK_OUT_S,
-                                                 LINE_TWISTS_SPINNING_SHARE, LINE_TWISTS_TIGHT_EDGE,
-                                                 PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, SLIDER_HANG_UP_AREA_FRACTION,
-                                                 SPIN_TIGHTENS_S, Malfunction)
-from parafoil_sim_ros.model.observation import Flight
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned
-from parafoil_sim_ros.model.scenario import parse_scenario
+from parafoil_sim_ros.model.physics.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
+from parafoil_sim_ros.model.executive.jump import AAD_DESCENT_MPS
+from parafoil_sim_ros.model.physics.malfunctions import (END_CELL_REINFLATION_S, LINE_OVER_HELD_EDGE,
+                                                         LINE_OVER_TIGHT_EDGE, LINE_TWISTS_AREA_FRACTION,
+                                                         LINE_TWISTS_KICK_OUT_S, LINE_TWISTS_SPINNING_SHARE,
+                                                         LINE_TWISTS_TIGHT_EDGE, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2,
+                                                         SLIDER_HANG_UP_AREA_FRACTION, SPIN_TIGHTENS_S, Malfunction)
+from parafoil_sim_ros.model.executive.observation import Flight
+from parafoil_sim_ros.model.physics.rotation import dcm_body_to_ned
+from parafoil_sim_ros.model.files.scenario import parse_scenario
 
 SEA_LEVEL = AirState(*air_values(UNIFORM_SEA_LEVEL, 0.0))
 HANDS_UP_SINK_MPS = 1.93   # the RA-1's trimmed glide at 80 kg near sea level (docs/model.md section 7)

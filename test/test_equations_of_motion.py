@@ -4,13 +4,13 @@ import math
 import numpy as np
 import pytest
 
-from parafoil_sim_ros.model.aerodynamics import aero_parameters
-from parafoil_sim_ros.model.equations_of_motion import fluid_kinetic_energy_j, state_derivative, step_inputs
-from parafoil_sim_ros.model.integrator import CLASSIC_RK4, propagate
-from parafoil_sim_ros.model.mass_properties import MassProperties, system_mass_properties
-from parafoil_sim_ros.model.rotation import (dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler,
-                                             quaternion_multiply)
-from parafoil_sim_ros.model.state import make_state
+from parafoil_sim_ros.model.files.canopy import aero_parameters
+from parafoil_sim_ros.model.physics.equations_of_motion import fluid_kinetic_energy_j, state_derivative, step_inputs
+from parafoil_sim_ros.model.physics.integrator import CLASSIC_RK4, propagate
+from parafoil_sim_ros.model.physics.mass_properties import MassProperties, system_mass_properties
+from parafoil_sim_ros.model.physics.rotation import (dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler,
+                                                     quaternion_multiply)
+from parafoil_sim_ros.model.physics.state import make_state
 
 H = 0.01
 
@@ -96,7 +96,7 @@ def test_enclosed_air_adds_its_mass_at_the_canopy_to_the_inertia_about_the_cg(ra
     # Parallel-axis theorem: the air inside the cells (rho V at the canopy centre r) adds
     # rho V (|r|^2 1 - r r^T) plus its own cuboid inertia to the rotational block of the generalized
     # mass, and rho V to the translational one; its weight is cancelled by buoyancy.
-    from parafoil_sim_ros.model.equations_of_motion import generalized_mass
+    from parafoil_sim_ros.model.physics.equations_of_motion import generalized_mass
     empty = ra1.model_copy(update={"mass": ra1.mass.model_copy(update={"enclosed_air_volume_m3": 0.0})})
     rho, volume = 1.225, ra1.mass.enclosed_air_volume_m3
     with_air, without = system_mass_properties(ra1, 80.0), system_mass_properties(empty, 80.0)
@@ -114,7 +114,7 @@ def test_enclosed_air_adds_its_mass_at_the_canopy_to_the_inertia_about_the_cg(ra
 def test_enclosed_air_being_isotropic_leaves_the_steady_glide_unchanged(ra1):
     # v x (rho V v) = 0: an isotropic added mass has no Munk moment, so the trim cannot move.
     empty = ra1.model_copy(update={"mass": ra1.mass.model_copy(update={"enclosed_air_volume_m3": 0.0})})
-    from parafoil_sim_ros.model.simulator import trim_glide
+    from parafoil_sim_ros.model.executive.simulator import trim_glide
     trims = [trim_glide(aero_parameters(canopy), system_mass_properties(canopy, 80.0), 1.225)
              for canopy in (ra1, empty)]
     np.testing.assert_allclose(trims[0][0], trims[1][0], atol=1e-8)
@@ -124,7 +124,7 @@ def test_enclosed_air_being_isotropic_leaves_the_steady_glide_unchanged(ra1):
 def test_the_generalized_mass_and_its_inverse_match_the_block_formula_inverted_by_lapack(ra1):
     # The module docstring's left-hand matrix written as numpy blocks, inverted by numpy's LAPACK,
     # against the stepper's own assembly and Gauss-Jordan inverse, for a canopy centre off every axis.
-    from parafoil_sim_ros.model.equations_of_motion import generalized_mass
+    from parafoil_sim_ros.model.physics.equations_of_motion import generalized_mass
     props = system_mass_properties(ra1, 80.0)._replace(r_canopy_from_cg_m=np.array([0.4, -0.3, -6.5]))
     rho = 1.07
     m_a, i_a, inverse = generalized_mass(props, rho)
@@ -144,7 +144,7 @@ def test_the_generalized_mass_and_its_inverse_match_the_block_formula_inverted_b
 def test_the_steady_state_solver_finds_a_closed_form_root_to_round_off_and_names_a_missing_one():
     # Closed form: x^2 = 2, x y = 3, z = x + y has the root (sqrt 2, 3 / sqrt 2, sqrt 2 + 3 / sqrt 2);
     # x^2 + 1 = 0 has none, which the solver must say rather than return.
-    from parafoil_sim_ros.model.simulator import solve_steady
+    from parafoil_sim_ros.model.executive.simulator import solve_steady
     root = solve_steady(lambda u: np.array([u[0] ** 2 - 2.0, u[0] * u[1] - 3.0, u[2] - u[0] - u[1]]), [1.0, 1.0, 0.0],
                         1e-12)
     np.testing.assert_allclose(root, [math.sqrt(2.0), 3.0 / math.sqrt(2.0), math.sqrt(2.0) + 3.0 / math.sqrt(2.0)],
@@ -313,7 +313,7 @@ def test_a_body_in_a_uniformly_accelerating_stream_is_dragged_at_its_fluid_mass_
     # Closed form (Lamb; Auton, Hunt & Prud'homme 1988): a body of mass m at rest in a stream whose
     # velocity grows at a has (m + M_f) dv/dt = M_f a along each principal axis of its fluid mass
     # M_f (apparent mass plus enclosed air). Apparent mass at the c.g., aerodynamics and gravity off.
-    from parafoil_sim_ros.model.wind import WindStep
+    from parafoil_sim_ros.model.physics.wind import WindStep
     base = system_mass_properties(ra1, 80.0)
     props = MassProperties(base.mass_kg, base.inertia_kgm2, np.zeros(3), np.zeros(3),
                            base.fluid_mass_per_rho_m3, base.fluid_inertia_per_rho_m5)
@@ -333,8 +333,8 @@ def test_a_body_in_a_uniformly_accelerating_stream_is_dragged_at_its_fluid_mass_
 
 def test_wind_is_looked_up_at_the_canopys_and_the_payloads_own_heights(ra1):
     # Log law at each point's height (Stull 1988 eq. 9.7.5b), and its rate along each point's path.
-    from parafoil_sim_ros.model.equations_of_motion import point_wind
-    from parafoil_sim_ros.model.wind import WindField, WindShear
+    from parafoil_sim_ros.model.physics.equations_of_motion import point_wind
+    from parafoil_sim_ros.model.physics.wind import WindField, WindShear
     props = system_mass_properties(ra1, 80.0)
     field = WindField([5.0, 2.0, 0.0], WindShear(0.03, 100.0)).now()
     x = make_state(np.array([0.0, 0.0, -20.0]), quaternion_from_euler(0.0, 0.0, 0.7), np.array([8.0, 0.0, 2.0]),

@@ -4,11 +4,12 @@ import math
 import numpy as np
 import pytest
 
-from parafoil_sim_ros.model.aerodynamics import StallState, aero_parameters, canopy_angle_of_attack, stall_angle
-from parafoil_sim_ros.model.mass_properties import system_mass_properties
-from parafoil_sim_ros.model.environment import Environment
-from parafoil_sim_ros.model.simulator import ParafoilSimulator, SimulationDiverged, trim_glide
-from parafoil_sim_ros.model.wind import WindField
+from parafoil_sim_ros.model.physics.aerodynamics import StallState, canopy_angle_of_attack, stall_angle
+from parafoil_sim_ros.model.files.canopy import aero_parameters
+from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
+from parafoil_sim_ros.model.executive.environment import Environment
+from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator, SimulationDiverged, trim_glide
+from parafoil_sim_ros.model.physics.wind import WindField
 
 
 def fly(simulator, commands, duration_s):
@@ -225,7 +226,7 @@ def test_viterna_corrigan_separated_polar_meets_the_attached_at_the_stall_and_is
     # Viterna & Corrigan 1982: CD = CDmax sin^2 a + B2 cos a, CL = CDmax sin a cos a + A2 cos^2 a / sin a,
     # A2 and B2 such that both equal the attached polar's at the stall angle; broadside (90 deg) the
     # force is the plate's, CD = CDmax and no lift; between, the closed form.
-    from parafoil_sim_ros.model.aerodynamics import separated_polar
+    from parafoil_sim_ros.model.physics.aerodynamics import separated_polar
     cd_max, alpha_s, cl_s, cd_s = 0.92, 0.27, 1.05, 0.19
     np.testing.assert_allclose(separated_polar(cd_max, alpha_s, alpha_s, cl_s, cd_s), (cl_s, cd_s), rtol=1e-12)
     np.testing.assert_allclose(separated_polar(cd_max, math.pi / 2, alpha_s, cl_s, cd_s), (0.0, cd_max), atol=1e-12)
@@ -268,7 +269,7 @@ def test_regression_against_set_a_source_code_stall_free_full_one_sided_turn_0_1
 def test_the_brake_pitching_moment_is_cm_delta_s_times_q_s_c(research_2kg):
     # Closed form: with the brakes' lift and drag increments removed, pulling both toggles changes
     # only the pitching moment about the canopy, by q S c Cm_delta_s.
-    from parafoil_sim_ros.model.aerodynamics import canopy_loads
+    from parafoil_sim_ros.model.physics.aerodynamics import canopy_loads
     aero = aero_parameters(research_2kg)._replace(CL_delta_s=0.0, CD_delta_s=0.0, Cm_delta_s=-0.05)
     r, v, omega, rho = np.array([0.0, 0.0, -1.2]), np.array([4.9, 0.0, 0.6]), np.zeros(3), 1.2
     force_up, moment_up = canopy_loads(aero, r, v, omega, rho, 0.0, 0.0, 0.0)
@@ -282,7 +283,7 @@ def test_a_rigged_canopys_rate_damping_acts_about_its_own_axes(research_2kg):
     # The roll and yaw coefficients are the canopy's: a pure body roll rate p is, in canopy axes
     # pitched by mu, (p cos mu, 0, p sin mu), and the damping moment returns to body axes as
     # T(mu)^T M_c. Closed form with the canopy at the c.g. (so p changes no angle of attack).
-    from parafoil_sim_ros.model.aerodynamics import canopy_loads
+    from parafoil_sim_ros.model.physics.aerodynamics import canopy_loads
     mu, p_radps, rho = -0.21, 0.4, 1.2
     aero = aero_parameters(research_2kg)._replace(rigging_angle_rad=mu)
     v = np.array([4.9, 0.0, 0.6])
@@ -381,7 +382,7 @@ def test_closed_form_set_a_stalls_at_the_brake_depth_where_its_trim_reaches_the_
 
 def test_stall_lag_is_a_first_order_relaxation_over_chord_transit_times(ra1):
     # Goman & Khrabrov 1994: tau dsigma/dt + sigma = target with tau = n c / V; exact over steps.
-    from parafoil_sim_ros.model.aerodynamics import ATTACHED, advance_stall
+    from parafoil_sim_ros.model.physics.aerodynamics import ATTACHED, advance_stall
     stall, chord, airspeed, dt = ra1.stall, 4.0, 8.0, 0.01
     state = ATTACHED
     for _ in range(100):
@@ -392,7 +393,7 @@ def test_stall_lag_is_a_first_order_relaxation_over_chord_transit_times(ra1):
 
 
 def test_separated_flow_stays_separated_until_alpha_falls_below_the_hysteresis_band(ra1):
-    from parafoil_sim_ros.model.aerodynamics import ATTACHED, StallState, advance_stall
+    from parafoil_sim_ros.model.physics.aerodynamics import ATTACHED, StallState, advance_stall
     stall = ra1.stall
     alpha_stall_full_brakes = stall.alpha_stall_rad - stall.alpha_stall_drop_full_brake_rad
     inside_band = alpha_stall_full_brakes - 0.5 * stall.reattachment_hysteresis_rad

@@ -8,7 +8,7 @@ from conftest import REPO
 from msg_adapters.markers import MARKER_PERIOD_S, SceneMarkers
 from parafoil_sim_ros.core.frames import canopy_offset_flu
 from parafoil_sim_ros.core.session import Session
-from parafoil_sim_ros.model.scenario import load_scenario
+from parafoil_sim_ros.model.files.scenario import load_scenario
 from parafoil_sim_ros.node.frame_outputs import LATCHED_WORDS, FrameOutputs
 
 EVERY_FRAME = ["pose", "twist", "odom", "air_data/velocity", "air_data/wind", "air_data/static_pressure",

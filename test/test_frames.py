@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from parafoil_sim_ros.core.frames import enu_state, ned_to_enu, q_flu_to_enu
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned, quaternion_from_euler
-from parafoil_sim_ros.model.simulator import ParafoilSimulator
+from parafoil_sim_ros.model.physics.rotation import dcm_body_to_ned, quaternion_from_euler
+from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator
 
 
 def rotate(q, v):

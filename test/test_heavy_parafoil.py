@@ -5,10 +5,11 @@ import math
 import numpy as np
 import pytest
 
+from parafoil_sim_ros.model import build_simulator
 from parafoil_sim_ros.common.paths import resolve_config_path
-from parafoil_sim_ros.model.mass_properties import body_to_canopy
-from parafoil_sim_ros.model.scenario import load_scenario
-from parafoil_sim_ros.model.simulator import trim_glide
+from parafoil_sim_ros.model.physics.mass_properties import body_to_canopy
+from parafoil_sim_ros.model.files.scenario import load_scenario
+from parafoil_sim_ros.model.executive.simulator import trim_glide
 
 RHO, G = 1.225, 9.80665
 # The source's parameters, in its own form: its polar is against the body angle of attack.
@@ -19,7 +20,7 @@ SOURCE = dict(m=1555.0, J=np.diag([5660.0, 2560.0, 4520.0]), S=100.0, S_s=20.0, 
 
 @pytest.fixture(scope="module")
 def heavy():
-    return load_scenario(resolve_config_path("scenarios/heavy_cargo.yaml")).build_simulator()
+    return build_simulator(load_scenario(resolve_config_path("scenarios/heavy_cargo.yaml")))
 
 
 def test_heavy_parafoil_has_its_sources_system_mass_and_inertia_about_the_cg(heavy):

@@ -148,7 +148,7 @@ def test_the_files_own_coefficients_explain_a_ramping_flight_to_its_differencing
     its instant: a row's toggles are the step's into it, so the centred derivative sees the mean of
     that row's and the next (without it the normal-force rows are left 5e-5 in CL, linear in the
     toggle rate)."""
-    from parafoil_sim_ros.model.canopy import load_canopy
+    from parafoil_sim_ros.model.files.canopy import load_canopy
     from parafoil_sim_ros.tools import identify as tool
     flight = tmp_path / "flight.csv"
     assert run_scenario(REPO / "test" / "data" / "ra1_ramped_toggles.yaml", "--out", flight).returncode == 0

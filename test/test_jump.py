@@ -1,4 +1,4 @@
-"""A jump from the aircraft door (model/jump.py): exit, freefall, deployment and opening, against the
+"""A jump from the aircraft door (model/executive/jump.py): exit, freefall, deployment and opening, against the
 closed-form terminal speed, momentum at the hand-over and published opening figures."""
 import math
 
@@ -8,11 +8,12 @@ from std_msgs.msg import String
 
 import ros_harness as rh
 from conftest import CONFIG, REPO
+from parafoil_sim_ros.model import build_simulator
 from parafoil_sim_ros.core.flight_log import read_csv
 from parafoil_sim_ros.core.session import run_scenario
-from parafoil_sim_ros.model.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values, isa_1976
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned
-from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
+from parafoil_sim_ros.model.physics.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values, isa_1976
+from parafoil_sim_ros.model.physics.rotation import dcm_body_to_ned
+from parafoil_sim_ros.model.files.scenario import ScenarioFileError, load_scenario, parse_scenario
 from test_scenario_runner import run
 
 G = 9.80665
@@ -39,7 +40,7 @@ def speeds(observation):
 
 
 def test_exit_leaves_with_the_aircrafts_airspeed_along_the_heading():
-    sim = scenario(jump_text(**{"heading_deg: 0": "heading_deg: 90"})).build_simulator()
+    sim = build_simulator(scenario(jump_text(**{"heading_deg: 0": "heading_deg: 90"})))
     np.testing.assert_allclose(sim.observation.velocity_ned_mps, [0.0, 40.0, 0.0], atol=1e-12)
     assert sim.observation.phase == "freefall" and sim.observation.canopy == "none"
 
@@ -47,8 +48,8 @@ def test_exit_leaves_with_the_aircrafts_airspeed_along_the_heading():
 def test_freefall_reaches_the_closed_form_terminal_speed_in_air_of_one_density():
     # W = 1/2 rho V^2 CdA: in air of one density the fall approaches V_t = sqrt(2 m g / (rho CdA)).
     # (100 s from 9000 m: the exit's horizontal speed decays about as exp(-g t / V_t), to 1e-6 m/s)
-    sim = scenario(jump_text(**{"deploy_altitude_m: 1000": "deploy_altitude_m: 10",
-                                "altitude_m: 4000": "altitude_m: 9000"})).build_simulator()
+    sim = build_simulator(scenario(jump_text(**{"deploy_altitude_m: 1000": "deploy_altitude_m: 10",
+                                "altitude_m: 4000": "altitude_m: 9000"})))
     sim.environment.atmosphere_law = UNIFORM_SEA_LEVEL
     sim.reset()
     for _ in range(10000):
@@ -61,7 +62,7 @@ def test_freefall_reaches_the_closed_form_terminal_speed_in_air_of_one_density()
 
 def test_calibration_belly_to_earth_terminal_speed_is_about_120_mph_and_faster_aloft():
     # USPA Skydiver's Information Manual: belly to earth about 120 mph (54 m/s); the drag area is chosen so.
-    sim = scenario(JUMP.read_text()).build_simulator()
+    sim = build_simulator(scenario(JUMP.read_text()))
     mass, area = sim.mass_props.mass_kg, sim.settings.freefall_drag_area_m2
     sea_level, aloft = (math.sqrt(2 * mass * G / (isa_1976(h).rho_kgpm3 * area)) for h in (0.0, 4000.0))
     assert sea_level == pytest.approx(54.0, rel=0.05) and 45.0 < sea_level < aloft < 70.0
@@ -126,7 +127,7 @@ def test_behaviour_the_canopy_stays_above_the_jumper_through_the_opening_and_the
     # Ram-air openings (Knacke 1992 ch. 6; Potvin's opening studies): the canopy inflates trailing
     # above the jumper along the relative wind, the lines near vertical, and the jumper decelerates
     # from terminal speed without climbing, then the canopy surges into its glide.
-    mass_props = load_scenario(JUMP).build_simulator().mass_props
+    mass_props = build_simulator(load_scenario(JUMP)).mass_props
     _, _, rows = opening_rows(jump)
     assert min(line_elevation_deg(o, mass_props) for o in rows) > 60.0
     assert min(o.velocity_ned_mps[2] for o in rows) > 0.5       # descending all the way
@@ -154,10 +155,10 @@ def test_inflation_closed_form_the_carried_air_shares_the_impulse_and_creates_no
     # jumper, canopy and the air it takes up grows by exactly m g t (momentum conservation), and the
     # falling system, level, moves at (m v0 + m g t) / (m + rho M_zz f^1.5) as the fluid mass grows
     # from nothing: the classical inflation force -(dM/dt) v, to round-off.
-    from parafoil_sim_ros.model.opening import Opening, WingTrim, area_fraction
-    from parafoil_sim_ros.model.trailing import ATTITUDE_WIDTH
-    from parafoil_sim_ros.model.wind import steady_wind
-    sim = scenario(JUMP.read_text()).build_simulator()
+    from parafoil_sim_ros.model.executive.opening import Opening, WingTrim, area_fraction
+    from parafoil_sim_ros.model.physics.trailing import ATTITUDE_WIDTH
+    from parafoil_sim_ros.model.physics.wind import steady_wind
+    sim = build_simulator(scenario(JUMP.read_text()))
     main, rho, dt = sim.main, SEA_LEVEL.rho_kgpm3, 0.01
     level, calm = np.zeros(ATTITUDE_WIDTH), np.zeros(3)
     opening = Opening(main, np.array([0.0, 0.0, -1000.0]), np.array([0.0, 0.0, 50.0]), level, calm, 0.0, 3.0, 0.3,
@@ -180,9 +181,9 @@ def test_behaviour_the_canopy_opens_in_brakes_and_flies_at_the_stowed_setting_un
     # Ram-air canopies are packed with the brakes stowed and fly in brakes until the jumper releases
     # them: from the hand-over the flow stays attached and the glide settles at the wing model's trim
     # with both trailing edges at the stowed setting, its sink about the trim's.
-    from parafoil_sim_ros.model.simulator import trim_glide
+    from parafoil_sim_ros.model.executive.simulator import trim_glide
     observations, t, phases = jump
-    sim = load_scenario(JUMP).build_simulator()
+    sim = build_simulator(load_scenario(JUMP))
     stowed = sim.main.canopy.controls.stowed_brake
     flying = phases.index("flying")
     in_brakes = [o for o in observations[flying:] if o.t_s < t[flying] + 60.0]
@@ -230,7 +231,7 @@ def test_momentum_and_the_payloads_place_carry_over_at_line_stretch():
     # the jumper, every point with the jumper's velocity (turning only as slowly as the jumper's
     # attitude settles, trailing.py: a calm terminal fall's relative wind is steady), so momentum
     # carries over.
-    sim = scenario(JUMP.read_text()).build_simulator()
+    sim = build_simulator(scenario(JUMP.read_text()))
     while sim.observation.canopy == "none":
         after = sim.step(0.0, 0.0)
     payload = after.x[0:3] + dcm_body_to_ned(after.x[3:7]) @ sim.mass_props.r_payload_from_cg_m
@@ -282,7 +283,7 @@ def test_closed_form_the_inflated_share_grows_as_the_square_of_time_then_eases_t
     up to 0.81, then eased to 1 with no slope left at 1.11 t_inflation: the share's rate changes by
     under 1e-3 a row (the unbounded law stopped at 6.7e-3 a row) and so does the load, by under 0.1 g
     a row (it dropped 0.33 g when the fill stopped at once)."""
-    from parafoil_sim_ros.model.opening import FILL_EASED_FROM
+    from parafoil_sim_ros.model.executive.opening import FILL_EASED_FROM
     observations, t, phases = jump
     stretch, flying, rows = opening_rows(jump, after_s=1.0)
     inflation_s = load_scenario(JUMP).jump.inflation_s
@@ -306,8 +307,8 @@ def test_closed_form_the_pilot_chute_fills_as_the_square_of_time_so_no_load_step
     jumper's plus the pilot chute's as jump.py grows it: A_pc min(1, (t / PILOT_CHUTE_FILL_S)^2) from
     the pull, held over each step. The load then changes by under 0.1 g a row through the pull and at
     line stretch, where the pilot chute and bag stay on the lines (a drop of 0.48 g when they vanished)."""
-    from parafoil_sim_ros.model.jump import PILOT_CHUTE_FILL_S
-    from parafoil_sim_ros.model.malfunctions import PILOT_CHUTE_IN_TOW_DRAG_AREA_M2
+    from parafoil_sim_ros.model.executive.jump import PILOT_CHUTE_FILL_S
+    from parafoil_sim_ros.model.physics.malfunctions import PILOT_CHUTE_IN_TOW_DRAG_AREA_M2
     observations, t, phases = jump
     jumper_m2 = load_scenario(JUMP).jump.freefall_drag_area_m2
     pulled = phases.index("deploying")  # the first step after the pull
@@ -336,7 +337,7 @@ def test_behaviour_an_opening_canopy_trails_along_the_relative_wind_in_3d_after_
     relative wind from the pull (trailing.py; the pull came 1 s after the cutaway here, the lines
     stretched 0.5 s later), and is within 0.1 deg of it once four settling times have passed, rolled
     by over 10 deg."""
-    from parafoil_sim_ros.model.trailing import ATTITUDE_SETTLE_S
+    from parafoil_sim_ros.model.physics.trailing import ATTITUDE_SETTLE_S
     observations = run_scenario(load_scenario(CONFIG / "scenarios" / "cutaway_reserve.yaml"))
     separated = [o for o in observations if o.phase == "deploying" and o.canopy == "reserve"
                  and o.stall_fraction == 1.0]
@@ -353,7 +354,7 @@ def csv_path_and_attitude(path):
     """(phases, t, positions ENU (n, 3), velocities ENU (n, 3), attitudes (n, 4) w x y z) of a
     parafoil-sim-run CSV, read with the standard csv module, its rows before touchdown."""
     import csv
-    from parafoil_sim_ros.model.rotation import quaternion_from_euler
+    from parafoil_sim_ros.model.physics.rotation import quaternion_from_euler
     with open(path, newline="") as handle:
         rows = [row for row in csv.DictReader(handle) if row["landed"] == "0"]
 

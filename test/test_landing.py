@@ -14,7 +14,7 @@ from conftest import CONFIG, REPO
 from parafoil_sim_ros.core.flight_log import read_csv
 from parafoil_sim_ros.core.landing import (FAST_HORIZONTAL_MPS, FLARE_TOGGLE, HARD_VERTICAL_MPS, SLOW_HORIZONTAL_MPS,
                                       IMPACT_VERTICAL_MPS, SOFT_VERTICAL_MPS, LandingJudge, touchdown_band)
-from parafoil_sim_ros.model.observation import Touchdown
+from parafoil_sim_ros.model.executive.observation import Touchdown
 
 FLARE = CONFIG / "scenarios" / "flare.yaml"
 

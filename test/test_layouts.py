@@ -1,4 +1,4 @@
-"""The packed layouts (model/layout.py): declared once, read the same way by every writer and reader."""
+"""The packed layouts (model/physics/layout.py): declared once, read the same way by every writer and reader."""
 import csv
 import re
 
@@ -9,10 +9,10 @@ from conftest import CONFIG
 from parafoil_sim_ros.core.flight_log import COLUMNS, NUMBER_COLUMNS, TEXT_COLUMNS, write_csv
 from parafoil_sim_ros.core.frames import ENU, EnuState
 from parafoil_sim_ros.core.session import run_scenario
-from parafoil_sim_ros.model.layout import Field, Layout
-from parafoil_sim_ros.model.observation import ROW, ROW_WIDTH, ROW_X
-from parafoil_sim_ros.model.scenario import load_scenario
-from parafoil_sim_ros.model.state import STATE
+from parafoil_sim_ros.model.physics.layout import Field, Layout
+from parafoil_sim_ros.model.executive.observation import ROW, ROW_WIDTH, ROW_X
+from parafoil_sim_ros.model.files.scenario import load_scenario
+from parafoil_sim_ros.model.physics.state import STATE
 
 # The units a CSV column's name may end with (docs/tools.md); a few are counts or ratios.
 UNIT_SUFFIXES = ("_s", "_m", "_mps", "_rad", "_radps", "_kgpm3")

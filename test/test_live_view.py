@@ -21,7 +21,7 @@ from conftest import CONFIG, free_port
 from parafoil_sim_ros.bags.bag_files import messages_of
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.bags.schema import message_class, schema_text
-from parafoil_sim_ros.model.observation import FLYING
+from parafoil_sim_ros.model.executive.observation import FLYING
 
 SUBPROTOCOL = "foxglove.sdk.v1"
 MESSAGE_DATA, TIME, SERVICE_RESPONSE = 0x01, 0x02, 0x03   # server binary opcodes

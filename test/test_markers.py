@@ -10,7 +10,8 @@ from visualization_msgs.msg import MarkerArray
 
 import ros_harness as rh
 from msg_adapters.state import rotate, stamp_ns
-from parafoil_sim_ros.model.mass_properties import system_mass_properties
+from parafoil_sim_ros.model import build_simulator
+from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 
 PARTS = {"canopy", "lines", "payload", "trail", "ground", "wind", "target"}
 
@@ -79,9 +80,9 @@ def test_an_opening_canopy_is_drawn_at_the_root_of_its_inflated_share_with_its_l
     from msg_adapters.markers import SceneMarkers
     from parafoil_sim_ros.common.paths import resolve_config_path
     from parafoil_sim_ros.core.frames import canopy_offset_flu, enu_state
-    from parafoil_sim_ros.model.scenario import load_scenario
+    from parafoil_sim_ros.model.files.scenario import load_scenario
     scenario = load_scenario(resolve_config_path("scenarios/default.yaml"))
-    simulator = scenario.build_simulator()
+    simulator = build_simulator(scenario)
     scene = SceneMarkers({"main": (scenario.canopy, canopy_offset_flu(simulator.mass_props))})
     enu = enu_state(simulator.observation)
     full, quarter = (scene.markers(enu, 0, (0.0, 0.0), inflated_share=share) for share in (1.0, 0.25))

@@ -13,7 +13,7 @@ from std_srvs.srv import SetBool, Trigger
 
 import ros_harness as rh
 from msg_adapters.state import stamp_ns
-from parafoil_sim_ros.model.rotation import dcm_body_to_ned
+from parafoil_sim_ros.model.physics.rotation import dcm_body_to_ned
 
 pytestmark = pytest.mark.usefixtures("ros")
 DT_NS = 10_000_000

@@ -101,6 +101,41 @@ def imported_rooms(path, package_parts):
     return rooms
 
 
+# The model's own rooms (model/__init__.py): the executive above the files above the physics; compiled.py
+# (how every kernel is compiled) is beside them, for all three.
+MODEL_ROOM_IMPORTS = {"physics": {"compiled"}, "files": {"physics", "compiled"},
+                      "executive": {"files", "physics", "compiled"}}
+
+
+def imported_model_rooms(path, package_parts):
+    """The model's rooms (third name of parafoil_sim_ros.model.X.Y, or compiled) a model module imports."""
+    rooms = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        base = package_parts[:len(package_parts) - node.level + 1] if node.level else []
+        parts = base + (node.module.split(".") if node.module else [])
+        if parts[:2] == ["parafoil_sim_ros", "model"] and len(parts) > 2:
+            rooms.add(parts[2])
+        elif parts == ["parafoil_sim_ros", "model"]:
+            rooms.add("front door")
+    return rooms
+
+
+def test_the_models_rooms_import_downward_and_none_through_the_front_door():
+    model = REPO / "parafoil_sim_ros" / "model"
+    rooms = {p.name for p in model.iterdir() if (p / "__init__.py").is_file()}
+    assert rooms == set(MODEL_ROOM_IMPORTS)
+    upward = []
+    for path in model.rglob("*.py"):
+        parts = list(path.relative_to(REPO).with_suffix("").parts)
+        if len(parts) < 4 or parts[-1] == "__init__":
+            continue  # the front door and compiled.py
+        wrong = imported_model_rooms(path, parts[:-1]) - MODEL_ROOM_IMPORTS[parts[2]] - {parts[2]}
+        upward += [f"{path.relative_to(REPO)} imports {room}" for room in sorted(wrong)]
+    assert not upward, upward
+
+
 def test_each_room_imports_only_the_rooms_below_it():
     package = REPO / "parafoil_sim_ros"
     rooms = {p.name for p in package.iterdir() if (p / "__init__.py").is_file()}

@@ -7,13 +7,13 @@ import pytest
 
 from conftest import CONFIG, assert_edit_refused_naming_the_key
 from parafoil_sim_ros.core.flight_log import read_csv
-from parafoil_sim_ros.model.aerodynamics import aero_parameters
-from parafoil_sim_ros.model.atmosphere import isa_1976
-from parafoil_sim_ros.model.canopy import CanopyFileError, load_canopy, parse_canopy
-from parafoil_sim_ros.model.equations_of_motion import state_derivative, step_inputs
-from parafoil_sim_ros.model.mass_properties import system_mass_properties
-from parafoil_sim_ros.model.simulator import ParafoilSimulator, trim_glide
-from parafoil_sim_ros.model.state import make_state
+from parafoil_sim_ros.model.files.canopy import aero_parameters
+from parafoil_sim_ros.model.physics.atmosphere import isa_1976
+from parafoil_sim_ros.model.files.canopy import CanopyFileError, load_canopy, parse_canopy
+from parafoil_sim_ros.model.physics.equations_of_motion import state_derivative, step_inputs
+from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
+from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator, trim_glide
+from parafoil_sim_ros.model.physics.state import make_state
 from test_scenario_runner import run
 
 G = 9.80665
@@ -88,7 +88,7 @@ def test_g12_normal_force_is_unstable_at_zero_with_stable_angles_either_side(g12
     # either side. The normal force across the axis, in closed form CN_alpha sin a cos a + CN_crossflow
     # sin^2 a, pushes the canopy away from the wind below the stable angle atan(-CN_alpha / CN_crossflow)
     # and into it above; the loads reproduce it.
-    from parafoil_sim_ros.model.round_canopy import round_canopy_loads
+    from parafoil_sim_ros.model.physics.round_canopy import round_canopy_loads
     aero = aero_parameters(g12)
     stable_rad = math.atan(-aero.CN_alpha / aero.CN_crossflow)
     assert math.radians(10.0) < stable_rad < math.radians(40.0)
@@ -107,7 +107,7 @@ def test_calibration_g12_kicked_from_its_descent_keeps_swinging_within_knackes_1
     # the system swings across the vertical (no steady glide: the mean stays near 0) and the swing
     # neither dies out nor grows past 40 deg (Cm_q tuned to it); its period is the pendulum's,
     # 2 pi sqrt(L / g) of the canopy centre's 25 m above the load, within 15 %.
-    from parafoil_sim_ros.model.state import OMEGA
+    from parafoil_sim_ros.model.physics.state import OMEGA
     sim = ParafoilSimulator(g12, LOAD_KG, altitude_m=3000.0)
     sim.x[OMEGA.start + 1] = 0.1
     pitch_deg = np.degrees([sim.step(0.0, 0.0).euler_ned_rad[1] for _ in range(20000)])
@@ -130,7 +130,7 @@ def test_calibration_g12_swings_up_by_itself_from_a_small_disturbance_into_knack
     # Knacke 1992, Table 5-1: flat-circular canopies are unstable about zero and oscillate +-10-40 deg.
     # A pitch rate of 0.003 rad/s (a swing of half a degree) grows by itself into the band within 160 s
     # and no further than 40 deg (Cm_q tuned to it), at the pendulum's period.
-    from parafoil_sim_ros.model.state import OMEGA
+    from parafoil_sim_ros.model.physics.state import OMEGA
     sim = ParafoilSimulator(g12, LOAD_KG, altitude_m=3500.0)
     sim.x[OMEGA.start + 1] = 0.003
     pitch_deg = pitch_deg_of(sim.advance(np.zeros((30000, 2))).rows)
@@ -145,8 +145,8 @@ def test_calibration_g12_swings_up_by_itself_from_a_small_disturbance_into_knack
 def test_g12_in_light_turbulence_swings_within_knackes_10_to_40_deg(g12):
     # The air's gusts are disturbance enough: descending from rest in light turbulence, the swing builds
     # into the band and stays there.
-    from parafoil_sim_ros.model.environment import Environment
-    from parafoil_sim_ros.model.wind import DrydenTurbulence, WindField
+    from parafoil_sim_ros.model.executive.environment import Environment
+    from parafoil_sim_ros.model.physics.wind import DrydenTurbulence, WindField
     sim = ParafoilSimulator(g12, LOAD_KG, altitude_m=3000.0,
                             environment=Environment(wind=WindField(np.zeros(3), None, DrydenTurbulence("light", 4))))
     rows, taken = [], 0

@@ -9,7 +9,7 @@ import pytest
 
 from conftest import CONFIG, REPO
 from parafoil_sim_ros.core.flight_log import read_csv
-from parafoil_sim_ros.model.scenario import ScenarioFileError, load_scenario, parse_scenario
+from parafoil_sim_ros.model.files.scenario import ScenarioFileError, load_scenario, parse_scenario
 
 REQUIRED = ["t_s", "east_m", "north_m", "up_m", "roll_rad", "pitch_rad", "yaw_rad", "vel_east_mps",
             "vel_north_mps", "vel_up_mps", "p_radps", "q_radps", "r_radps", "airspeed_mps", "alpha_rad",

@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 
 from conftest import CONFIG
+from parafoil_sim_ros.model import build_simulator
 from parafoil_sim_ros.core.commands import BadToggleMessage, CommandSettings
 from parafoil_sim_ros.core.session import LANDED, Session, run_scenario
-from parafoil_sim_ros.model.observation import FLYING, Observation
-from parafoil_sim_ros.model.scenario import load_scenario
+from parafoil_sim_ros.model.executive.observation import FLYING, Observation
+from parafoil_sim_ros.model.files.scenario import load_scenario
 
 DT_NS = 10_000_000
 
@@ -131,7 +132,7 @@ def test_blocks_of_steps_and_single_steps_give_the_same_floats_through_noise_ref
     # The compiled frame takes many steps a call (the runner) or one (the node): 6000 steps cross the
     # turbulence's 4096-step noise draw and many re-inversions of the generalized mass; a live wind
     # change rides in the middle.
-    blocked, single = default_scenario.build_simulator(), default_scenario.build_simulator()
+    blocked, single = build_simulator(default_scenario), build_simulator(default_scenario)
     rows = []
     for sim in (blocked, single):
         sim.wind.change_mean(np.array([0.0, -4.0, 0.0]))
@@ -153,7 +154,7 @@ def test_the_runners_landing_report_is_the_one_the_run_core_makes_step_by_step(l
 
 
 def test_a_blocks_observation_is_the_frozen_dataclass_with_every_field(default_scenario):
-    made = default_scenario.build_simulator().step(0.3, 0.1)  # from the block's row (observation_of)
+    made = build_simulator(default_scenario).step(0.3, 0.1)  # from the block's row (observation_of)
     assert type(made) is Observation
     assert list(vars(made)) == [field.name for field in dataclasses.fields(Observation)]
     assert made.toggles.left > 0.0 and made.height_m > 0.0 and made.phase == FLYING

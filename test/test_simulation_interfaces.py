@@ -17,8 +17,8 @@ from simulation_interfaces.srv import (GetEntities, GetEntityState, GetSimulatio
 import ros_harness as rh
 from conftest import CONFIG
 from msg_adapters.state import stamp_ns
-from parafoil_sim_ros.model.mass_properties import system_mass_properties
-from parafoil_sim_ros.model.scenario import load_scenario
+from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
+from parafoil_sim_ros.model.files.scenario import load_scenario
 
 pytestmark = pytest.mark.usefixtures("ros")
 DT_NS = 10_000_000

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from parafoil_sim_ros.common.paths import resolve_config_path
-from parafoil_sim_ros.model.aerodynamics import aero_parameters
-from parafoil_sim_ros.model.canopy import load_canopy
-from parafoil_sim_ros.model.mass_properties import system_mass_properties
-from parafoil_sim_ros.model.simulator import ParafoilSimulator, trim_glide
-from parafoil_sim_ros.model.toggles import TogglePositions, rate_limited
+from parafoil_sim_ros.model.files.canopy import aero_parameters
+from parafoil_sim_ros.model.files.canopy import load_canopy
+from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
+from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator, trim_glide
+from parafoil_sim_ros.model.physics.toggles import TogglePositions, rate_limited
 
 
 @pytest.fixture(scope="module")

@@ -5,15 +5,16 @@ import dataclasses
 import numpy as np
 import pytest
 
+from parafoil_sim_ros.model import build_simulator
 from parafoil_sim_ros.common.paths import resolve_config_path
-from parafoil_sim_ros.model.scenario import load_scenario
+from parafoil_sim_ros.model.files.scenario import load_scenario
 
 SEEDS = (1, 2, 3, 4, 5)
 
 
 def flight(scenario):
     """(flight time [s], greatest height above the exit [m]) of a hands-up flight to the ground."""
-    sim = scenario.build_simulator()
+    sim = build_simulator(scenario)
     exit_height = sim.observation.height_m
     highest = exit_height
     while not sim.observation.landed:
@@ -50,10 +51,10 @@ def test_default_jump_in_light_turbulence_longest_flight_within_1_5_times_the_sh
 
 
 def load_factors(dt_s, seed):
-    from parafoil_sim_ros.model.observation import ROW_LOAD_FACTOR
-    from parafoil_sim_ros.model.environment import Environment
-    from parafoil_sim_ros.model.simulator import ParafoilSimulator
-    from parafoil_sim_ros.model.wind import DrydenTurbulence, WindField
+    from parafoil_sim_ros.model.executive.observation import ROW_LOAD_FACTOR
+    from parafoil_sim_ros.model.executive.environment import Environment
+    from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator
+    from parafoil_sim_ros.model.physics.wind import DrydenTurbulence, WindField
     scenario = load_scenario(resolve_config_path("scenarios/default.yaml"))
     sim = ParafoilSimulator(scenario.canopy, 80.0, altitude_m=1500.0, environment=Environment(
         wind=WindField(np.zeros(3), None, DrydenTurbulence("moderate", seed)), dt_s=dt_s))

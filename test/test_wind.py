@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from parafoil_sim_ros.model.wind import (FT_M, DrydenTurbulence, WindField, WindShear, correlation_time_s,
-                                         dryden_scales_and_sigmas, boundary_layer_depth_m,
-                                         friction_velocity_mps, shear_factor, wind_at)
+from parafoil_sim_ros.model.physics.wind import (FT_M, DrydenTurbulence, WindField, WindShear, correlation_time_s,
+                                                 dryden_scales_and_sigmas, boundary_layer_depth_m,
+                                                 friction_velocity_mps, shear_factor, wind_at)
 
 
 def test_log_law_shear_profile():

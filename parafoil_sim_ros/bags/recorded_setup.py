@@ -6,8 +6,7 @@ from .. import __version__
 from ..common.input_limits import load_json
 from ..core.commands import CommandSettings
 from ..core.conditions import Conditions, scenario_conditions
-from ..model.canopy import parse_canopy
-from ..model.scenario import parse_scenario
+from ..model import parse_canopy, parse_scenario
 from .bag_files import BagDamaged
 
 

@@ -10,10 +10,7 @@ between the same two steps.
 from dataclasses import dataclass
 from typing import Optional
 
-from ..model.jump import MalfunctionSettings
-from ..model.malfunctions import KINDS, SIDES
-from ..model.scenario import WIND_LIMIT_MPS
-from ..model.wind import W20_KT
+from ..model import KINDS, SIDES, W20_KT, WIND_LIMIT_MPS, MalfunctionSettings
 
 CONDITION_PARAMETERS = ("wind_enu_mps", "turbulence", "malfunction")
 NO_TURBULENCE = "none"

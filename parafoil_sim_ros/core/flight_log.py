@@ -9,8 +9,8 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from ..common import input_limits
-from ..model.observation import (ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_RHO,
-                                                ROW_STALL_FRACTION, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT)
+from ..model import (ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_LOAD_FACTOR, ROW_RHO, ROW_STALL_FRACTION, ROW_TOGGLE_LEFT,
+                     ROW_TOGGLE_RIGHT)
 from .frames import enu_states
 
 

@@ -11,12 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.compiled import compiled
-from ..model.layout import Field, Layout
-from ..model.observation import ROW_JUMPER_FROM_CG, ROW_V_AIR, ROW_VELOCITY_NED, ROW_WIND
-from ..model.state import OMEGA, POSITION, QUATERNION, VELOCITY
-from ..model.rotation import (add, cross, dcm_rows, euler_angles, euler_from_quaternion, matvec, quaternion_multiply,
-                              quaternion_product)
+from ..model import (OMEGA, POSITION, QUATERNION, ROW_JUMPER_FROM_CG, ROW_VELOCITY_NED, ROW_V_AIR, ROW_WIND, VELOCITY,
+                     Field, Layout, compiled)
+from ..model import (add, cross, dcm_rows, euler_angles, euler_from_quaternion, matvec, quaternion_multiply,
+                     quaternion_product)
 
 __all__ = ["EnuState", "enu_state", "enu_states", "euler_from_quaternion", "frd_to_flu", "ned_to_enu",
            "canopy_offset_flu", "q_flu_to_enu"]

@@ -33,8 +33,7 @@ from pydantic import ConfigDict, TypeAdapter, ValidationError
 
 from ..common.input_limits import check_json_size
 from ..common.plain_data import json_text
-from ..model.files import describe
-from ..model.observation import DEPLOYING
+from ..model import DEPLOYING, describe
 
 FLARE_TOGGLE = 0.5            # both toggles at least this far down: the jumper is flaring
 SOFT_VERTICAL_MPS = 2.1       # Whitting et al. 2007, the lowest trial speed: full touchdown marks

@@ -7,7 +7,7 @@ recording all drive one, so a re-simulated run matches the live one by construct
     session = Session(scenario, CommandSettings(...))
     frame = session.start()                  # the first state of run 0
     session.receive_toggles(axes)            # inputs arrive between steps, at session.clock_ns
-    session.act("cutaway")                   # a jump action, likewise (model/jump.py)
+    session.act("cutaway")                   # a jump action, likewise (model/executive/jump.py)
     frame = session.step()                   # one fixed model step; publish and record the frame
     frame = session.reset()                  # a new run from the scenario's initial state
 
@@ -19,9 +19,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..model.observation import ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, Flight, StepBlock, jumper_heights_m
-from ..model.simulator import ActionRefused, SimulationStopped
-from ..model.wind import MEAN_CHANGE_S, DrydenTurbulence
+from ..model import (MEAN_CHANGE_S, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ActionRefused, DrydenTurbulence, Flight,
+                     SimulationStopped, StepBlock, build_simulator, jumper_heights_m)
 from .commands import COMMAND_PARAMETERS, CommandSettings, ToggleCommands
 from .conditions import CONDITION_PARAMETERS, NO_TURBULENCE, Conditions
 from .landing import LandingJudge
@@ -64,7 +63,7 @@ class Session:
 
     def __init__(self, scenario, settings=None, schedule=None, conditions=None):
         self.scenario = scenario
-        self.simulator = scenario.build_simulator()
+        self.simulator = build_simulator(scenario)
         if conditions is not None:
             reason = self.conditions_refusal(conditions)
             if reason is not None:
@@ -89,7 +88,7 @@ class Session:
 
     @property
     def is_jump(self):
-        """A jump scenario (model/jump.py: exit, freefall, actions), not a start under canopy."""
+        """A jump scenario (model/executive/jump.py: exit, freefall, actions), not a start under canopy."""
         return self.scenario.jump is not None
 
     @property

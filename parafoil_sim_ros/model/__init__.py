@@ -1,44 +1,54 @@
-"""The parafoil flight model: pure numpy/numba, never imports rclpy (see simulator.py for the order).
+"""The parafoil flight model: pure numpy/numba, never imports rclpy. Its front door: the rest of the
+package imports what it needs from here.
 
-The compiled kernels are cached by numba, but numba invalidates a cached function only when its
-own file changes, not when a function or a NamedTuple it calls into (in another file) does: a
-stale kernel then crashes or, worse, computes with an old layout. So the cache lives in a
-directory named after a hash of every model source file, and any change to the model starts a
-fresh cache. Set before numba is imported (it reads NUMBA_CACHE_DIR once); a NUMBA_CACHE_DIR set
-by the user is kept.
-
-numba is then imported here with Ctrl-C held until it is in: an interrupt that lands inside the
-initialisation of numba's compiled modules is printed by numba as a traceback and turned into an
-ImportError. The held interrupt is delivered again once the import is done (launchers.py
-end a tool quietly on it).
+Three rooms, each importing only the ones below it (test_packaging.py checks):
+    executive/  what steps a run: the Environment every phase flies in, the Simulator protocol, the
+                wing's frame (simulator.py), the jump's freefall and opening (jump.py, opening.py),
+                their rows (observation.py), and a scenario's simulator built (build.py)
+    files/      canopy and scenario files, their schema and checks, and what they build for the
+                physics (a canopy's AeroParameters)
+    physics/    the equations: atmosphere, wind and turbulence, aerodynamics of each canopy type,
+                mass properties and apparent mass, equations of motion, the integrator, rotations,
+                toggles, the point-mass attitude, malfunctions; and the packed layouts
+compiled.py, beside them, is how every kernel is compiled (numba, its cache keyed to these sources).
+docs/model.md gives each equation with its source; docs/architecture.md the rooms.
 """
-import hashlib
-import importlib
-import os
-import signal
-import threading
-from pathlib import Path
+from .compiled import compiled
+from .executive.build import build_simulator
+from .executive.observation import (DEPLOYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_JUMPER_FROM_CG, ROW_LOAD_FACTOR,
+                                    ROW_RHO, ROW_STALL_FRACTION, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_V_AIR,
+                                    ROW_VELOCITY_NED, ROW_WIND, Flight, StepBlock, jumper_heights_m)
+from .executive.simulator import ActionRefused, SimulationStopped, trim_glide
+from .files.canopy import CanopyFileError, aero_parameters, load_canopy, parse_canopy
+from .files.scenario import (ACTIONS, WIND_LIMIT_MPS, MalfunctionSettings, ScenarioFileError, load_scenario,
+                             parse_scenario)
+from .files.sections import FileSection, Integer, Number, describe, read_text, validate, yaml_mapping
+from .physics.aerodynamics import DERIVATIVES, ROUND, canopy_angle_of_attack, stall_angle
+from .physics.atmosphere import atmosphere_by_name
+from .physics.equations_of_motion import canopy_generalized_loads, state_derivative, step_inputs
+from .physics.layout import Field, Layout
+from .physics.malfunctions import KINDS, SIDES
+from .physics.mass_properties import body_to_canopy, system_mass_properties
+from .physics.rotation import (add, cross, dcm_body_to_ned, dcm_rows, euler_angles, euler_from_quaternion, matvec,
+                               quaternion_from_euler, quaternion_multiply, quaternion_product)
+from .physics.stability_derivatives import angle_rate_row, moment_reference_from_cg
+from .physics.state import OMEGA, POSITION, QUATERNION, VELOCITY
+from .physics.toggles import TogglePositions, deflections
+from .physics.wind import MEAN_CHANGE_S, W20_KT, DrydenTurbulence, WindStep
 
-_SOURCES = sorted(Path(__file__).parent.glob("*.py"))
-_DIGEST = hashlib.sha1(b"".join(p.read_bytes() for p in _SOURCES)).hexdigest()[:16]
-os.environ.setdefault("NUMBA_CACHE_DIR", str(
-    Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "parafoil_sim_ros" / "numba" / _DIGEST))
-
-
-def _import_numba_with_interrupts_held():
-    handler = signal.getsignal(signal.SIGINT)
-    # signals belong to the main thread, and a handler installed outside Python is left alone
-    hold = threading.current_thread() is threading.main_thread() and callable(handler)
-    held = []
-    if hold:
-        signal.signal(signal.SIGINT, lambda *_: held.append(True))
-    try:
-        importlib.import_module("numba")
-    finally:
-        if hold:
-            signal.signal(signal.SIGINT, handler)
-    if held:
-        signal.raise_signal(signal.SIGINT)
-
-
-_import_numba_with_interrupts_held()
+__all__ = [
+    "compiled", "build_simulator",
+    "DEPLOYING", "ROW_AIRSPEED", "ROW_ALPHA", "ROW_BETA", "ROW_JUMPER_FROM_CG", "ROW_LOAD_FACTOR", "ROW_RHO",
+    "ROW_STALL_FRACTION", "ROW_TOGGLE_LEFT", "ROW_TOGGLE_RIGHT", "ROW_V_AIR", "ROW_VELOCITY_NED", "ROW_WIND",
+    "Flight", "StepBlock", "jumper_heights_m", "ActionRefused", "SimulationStopped", "trim_glide",
+    "CanopyFileError", "aero_parameters", "load_canopy", "parse_canopy",
+    "ACTIONS", "WIND_LIMIT_MPS", "MalfunctionSettings", "ScenarioFileError", "load_scenario", "parse_scenario",
+    "FileSection", "Integer", "Number", "describe", "read_text", "validate", "yaml_mapping",
+    "DERIVATIVES", "ROUND", "canopy_angle_of_attack", "stall_angle", "atmosphere_by_name",
+    "canopy_generalized_loads", "state_derivative", "step_inputs", "Field", "Layout", "KINDS", "SIDES",
+    "body_to_canopy", "system_mass_properties",
+    "add", "cross", "dcm_body_to_ned", "dcm_rows", "euler_angles", "euler_from_quaternion", "matvec",
+    "quaternion_from_euler", "quaternion_multiply", "quaternion_product",
+    "angle_rate_row", "moment_reference_from_cg", "OMEGA", "POSITION", "QUATERNION", "VELOCITY",
+    "TogglePositions", "deflections", "MEAN_CHANGE_S", "W20_KT", "DrydenTurbulence", "WindStep",
+]

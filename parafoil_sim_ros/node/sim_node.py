@@ -42,9 +42,7 @@ from ..core.commands import BadToggleMessage, CommandSettings
 from ..core.conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
 from ..core.frames import canopy_offset_flu, enu_state
 from ..core.session import Session
-from ..model.canopy import CanopyFileError
-from ..model.jump import ACTIONS as JUMP_ACTIONS
-from ..model.scenario import ScenarioFileError, load_scenario
+from ..model import ACTIONS as JUMP_ACTIONS, CanopyFileError, ScenarioFileError, load_scenario
 from .diagnostics import simulator_status
 from .frame_outputs import LATCHED_WORDS, FrameOutputs
 from .log_limits import CauseLog

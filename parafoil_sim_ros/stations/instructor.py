@@ -32,8 +32,7 @@ from std_srvs.srv import SetBool, Trigger
 from ..common.cli import draw, terminal_main
 from ..core.conditions import NO_MALFUNCTION, NO_TURBULENCE
 from ..core.landing import LandingReport
-from ..model.malfunctions import KINDS
-from ..model.wind import W20_KT
+from ..model import KINDS, W20_KT
 
 NODE_NAME = "parafoil_sim"
 CONDITIONS = ("wind_enu_mps", "turbulence", "malfunction")

@@ -42,7 +42,7 @@ from pydantic import Field
 
 from ..common.cli import parse_own_args
 from ..common.plain_data import csv_cell, json_text
-from ..model.files import FileSection, Integer, Number, read_text, validate, yaml_mapping
+from ..model import FileSection, Integer, Number, read_text, validate, yaml_mapping
 
 RUN_COLUMNS = ["run", "landed", "touchdown_east_m", "touchdown_north_m", "vertical_speed_mps",
                "horizontal_speed_mps", "flight_time_s", "steps"]
@@ -91,7 +91,7 @@ class Sweep:
         self.path = path
         self.runs, self.seed, self.turbulence_seed = keys.runs, keys.seed, keys.turbulence_seed
         self.scenario_path = (path.parent / keys.scenario).resolve()
-        from ..model.scenario import ScenarioFileError
+        from ..model import ScenarioFileError
         try:
             self.base = yaml_mapping(read_text(self.scenario_path, "scenario file", ScenarioFileError),
                                      self.scenario_path, ScenarioFileError)
@@ -162,8 +162,7 @@ def fly_run(run, text, canopies):
     canopies the sweep read once (drawn_scenarios): each run's file would parse them again, a sixth of
     a run's time."""
     from ..core.session import run_scenario
-    from ..model.scenario import parse_scenario
-    from ..model.simulator import SimulationStopped
+    from ..model import SimulationStopped, parse_scenario
 
     scenario = parse_scenario(text, f"run {run}", **canopies)
     try:
@@ -304,7 +303,7 @@ def drawn_scenarios(sweep):
     will read it, and the canopies, read once (parse_scenario's canopy and reserve_canopy: every run
     names the same files, since `set` is the same for all and `vary` draws numbers): a draw that makes
     any run invalid is named before anything is written or flown."""
-    from ..model.scenario import ScenarioFileError, parse_scenario
+    from ..model import ScenarioFileError, parse_scenario
     jobs, varied = [], []
     canopies = {}
     for run in range(sweep.runs):
@@ -361,8 +360,7 @@ def main(argv=None):
         print(f"parafoil-sim-batch: --scheduler-wait must be a finite number of seconds > 0, got {args.scheduler_wait}",
               file=sys.stderr)
         return 2
-    from ..model.canopy import CanopyFileError
-    from ..model.scenario import ScenarioFileError
+    from ..model import CanopyFileError, ScenarioFileError
     try:
         summary = run_sweep(args.sweep, args.out, args.workers, args.scheduler, scheduler_wait_s=args.scheduler_wait)
     except (SweepFileError, ScenarioFileError, CanopyFileError, SchedulerError) as error:

@@ -41,16 +41,10 @@ import numpy as np
 import yaml
 
 from ..common.cli import parse_own_args
-from ..model.aerodynamics import DERIVATIVES, ROUND, aero_parameters, canopy_angle_of_attack, stall_angle
-from ..model.canopy import CanopyFileError, load_canopy
-from ..model.compiled import compiled
-from ..model.equations_of_motion import canopy_generalized_loads, state_derivative, step_inputs
-from ..model.mass_properties import body_to_canopy, system_mass_properties
-from ..model.rotation import dcm_body_to_ned, quaternion_from_euler
-from ..model.simulator import trim_glide
-from ..model.stability_derivatives import angle_rate_row, moment_reference_from_cg
-from ..model.toggles import TogglePositions, deflections
-from ..model.wind import WindStep
+from ..model import (DERIVATIVES, ROUND, CanopyFileError, TogglePositions, WindStep, aero_parameters, angle_rate_row,
+                     body_to_canopy, canopy_angle_of_attack, canopy_generalized_loads, compiled, dcm_body_to_ned,
+                     deflections, load_canopy, moment_reference_from_cg, quaternion_from_euler, stall_angle,
+                     state_derivative, step_inputs, system_mass_properties, trim_glide)
 
 # Keys of an aerodynamics section that are geometry or switches, not coefficients of the loads (the
 # loads are not linear in them: the brakes' incidence turns the angle the polar is read at).

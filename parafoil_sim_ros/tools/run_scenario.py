@@ -8,9 +8,7 @@ from ..common.cli import parse_own_args
 from ..common.plain_data import json_text
 from ..core.flight_log import columns, plot_flight, write_csv
 from ..core.session import landing_summary, run_scenario
-from ..model.canopy import CanopyFileError
-from ..model.scenario import ScenarioFileError, load_scenario
-from ..model.simulator import SimulationStopped
+from ..model import CanopyFileError, ScenarioFileError, SimulationStopped, load_scenario
 
 
 def summary(scenario, flight, wall_s):

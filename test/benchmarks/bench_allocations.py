@@ -34,8 +34,7 @@ def counted():
     from numba import njit
     from numba.core.runtime import rtsys
 
-    from parafoil_sim_ros.model.equations_of_motion import state_derivative, step_inputs
-    from parafoil_sim_ros.model.scenario import load_scenario
+    from parafoil_sim_ros.model import build_simulator, load_scenario, state_derivative, step_inputs
 
     def allocations(run, repeats):
         before = rtsys.get_allocation_stats().alloc
@@ -44,7 +43,7 @@ def counted():
 
     allocate = njit(error_model="numpy")(allocate_vectors)
     scenario = load_scenario(CONFIG / "scenarios" / "asymmetric.yaml")
-    simulator = scenario.build_simulator()
+    simulator = build_simulator(scenario)
     simulator.step(0.1, 0.1)
     inputs = step_inputs(simulator.mass_props, 1.2, np.zeros(3), 0.1, 0.05)
     x = simulator.x.copy()

@@ -11,8 +11,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import percentiles_us, write_results  # noqa: E402
 
+from parafoil_sim_ros.model import build_simulator  # noqa: E402
 from parafoil_sim_ros.core.session import run_scenario  # noqa: E402
-from parafoil_sim_ros.model.scenario import load_scenario  # noqa: E402
+from parafoil_sim_ros.model.files.scenario import load_scenario  # noqa: E402
 
 CONFIG = Path(__file__).resolve().parents[2] / "config"
 REPEATS = 5
@@ -24,7 +25,7 @@ BLOCKS = 5
 def step_costs(scenario, n_steps):
     """Per-step cost over n_steps in BLOCKS blocks: the percentiles of all of them, and the lowest
     block p50 (this machine's load comes and goes over seconds and only ever slows a block down)."""
-    simulator = scenario.build_simulator()
+    simulator = build_simulator(scenario)
     simulator.step(0.0, 0.0)  # compiled code loaded
     blocks = []
     for block in range(BLOCKS):
@@ -43,7 +44,7 @@ def step_costs(scenario, n_steps):
 def jump_step_costs_by_phase(scenario, n_steps):
     """Per-step cost one a call (the node's way) of a jump's first n_steps, by the phase the step
     ended in: freefall, deploying (the opening), flying."""
-    simulator = scenario.build_simulator()
+    simulator = build_simulator(scenario)
     by_phase = {}
     for _ in range(n_steps):
         start = time.perf_counter_ns()
@@ -57,7 +58,7 @@ def block_step_cost_us(scenario, n_steps, block_steps=4096):
     way), hands up: best and median of BLOCKS passes over n_steps."""
     costs = []
     for _ in range(BLOCKS):
-        simulator = scenario.build_simulator()
+        simulator = build_simulator(scenario)
         simulator.step(0.0, 0.0)  # compiled code loaded
         taken, start = 0, time.perf_counter_ns()
         while taken < n_steps and simulator.touchdown is None:

@@ -43,18 +43,22 @@ REPO = HERE.parents[1]
 STEP_SCRIPT = r"""
 import json, sys, time
 import numpy as np
-from parafoil_sim_ros.model.scenario import load_scenario
+try:
+    from parafoil_sim_ros.model import build_simulator, load_scenario
+except ImportError:  # a release before the model's rooms (0.12 and older)
+    from parafoil_sim_ros.model.scenario import load_scenario
+    build_simulator = lambda scenario: scenario.build_simulator()
 out = {}
 for name in sys.argv[1:]:
     scenario = load_scenario(name)
     blocks = []
     for _ in range(5):
-        simulator = scenario.build_simulator()
+        simulator = build_simulator(scenario)
         simulator.step(0.0, 0.0)
         start = time.perf_counter()
         taken = len(simulator.advance(np.zeros((4096, 2))))
         blocks.append((time.perf_counter() - start) / taken * 1e6)
-    simulator = scenario.build_simulator()
+    simulator = build_simulator(scenario)
     simulator.step(0.0, 0.0)
     calls = []
     for block in range(5):
@@ -72,7 +76,10 @@ print(json.dumps(out))
 # start-up and output left out, best of three: the simulated seconds per wall second.
 RUN_SCRIPT = r"""
 import json, sys, time
-from parafoil_sim_ros.model.scenario import load_scenario
+try:
+    from parafoil_sim_ros.model import load_scenario
+except ImportError:  # a release before the model's rooms (0.12 and older)
+    from parafoil_sim_ros.model.scenario import load_scenario
 try:
     from parafoil_sim_ros.core.session import run_scenario
 except ImportError:  # before the tree's rooms (0.12)

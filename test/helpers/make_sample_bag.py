@@ -21,9 +21,10 @@ from rclpy.parameter import Parameter  # noqa: E402
 
 import ros_harness as rh  # noqa: E402
 from conftest import REPO  # noqa: E402
+from parafoil_sim_ros.model import build_simulator  # noqa: E402
 from parafoil_sim_ros.bags.bag_files import mcap_file, recover  # noqa: E402
 from parafoil_sim_ros.common.paths import resolve_config_path  # noqa: E402
-from parafoil_sim_ros.model.scenario import load_scenario  # noqa: E402
+from parafoil_sim_ros.model.files.scenario import load_scenario  # noqa: E402
 
 TARGET = REPO / "bags" / "sample_toggles"
 
@@ -31,7 +32,7 @@ TARGET = REPO / "bags" / "sample_toggles"
 def main():
     # The compiled model cached on disk first: a node that compiles it as it steps records too little
     # flight in the script's seconds (a bag of 1 s, seen after a change to the model).
-    load_scenario(resolve_config_path("scenarios/default.yaml")).build_simulator().step(0.0, 0.0)
+    build_simulator(load_scenario(resolve_config_path("scenarios/default.yaml"))).step(0.0, 0.0)
     rclpy.init()
     visualiser = rh.Visualiser("sample_maker")
     with tempfile.TemporaryDirectory() as tmp:

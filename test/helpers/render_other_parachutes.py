@@ -17,10 +17,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from parafoil_sim_ros.core.flight_log import columns, plot_flight, read_csv  # noqa: E402
 from parafoil_sim_ros.core.session import run_scenario  # noqa: E402
-from parafoil_sim_ros.model.canopy import load_canopy  # noqa: E402
-from parafoil_sim_ros.model.observation import Flight  # noqa: E402
-from parafoil_sim_ros.model.scenario import load_scenario  # noqa: E402
-from parafoil_sim_ros.model.simulator import ParafoilSimulator  # noqa: E402
+from parafoil_sim_ros.model.files.canopy import load_canopy  # noqa: E402
+from parafoil_sim_ros.model.executive.observation import Flight  # noqa: E402
+from parafoil_sim_ros.model.files.scenario import load_scenario  # noqa: E402
+from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 CONFIG, IMAGES = REPO / "config", REPO / "docs" / "images"

@@ -52,12 +52,9 @@ the flow reattaches (the recovery a trainer teaches).
 Payload: a bluff body, drag only, F = -1/2 rho CD S |v| v at the payload's own velocity.
 """
 import math
-from collections import namedtuple
 from typing import NamedTuple
 
-
-from .canopy import Aerodynamics, RoundAerodynamics, StabilityDerivatives
-from .compiled import compiled
+from ..compiled import compiled
 from .rotation import add, cross, scale
 
 # Below this airspeed no aerodynamic force is formed: angles are undefined at zero airspeed.
@@ -66,35 +63,9 @@ MIN_AIRSPEED_MPS = 1e-6
 MIN_STALL_AIRSPEED_MPS = 0.5
 
 
-# The canopy file's aerodynamic values, flattened into one namedtuple for the compiled derivative:
-# the geometry it needs, every coefficient of every canopy type under its own name (a type's
-# absent ones are 0), the stall and the payload drag. Built from the file sections' fields, so a
-# coefficient is named in one place; `form` says which loads apply (equations_of_motion.py).
+# Which loads a canopy's AeroParameters (files/canopy.py) select (equations_of_motion.py).
 RAM_AIR, ROUND, DERIVATIVES = 0, 1, 2
 FORMS = {"ram_air": RAM_AIR, "round": ROUND, "stability_derivatives": DERIVATIVES}
-GEOMETRY_FIELDS = ("area_m2", "span_m", "chord_m", "rigging_angle_rad", "nominal_diameter_m")
-STALL_FIELDS = {"alpha_stall_rad": "alpha_stall_rad",
-                "alpha_stall_drop_full_brake_rad": "alpha_stall_drop_full_brake_rad",
-                "CD_post_stall": "CD_post_stall", "CD_post_stall_delta_s": "CD_post_stall_delta_s",
-                "Cm_post_stall": "Cm_post_stall", "Cm_post_stall_delta_s": "Cm_post_stall_delta_s"}
-PAYLOAD_FIELDS = {"payload_drag_area_m2": "drag_area_m2", "payload_drag_coefficient": "drag_coefficient"}
-COEFFICIENTS = tuple(dict.fromkeys(name for section in (Aerodynamics, StabilityDerivatives, RoundAerodynamics)
-                                   for name in section.model_fields if name not in ("coefficient_source", "form")))
-AeroParameters = namedtuple("AeroParameters", ["form", *GEOMETRY_FIELDS, *COEFFICIENTS,
-                                               "coefficients_hold_steady_munk_moment", *STALL_FIELDS, *PAYLOAD_FIELDS])
-
-
-def aero_parameters(canopy):
-    """AeroParameters of a loaded canopy file (any canopy_type)."""
-    values = {name: float(getattr(canopy.geometry, name, 0.0)) for name in GEOMETRY_FIELDS}
-    values.update({name: float(getattr(canopy.aerodynamics, name, 0.0)) for name in COEFFICIENTS})
-    values["form"] = FORMS[getattr(canopy.aerodynamics, "form", canopy.canopy_type)]
-    # A round canopy's coefficients come from steady descent and wind tunnels: steady flow.
-    values["coefficients_hold_steady_munk_moment"] = (
-        getattr(canopy.aerodynamics, "coefficient_source", "steady_flow") == "steady_flow")
-    values.update({name: float(getattr(canopy.stall, key, 0.0)) for name, key in STALL_FIELDS.items()})
-    values.update({name: float(getattr(canopy.payload, key)) for name, key in PAYLOAD_FIELDS.items()})
-    return AeroParameters(**values)
 
 
 class StallState(NamedTuple):

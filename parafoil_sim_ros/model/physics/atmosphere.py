@@ -10,7 +10,7 @@ Two laws, chosen by name (scenario key ``atmosphere``):
 import math
 from dataclasses import dataclass
 
-from .compiled import compiled
+from ..compiled import compiled
 
 T0_K = 288.15
 P0_PA = 101325.0

@@ -36,7 +36,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .compiled import compiled
+from ..compiled import compiled
 from .layout import Field, Layout
 from .rotation import add, scale, sub
 

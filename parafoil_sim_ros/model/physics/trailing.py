@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from .compiled import compiled
+from ..compiled import compiled
 from .layout import Field, Layout
 from .rotation import dot
 

@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 
-from .atmosphere import AirState, air_values, atmosphere_law
-from .integrator import CLASSIC_RK4
-from .wind import WindField
+from ..files.scenario import DEFAULT_STEP_S
+from ..physics.atmosphere import AirState, air_values, atmosphere_law
+from ..physics.integrator import CLASSIC_RK4
+from ..physics.wind import WindField
 
-DEFAULT_STEP_S = 0.01
 MAX_STEP_S = 0.1
 
 

@@ -11,7 +11,7 @@ from typing import Annotated
 import yaml
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, ValidationError
 
-from ..common import input_limits
+from ...common import input_limits
 
 # A finite real number: ints are accepted, strings and booleans are not.
 Number = Annotated[float, Strict()]

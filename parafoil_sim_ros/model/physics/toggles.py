@@ -18,7 +18,7 @@ Montalvo & Costello 2015: T 2.0 s, 16 cm/s of 68 cm travel).
 import math
 from dataclasses import dataclass
 
-from .compiled import compiled
+from ..compiled import compiled
 
 
 def check_toggle(name, value):

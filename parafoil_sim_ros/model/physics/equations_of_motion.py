@@ -47,9 +47,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..compiled import compiled
 from .aerodynamics import DERIVATIVES, ROUND, air_angles, canopy_air_velocity, canopy_loads, payload_loads
 from .atmosphere import G0_MPS2
-from .compiled import compiled
 from .rotation import (add, cross, dcm_body_to_ned, dcm_rows, dot, matvec, matvec_into, matvec_transposed,
                        quaternion_rate, scale, sub)
 from .round_canopy import round_canopy_loads

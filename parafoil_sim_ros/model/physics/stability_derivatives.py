@@ -33,9 +33,9 @@ import math
 
 import numpy as np
 
+from ..compiled import compiled
 from .aerodynamics import (MIN_AIRSPEED_MPS, air_angles, canopy_axis_rates, canopy_moment_to_body, lift_direction,
                            separated_blend, stall_angle, wind_axes_force)
-from .compiled import compiled
 from .rotation import add, cross, dot, matvec_into, scale
 
 

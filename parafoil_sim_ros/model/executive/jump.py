@@ -43,54 +43,31 @@ descends faster than AAD_DESCENT_MPS, with no canopy open over the jumper and th
 way to line stretch.
 """
 import math
-from dataclasses import dataclass, replace
-from typing import Optional
+from dataclasses import replace
 
 import numpy as np
 
-from .atmosphere import G0_MPS2, air_values
-from .compiled import compiled
-from .integrator import ButcherTable, combined_stages_into, stage_input
-from .malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
+from ..compiled import compiled
+from ..files.scenario import ACTIONS
+from ..physics.atmosphere import G0_MPS2, air_values
+from ..physics.integrator import ButcherTable, combined_stages_into, stage_input
+from ..physics.malfunctions import MODELS, PILOT_CHUTE_IN_TOW_DRAG_AREA_M2, Malfunction
+from ..physics.rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler
+from ..physics.state import OMEGA, QUATERNION, VELOCITY
+from ..physics.toggles import TogglePositions, deflections
+from ..physics.trailing import (ATTITUDE_PITCH, ATTITUDE_ROLL, TARGET_LEVEL, TARGET_LINES, attitude_at, body_rates_frd,
+                                lines_along_relative_wind, settle)
+from ..physics.wind import KEPT_WIND_WIDTH, WIND_TURBULENT, advance_wind, keep_wind_step, wind_at
 from .observation import DEPLOYING, FREEFALL, ROW_AIRSPEED, ROW_WIDTH, StepBlock, Touchdown, point_mass_row
 from .opening import Opening, WingTrim, advance_opening, opening_row
-from .rotation import dcm_body_to_ned, euler_from_quaternion, quaternion_from_euler
 from .simulator import EVENT_DUE, NOISE_USED, RAN, TOUCHED_DOWN, ActionRefused, Simulator, load_factor
-from .state import OMEGA, QUATERNION, VELOCITY
-from .toggles import TogglePositions, deflections
-from .trailing import (ATTITUDE_PITCH, ATTITUDE_ROLL, TARGET_LEVEL, TARGET_LINES, attitude_at, body_rates_frd,
-                       lines_along_relative_wind, settle)
-from .wind import KEPT_WIND_WIDTH, WIND_TURBULENT, advance_wind, keep_wind_step, wind_at
 
 AAD_DESCENT_MPS = 35.0   # Cypres 2 Expert: fires below its altitude when descending faster than 35 m/s
 # The pilot chute fills over about 8 of its diameters of travel (0.9 m at 50 m/s): an assumption, of
 # the order of the filling distances of solid canopies in Knacke (1992, ch. 6).
 PILOT_CHUTE_FILL_S = 0.15
-ACTIONS = ("deploy", "cutaway", "deploy_reserve")
 # A canopy's stage: packed -> deploying -> open (-> released, the main after a cutaway).
 PACKED, ON_ITS_WAY, OPEN, RELEASED = "packed", "deploying", "open", "released"
-
-
-@dataclass(frozen=True)
-class MalfunctionSettings:
-    kind: str
-    side: str = "right"
-    seed: int = 0      # draws its course (malfunctions.Malfunction.begin)
-
-
-@dataclass(frozen=True)
-class JumpSettings:
-    """A scenario's ``jump`` section (module docstring)."""
-
-    exit_airspeed_mps: float
-    deploy_altitude_m: Optional[float] = None   # none: the jumper deploys on a deploy action
-    freefall_drag_area_m2: float = 0.45
-    line_stretch_s: float = 1.0
-    inflation_s: float = 3.0
-    malfunction: Optional[MalfunctionSettings] = None
-    reserve_line_stretch_s: float = 0.5
-    reserve_inflation_s: float = 2.0
-    aad_altitude_m: Optional[float] = 225.0     # none: no AAD
 
 
 class JumpSimulator(Simulator):

@@ -10,14 +10,14 @@ from typing import Optional
 
 import numpy as np
 
-from .aerodynamics import air_angles
-from .atmosphere import air_values
-from .compiled import compiled
-from .layout import Field, Layout
-from .rotation import dcm_rows, dot, euler_from_quaternion, matvec, matvec_transposed, sub
-from .state import OMEGA, POSITION, QUATERNION, STATE, VELOCITY
-from .toggles import TogglePositions
-from .wind import wind_at
+from ..compiled import compiled
+from ..physics.aerodynamics import air_angles
+from ..physics.atmosphere import air_values
+from ..physics.layout import Field, Layout
+from ..physics.rotation import dcm_rows, dot, euler_from_quaternion, matvec, matvec_transposed, sub
+from ..physics.state import OMEGA, POSITION, QUATERNION, STATE, VELOCITY
+from ..physics.toggles import TogglePositions
+from ..physics.wind import wind_at
 
 # The phases of a run before it lands (jump.py has the first two).
 FREEFALL, DEPLOYING, FLYING = "freefall", "deploying", "flying"

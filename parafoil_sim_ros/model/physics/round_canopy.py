@@ -38,8 +38,8 @@ import math
 
 import numpy as np
 
+from ..compiled import compiled
 from .aerodynamics import MIN_AIRSPEED_MPS
-from .compiled import compiled
 from .rotation import add, cross, scale, sub
 
 

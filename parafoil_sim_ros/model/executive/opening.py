@@ -51,16 +51,16 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .atmosphere import G0_MPS2, air_values
-from .compiled import compiled
-from .layout import Field, Layout
-from .integrator import ButcherTable, combined_stages_into, stage_input
+from ..compiled import compiled
+from ..physics.atmosphere import G0_MPS2, air_values
+from ..physics.integrator import ButcherTable, combined_stages_into, stage_input
+from ..physics.layout import Field, Layout
+from ..physics.rotation import cross, dcm_rows, dot, matvec, matvec_transposed, quaternion_from_euler, scale, sub
+from ..physics.trailing import (ATTITUDE_PITCH, ATTITUDE_ROLL, ATTITUDE_TARGET, ATTITUDE_WIDTH, TARGET_NONE,
+                                TARGET_OPENING, body_rates_frd, settle, trailing_angles)
+from ..physics.wind import WIND_SNAPSHOT, WIND_TURBULENT, advance_wind, restore_wind, save_wind, wind_at
 from .observation import ROW_AIRSPEED, point_mass_row
-from .rotation import cross, dcm_rows, dot, matvec, matvec_transposed, quaternion_from_euler, scale, sub
 from .simulator import EVENT_DUE, NOISE_USED, RAN, TOUCHED_DOWN, load_factor, trim_glide
-from .trailing import (ATTITUDE_PITCH, ATTITUDE_ROLL, ATTITUDE_TARGET, ATTITUDE_WIDTH, TARGET_NONE, TARGET_OPENING,
-                       body_rates_frd, settle, trailing_angles)
-from .wind import WIND_SNAPSHOT, WIND_TURBULENT, advance_wind, restore_wind, save_wind, wind_at
 
 HANDOVER_ATTACHED = 0.95   # attached share of the flow at which the wing model takes over
 # The fill follows x^2 up to this x, then eases (a choice): the last 0.19 of the area fills over 0.21

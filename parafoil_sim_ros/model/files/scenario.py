@@ -24,7 +24,6 @@ Keys (YAML; every vector in REP-103 ENU, every angle as named):
         # aad_altitude_m (225; null: no AAD)
     events: [[12.5, deploy]]             # optional [t_s, deploy | cutaway | deploy_reserve] (with jump)
 """
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal, Optional
@@ -32,13 +31,34 @@ from typing import Annotated, Literal, Optional
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
+from ..physics.malfunctions import KINDS, SIDES
+from ..physics.wind import W20_KT
 from .canopy import CanopyFileError, load_canopy, symmetric_positive_semidefinite
-from .files import FileSection, Integer, Number, Vector3, bounded, read_text, validate, yaml_mapping
-from .jump import ACTIONS, JumpSettings, JumpSimulator, MalfunctionSettings
-from .malfunctions import KINDS, SIDES
-from .environment import DEFAULT_STEP_S, Environment
-from .simulator import ParafoilSimulator
-from .wind import W20_KT, DrydenTurbulence, WindField, WindShear
+from .sections import FileSection, Integer, Number, Vector3, bounded, read_text, validate, yaml_mapping
+
+
+DEFAULT_STEP_S = 0.01
+ACTIONS = ("deploy", "cutaway", "deploy_reserve")  # a jumper's actions (executive/jump.py)
+@dataclass(frozen=True)
+class MalfunctionSettings:
+    kind: str
+    side: str = "right"
+    seed: int = 0      # draws its course (malfunctions.Malfunction.begin)
+
+
+@dataclass(frozen=True)
+class JumpSettings:
+    """A scenario's ``jump`` section (executive/jump.py's docstring says what each does)."""
+
+    exit_airspeed_mps: float
+    deploy_altitude_m: Optional[float] = None   # none: the jumper deploys on a deploy action
+    freefall_drag_area_m2: float = 0.45
+    line_stretch_s: float = 1.0
+    inflation_s: float = 3.0
+    malfunction: Optional[MalfunctionSettings] = None
+    reserve_line_stretch_s: float = 0.5
+    reserve_inflation_s: float = 2.0
+    aad_altitude_m: Optional[float] = 225.0     # none: no AAD
 
 
 # A run keeps every step (observation.Flight, about 0.6 kB a step), so a scenario that never lands
@@ -88,30 +108,6 @@ class Scenario:
     jump: Optional[JumpSettings] = None                 # start at the aircraft door (jump.py)
     events: tuple = ()                                  # ((t_s, what), ...) in time order
     reserve_canopy: object = None                       # the jump's reserve (a Canopy), if it has one
-
-    def build_simulator(self):
-        """A fresh ParafoilSimulator in the scenario's initial state (turbulence re-seeded), or a
-        JumpSimulator of its main and reserve canopies in one wind."""
-        e, n, u = self.wind_enu_mps
-        release = self.initial_velocity_enu_mps
-        shear = WindShear(**self.wind_shear) if self.wind_shear else None
-        turbulence = (DrydenTurbulence(self.turbulence["intensity"], self.turbulence.get("seed", 0))
-                      if self.turbulence else None)
-        environment = Environment(self.atmosphere, WindField([n, e, -u], shear, turbulence), self.ground_elevation_m,
-                                  self.dt_s)
-
-        def canopy_simulator(canopy):
-            return ParafoilSimulator(
-                canopy, self.payload_mass_kg, payload_inertia_kgm2=self.payload_inertia_kgm2,
-                altitude_m=self.altitude_m,
-                heading_rad=math.radians(self.heading_deg), north_m=self.north_m, east_m=self.east_m,
-                environment=environment,
-                initial_velocity_ned_mps=None if release is None else [release[1], release[0], -release[2]])
-
-        if self.jump is None:
-            return canopy_simulator(self.canopy)
-        reserve = None if self.reserve_canopy is None else canopy_simulator(self.reserve_canopy)
-        return JumpSimulator(canopy_simulator(self.canopy), self.jump, reserve)
 
 
 class Initial(FileSection):

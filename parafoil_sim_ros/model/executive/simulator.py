@@ -25,26 +25,26 @@ import math
 
 import numpy as np
 
-from .compiled import compiled
-
-from .aerodynamics import (ATTACHED, ROUND, AeroParameters, StallState, aero_parameters, canopy_angle_of_attack,
-                           payload_loads, stall_law, stall_step)
-from .atmosphere import G0_MPS2, air_values
+from ..compiled import compiled
+from ..files.canopy import AeroParameters, aero_parameters
+from ..physics.aerodynamics import (ATTACHED, ROUND, StallState, canopy_angle_of_attack, payload_loads, stall_law,
+                                    stall_step)
+from ..physics.atmosphere import G0_MPS2, air_values
+from ..physics.equations_of_motion import (StepInputs, air_data, form_generalized_mass, generalized_mass, point_wind,
+                                           state_derivative, step_inputs)
+from ..physics.integrator import ButcherTable, propagate_into
+from ..physics.layout import Field, Layout
+from ..physics.mass_properties import MassProperties, system_mass_properties
+from ..physics.rotation import (add, cross, dcm_body_to_ned, dcm_rows, dot, heading_of, matvec, matvec_transposed,
+                                point_down_m, quaternion_from_euler, sub)
+from ..physics.state import MOTION, OMEGA, QUATERNION, VELOCITY, make_state
+from ..physics.toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
+from ..physics.wind import WIND_TURBULENT, advance_wind
 from .environment import Environment
-from .equations_of_motion import (StepInputs, air_data, form_generalized_mass, generalized_mass, point_wind,
-                                  state_derivative, step_inputs)
-from .integrator import ButcherTable, propagate_into
-from .layout import Field, Layout
-from .mass_properties import MassProperties, system_mass_properties
 from .observation import (FLYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA, ROW_INFLATED_SHARE, ROW_JUMPER_FROM_CG,
-                          ROW_LOAD_FACTOR, ROW_PRESSURE, ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE,
-                          ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_V_AIR, ROW_VELOCITY_NED, ROW_WIDTH, ROW_WIND, ROW_X,
-                          Observation, StepBlock, Touchdown)
-from .rotation import (add, cross, dcm_body_to_ned, dcm_rows, dot, heading_of, matvec, matvec_transposed, point_down_m,
-                       quaternion_from_euler, sub)
-from .state import MOTION, OMEGA, QUATERNION, VELOCITY, make_state
-from .toggles import BRAKE_MAPPINGS, TogglePositions, check_toggle, deflection_values, follow_commands
-from .wind import WIND_TURBULENT, advance_wind
+                          ROW_LOAD_FACTOR, ROW_PRESSURE, ROW_RHO, ROW_STALL_FRACTION, ROW_TEMPERATURE, ROW_TOGGLE_LEFT,
+                          ROW_TOGGLE_RIGHT, ROW_V_AIR, ROW_VELOCITY_NED, ROW_WIDTH, ROW_WIND, ROW_X, Observation,
+                          StepBlock, Touchdown)
 
 # The generalized mass is re-inverted when rho has changed by more than this fraction since the
 # last inversion (about every metre of altitude in the ISA): apparent mass tracks rho to 1e-4.

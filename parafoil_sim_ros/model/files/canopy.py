@@ -3,7 +3,7 @@
 A canopy file is YAML with the sections below; every key carries its unit in its name, and
 every vector is in the body frame (FRD: x forward, y right, z down). ``assumptions`` maps a
 dotted key to the rule used to choose it, for every value that is not published; the loader
-checks that each named key exists. Validation is files.py's: unknown keys, missing keys,
+checks that each named key exists. Validation is sections.py's: unknown keys, missing keys,
 non-finite or non-numeric values and the physical rules below are refused naming the key.
 
 ``canopy_type`` selects the kind of canopy and with it the geometry and aerodynamics sections:
@@ -13,14 +13,16 @@ Ghoreyshi et al.'s eq. (1) (stability_derivatives.py); ``round``, an axisymmetri
 retracting risers (round_canopy.py), with no stall.
 """
 import math
+from collections import namedtuple
 from pathlib import Path
 from typing import ClassVar, Literal, Optional
 
 import numpy as np
 from pydantic import PrivateAttr, field_validator, model_validator
 
-from . import froude
-from .files import FileSection, Number, Vector3, bounded, read_text, rule, validate, yaml_mapping
+from ..physics import froude
+from ..physics.aerodynamics import FORMS
+from .sections import FileSection, Number, Vector3, bounded, read_text, rule, validate, yaml_mapping
 
 POSITIVE = rule(lambda v: v > 0, "must be > 0")
 NON_NEGATIVE = rule(lambda v: v >= 0, "must be >= 0")
@@ -346,3 +348,32 @@ def load_canopy(path):
     """Read and validate a canopy file."""
     path = Path(path)
     return parse_canopy(read_text(path, "canopy file", CanopyFileError), str(path), path.parent)
+
+
+# The canopy file's aerodynamic values as the physics takes them, flattened into one namedtuple for the
+# compiled derivative: the geometry it needs, every coefficient of every canopy type under its own name
+# (a type's absent ones are 0), the stall and the payload drag. Built from the file sections' fields,
+# so a coefficient is named in one place; `form` says which loads apply (physics/aerodynamics.FORMS).
+GEOMETRY_FIELDS = ("area_m2", "span_m", "chord_m", "rigging_angle_rad", "nominal_diameter_m")
+STALL_FIELDS = {"alpha_stall_rad": "alpha_stall_rad",
+                "alpha_stall_drop_full_brake_rad": "alpha_stall_drop_full_brake_rad",
+                "CD_post_stall": "CD_post_stall", "CD_post_stall_delta_s": "CD_post_stall_delta_s",
+                "Cm_post_stall": "Cm_post_stall", "Cm_post_stall_delta_s": "Cm_post_stall_delta_s"}
+PAYLOAD_FIELDS = {"payload_drag_area_m2": "drag_area_m2", "payload_drag_coefficient": "drag_coefficient"}
+COEFFICIENTS = tuple(dict.fromkeys(name for section in (Aerodynamics, StabilityDerivatives, RoundAerodynamics)
+                                   for name in section.model_fields if name not in ("coefficient_source", "form")))
+AeroParameters = namedtuple("AeroParameters", ["form", *GEOMETRY_FIELDS, *COEFFICIENTS,
+                                               "coefficients_hold_steady_munk_moment", *STALL_FIELDS, *PAYLOAD_FIELDS])
+
+
+def aero_parameters(canopy):
+    """AeroParameters of a loaded canopy file (any canopy_type)."""
+    values = {name: float(getattr(canopy.geometry, name, 0.0)) for name in GEOMETRY_FIELDS}
+    values.update({name: float(getattr(canopy.aerodynamics, name, 0.0)) for name in COEFFICIENTS})
+    values["form"] = FORMS[getattr(canopy.aerodynamics, "form", canopy.canopy_type)]
+    # A round canopy's coefficients come from steady descent and wind tunnels: steady flow.
+    values["coefficients_hold_steady_munk_moment"] = (
+        getattr(canopy.aerodynamics, "coefficient_source", "steady_flow") == "steady_flow")
+    values.update({name: float(getattr(canopy.stall, key, 0.0)) for name, key in STALL_FIELDS.items()})
+    values.update({name: float(getattr(canopy.payload, key)) for name, key in PAYLOAD_FIELDS.items()})
+    return AeroParameters(**values)

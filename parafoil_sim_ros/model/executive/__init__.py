@@ -1,0 +1,1 @@
+"""What steps a run (model/__init__.py lists the rooms)."""

@@ -1,0 +1,1 @@
+"""The equations (model/__init__.py lists the rooms)."""
