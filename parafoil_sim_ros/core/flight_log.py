@@ -66,7 +66,7 @@ TEXT_COLUMNS = ["phase", "canopy", "malfunction"]
 
 def table(flight):
     """(numbers (n, len(COLUMNS)) in ENU / FLU, words (n, len(TEXT_COLUMNS))) of a Flight
-    (model.observation)."""
+    (model/executive/observation.py)."""
     state = enu_states(flight.t_s, flight.rows)
     numbers = np.column_stack([column.values(flight, state) for column in NUMBER_COLUMNS])
     words = np.column_stack((np.where(flight.landed, "landed", flight.phase), flight.canopy, flight.malfunction))

@@ -74,7 +74,7 @@ class EnuState:
 
     Position and velocity are the jumper's (the payload's c.g.: base_link), the one point that exists
     in every phase and is continuous across them; under a canopy the system's c.g. is above it
-    (model.mass_properties). position_enu_m is relative to ``origin_enu_m`` (the map frame origin).
+    (model/physics/mass_properties.py). position_enu_m is relative to ``origin_enu_m`` (the map frame origin).
     """
 
     t_s: float
@@ -111,7 +111,7 @@ ENU_FIELDS = tuple(ENU[name] for name in ENU.names())  # in EnuState's order aft
 
 @compiled
 def enu_table(rows, origin_enu_m):
-    """Steps' rows (model.observation ROW_*, shape (n, ROW_WIDTH)) in REP-103 frames, (n, ENU_WIDTH):
+    """Steps' rows (model/executive/observation.py ROW_*, shape (n, ROW_WIDTH)) in REP-103 frames, (n, ENU_WIDTH):
     the jumper's position and velocity (EnuState), r = ROW_JUMPER_FROM_CG from the c.g.: p + C r and
     v + omega x r."""
     table = np.empty((rows.shape[0], ENU_WIDTH))
@@ -135,14 +135,14 @@ def enu_table(rows, origin_enu_m):
 
 
 def enu_states(t_s, rows, origin_enu_m=(0.0, 0.0, 0.0)):
-    """EnuState of steps' rows (model.observation ROW_*), shape (n, ROW_WIDTH), at run times t_s
+    """EnuState of steps' rows (model/executive/observation.py ROW_*), shape (n, ROW_WIDTH), at run times t_s
     (each field with a leading axis of n)."""
     table = enu_table(rows, np.asarray(origin_enu_m, dtype=float))
     return EnuState(t_s, *[table[:, at] for at in ENU_FIELDS])
 
 
 def enu_state(observation, origin_enu_m=(0.0, 0.0, 0.0)):
-    """EnuState of one model Observation (parafoil_sim_ros.model.observation.Observation)."""
+    """EnuState of one model Observation (model/executive/observation.py)."""
     out = enu_table(observation.row()[None, :], np.asarray(origin_enu_m, dtype=float))[0]
     values = out.tolist()  # a float of each scalar at once; the vectors as arrays
     return EnuState(observation.t_s, *[out[at] if isinstance(at, slice) else values[at] for at in ENU_FIELDS])

@@ -48,7 +48,7 @@ class Frame:
 
     clock_ns: int
     run_index: int
-    observation: object  # model.simulator.Observation
+    observation: object  # model/executive/observation.Observation
     phase: str
     events: tuple = ()
 
@@ -180,7 +180,7 @@ class Session:
         """Take up to max_steps model steps (the headless runner's blocks; the live node takes one)
         with the commands in force: a schedule's by run time, else the latest received, so more
         than one only with a schedule. A block ends before a scenario event is due, and where the
-        model ends it (model.observation.StepBlock). Returns the block; self.frame is its last
+        model ends it (model/executive/observation.py StepBlock). Returns the block; self.frame is its last
         step's Frame, with the events since the last frame."""
         self._apply_scenario_events()
         steps = self._steps_before_next_event(max_steps) if self.schedule is not None else 1
