@@ -6,7 +6,7 @@ import sys
 import numpy as np
 
 from ..common.cli import parse_own_args
-from ..core.flight_log import plot_flight
+from .figure import plot_flight
 from ..model import atmosphere_by_name
 from .bag_files import messages_of, setup_of
 from .recorded_setup import recorded_scenario

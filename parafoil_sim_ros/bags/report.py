@@ -15,7 +15,7 @@ from dataclasses import asdict
 import numpy as np
 
 from ..common.cli import parse_own_args
-from ..core.flight_log import stages
+from .figure import stages
 from ..core.landing import LandingReport
 from .bag_files import PARAMETER_EVENTS_TOPIC, BagDamaged, messages_of, setup_of
 from .plot import bag_columns

@@ -28,7 +28,7 @@ from geometry_msgs.msg import Vector3Stamped
 
 from msg_adapters.state import compass_heading_deg, ground_velocity_enu
 
-from ..common.cli import draw, terminal_main
+from .terminal import draw, terminal_main
 from ..core.frames import euler_from_quaternion
 
 JOY_FRAME = "joy"  # joy_node's default frame_id

@@ -29,7 +29,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
-from ..common.cli import draw, terminal_main
+from .terminal import draw, terminal_main
 from ..core.conditions import NO_MALFUNCTION, NO_TURBULENCE
 from ..core.landing import LandingReport
 from ..model import KINDS, W20_KT

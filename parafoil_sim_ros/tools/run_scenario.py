@@ -6,7 +6,8 @@ import time
 
 from ..common.cli import parse_own_args
 from ..common.plain_data import json_text
-from ..core.flight_log import columns, plot_flight, write_csv
+from ..bags.figure import plot_flight
+from ..core.flight_log import columns, write_csv
 from ..core.session import landing_summary, run_scenario
 from ..model import CanopyFileError, ScenarioFileError, SimulationStopped, load_scenario
 

@@ -15,7 +15,8 @@ import yaml
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from parafoil_sim_ros.core.flight_log import columns, plot_flight, read_csv  # noqa: E402
+from parafoil_sim_ros.bags.figure import plot_flight  # noqa: E402
+from parafoil_sim_ros.core.flight_log import columns, read_csv  # noqa: E402
 from parafoil_sim_ros.core.session import run_scenario  # noqa: E402
 from parafoil_sim_ros.model.files.canopy import load_canopy  # noqa: E402
 from parafoil_sim_ros.model.executive.observation import Flight  # noqa: E402
