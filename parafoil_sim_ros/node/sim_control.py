@@ -16,7 +16,7 @@ Entities: ``jumper`` (the payload) and the canopy overhead (``main`` or ``reserv
 poses in ``map`` (REP-103), their velocities the rigid body's at each point, v + omega x r, in ``map``
 (the acceleration is left at zero).
 """
-import time
+from typing import Protocol
 
 import numpy as np
 from geometry_msgs.msg import Point, Pose, Quaternion, Twist, Vector3
@@ -45,12 +45,24 @@ def result(code=Result.RESULT_OK, message=""):
     return Result(result=code, error_message=message)
 
 
-class SimulationControl:
-    """Serves simulation_interfaces on ``node`` (sim_node.py's ParafoilSimNode), which keeps the run core,
-    the pacer and the outputs; ``run_action_steps`` is called by the node's tick while paused."""
+class ControlledRun(Protocol):
+    """All simulation_interfaces may do to the run (sim_node.py's ParafoilSimNode provides it)."""
 
-    def __init__(self, node):
-        self.node = node
+    @property
+    def paused(self) -> bool: ...
+    def set_paused(self, paused): ...
+    def start_new_run(self): ...
+    def step_once(self): ...              # one step, published and recorded as the timer's are
+    def restart_pacing(self): ...         # the pace counts from now (a simulate_steps goal starts)
+    def entity_parts(self): ...           # {name: (EnuState of the jumper, offset FLU [m], stamp [ns])}
+
+
+class SimulationControl:
+    """Serves simulation_interfaces on the rclpy ``node`` for ``run`` (a ControlledRun);
+    ``run_action_steps`` is called by the node's tick while paused."""
+
+    def __init__(self, node, run):
+        self.run = run
         self.stopped = False
         self._goal = None  # (goal handle, steps left, Future of its result) of the running SimulateSteps
         for srv_type, name, callback in (
@@ -72,9 +84,9 @@ class SimulationControl:
 
     @property
     def state(self):
-        if self.stopped and self.node.session.paused:
+        if self.stopped and self.run.paused:
             return SimulationState.STATE_STOPPED
-        return SimulationState.STATE_PAUSED if self.node.session.paused else SimulationState.STATE_PLAYING
+        return SimulationState.STATE_PAUSED if self.run.paused else SimulationState.STATE_PLAYING
 
     # -- state -----------------------------------------------------------------------------------
     def _on_get_features(self, _request, response):
@@ -92,13 +104,13 @@ class SimulationControl:
         if target == self.state:
             response.result = result(SetSimulationState.Response.ALREADY_IN_TARGET_STATE, "already in that state")
         elif target == SimulationState.STATE_STOPPED:
-            self.node.set_paused(True)
-            self.node.start_new_run()
+            self.run.set_paused(True)
+            self.run.start_new_run()
             self.stopped = True
             response.result = result()
         elif target in (SimulationState.STATE_PLAYING, SimulationState.STATE_PAUSED):
             self.stopped = False
-            self.node.set_paused(target == SimulationState.STATE_PAUSED)
+            self.run.set_paused(target == SimulationState.STATE_PAUSED)
             response.result = result()
         else:
             response.result = result(Result.RESULT_FEATURE_UNSUPPORTED,
@@ -108,7 +120,7 @@ class SimulationControl:
 
     def _on_reset(self, request, response):
         if request.scope in RESETS or request.scope & ResetSimulation.Request.SCOPE_STATE:
-            self.node.start_new_run()
+            self.run.start_new_run()
             response.result = result()
         else:
             response.result = result(Result.RESULT_FEATURE_UNSUPPORTED,
@@ -117,7 +129,7 @@ class SimulationControl:
 
     # -- stepping (paused only) ------------------------------------------------------------------
     def _refusal_to_step(self):
-        if not self.node.session.paused:
+        if not self.run.paused:
             return result(Result.RESULT_INCORRECT_STATE, "stepping needs a paused simulation (set_simulation_state)")
         if self._goal is not None:
             return result(Result.RESULT_INCORRECT_STATE, "a simulate_steps goal is running")
@@ -131,7 +143,7 @@ class SimulationControl:
         if response.result.result == Result.RESULT_OK:
             self.stopped = False
             for _ in range(request.steps):
-                self.node.step_once()
+                self.run.step_once()
         return response
 
     async def _execute_simulate_steps(self, goal_handle):
@@ -143,7 +155,7 @@ class SimulationControl:
         self.stopped = False
         done = Future()
         self._goal = (goal_handle, goal_handle.request.steps, done)
-        self.node.pacer.restart(time.monotonic())
+        self.run.restart_pacing()
         return await done
 
     def run_action_steps(self, due):
@@ -153,7 +165,7 @@ class SimulationControl:
         goal_handle, left, done = self._goal
         steps = 0
         while left > 0 and steps < due and not goal_handle.is_cancel_requested:
-            self.node.step_once()
+            self.run.step_once()
             steps, left = steps + 1, left - 1
             goal_handle.publish_feedback(SimulateSteps.Feedback(
                 completed_steps=goal_handle.request.steps - left, remaining_steps=left))
@@ -181,13 +193,13 @@ class SimulationControl:
 
     # -- entities --------------------------------------------------------------------------------
     def _on_get_entities(self, request, response):
-        names = list(self.node.entity_parts())
+        names = list(self.run.entity_parts())
         response.entities = [name for name in names if request.filters.filter in name]
         response.result = result()
         return response
 
     def _on_get_entity_state(self, request, response):
-        parts = self.node.entity_parts()
+        parts = self.run.entity_parts()
         if request.entity not in parts:
             response.result = result(Result.RESULT_NOT_FOUND,
                                      f"no entity {request.entity!r}; there are {', '.join(parts)}")

@@ -146,7 +146,7 @@ class ParafoilSimNode(Node):
         self.live_view = self._open_live_view()
         self.create_service(Trigger, RESET, self._on_reset)
         self.create_service(SetBool, "pause", self._on_pause)
-        self.simulation_control = SimulationControl(self)
+        self.simulation_control = SimulationControl(self, self)
         for action in JUMP_ACTIONS:
             self.create_service(Trigger, action, lambda _request, response, action=action:
                                 self._on_jump_action(action, response))
@@ -319,6 +319,7 @@ class ParafoilSimNode(Node):
         response.message = f"run {frame.run_index} started from the scenario's initial state"
         return response
 
+    # -- the run as simulation_interfaces drive it (sim_control.ControlledRun), and reset ----------
     def start_new_run(self):
         """A new run from the scenario's initial state, in a new bag (reset, reset_simulation)."""
         self._record_toggles(self.toggles_recorded.due())  # the old run's last toggles, in its own bag
@@ -331,9 +332,16 @@ class ParafoilSimNode(Node):
         self.log.info(f"run {frame.run_index} started from the scenario's initial state")
         return frame
 
+    @property
+    def paused(self):
+        return self.session.paused
+
     def step_once(self):
         """One model step, published and recorded (simulation_interfaces' stepping while paused)."""
         self._output(self.session.step())
+
+    def restart_pacing(self):
+        self.pacer.restart(time.monotonic())
 
     def set_paused(self, paused):
         self.session.set_paused(paused)
