@@ -4,10 +4,12 @@ stability-derivative canopy turning on a console's toggle."""
 import numpy as np
 import pytest
 from geometry_msgs.msg import PoseStamped, TwistStamped
+from sensor_msgs.msg import Joy
 from visualization_msgs.msg import MarkerArray
 
 import ros_harness as rh
 from conftest import CONFIG
+from msg_adapters.state import stamp_ns
 
 pytestmark = pytest.mark.usefixtures("ros")
 
@@ -44,9 +46,14 @@ def test_cargo_released_under_its_drogue_in_the_node_flies_out_and_falls(visuali
 
 def test_derivative_canopy_in_the_node_turns_right_on_a_consoles_right_toggle(visualiser):
     visualiser.subscribe(TwistStamped, "/twist")
+    visualiser.subscribe(Joy, "/toggles/applied")
     with rh.running_node(params={"scenario": CONFIG / "scenarios" / "open_inlet_turn.yaml"}):
         visualiser.wait_for("/twist", 10)
         trainee = rh.console("/toggles", "reliable", "6.0:0,0.5")
         assert trainee.wait(60) == 0
-        yaw_rates = [m.twist.angular.z for _, m in visualiser.get("/twist")[-100:]]
-    assert np.mean(yaw_rates) < -0.02  # REP-103: z up, a right turn is negative
+        # the steps while the right toggle was held at 0.5, by their stamps: not the seconds after the
+        # console ended, when the watchdog eases it up and the turn decays (as late as the machine is)
+        held = {stamp_ns(m.header.stamp) for _, m in visualiser.get("/toggles/applied") if m.axes[1] >= 0.45}
+        yaw_rates = [m.twist.angular.z for _, m in visualiser.get("/twist") if stamp_ns(m.header.stamp) in held]
+    assert len(yaw_rates) > 300
+    assert np.mean(yaw_rates[-100:]) < -0.02  # REP-103: z up, a right turn is negative
