@@ -27,7 +27,9 @@ from std_msgs.msg import String
 
 import ros_harness as rh
 from conftest import REPO, free_port
-from parafoil_sim_ros.bags.bag_files import mcap_file, messages_of, recover
+from parafoil_sim_ros.bags.bag_files import mcap_file
+from parafoil_sim_ros.bags.bag_reading import messages_of
+from parafoil_sim_ros.bags.recovery import recover
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.bags.runs import StepInputCap

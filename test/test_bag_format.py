@@ -16,7 +16,8 @@ from mcap.reader import make_reader
 
 import ros_harness as rh
 from conftest import REPO
-from parafoil_sim_ros.bags.bag_files import INFINITE_DURATION, mcap_file, recover
+from parafoil_sim_ros.bags.bag_files import INFINITE_DURATION, mcap_file
+from parafoil_sim_ros.bags.recovery import recover
 from parafoil_sim_ros.bags.schema import SEPARATOR
 
 pytestmark = pytest.mark.usefixtures("ros")

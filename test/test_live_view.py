@@ -18,7 +18,7 @@ from tf2_msgs.msg import TFMessage
 
 import ros_harness as rh
 from conftest import CONFIG, free_port
-from parafoil_sim_ros.bags.bag_files import messages_of
+from parafoil_sim_ros.bags.bag_reading import messages_of
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.bags.schema import message_class, schema_text
 from parafoil_sim_ros.model.executive.observation import FLYING

@@ -162,7 +162,7 @@ def test_two_namespaced_instances_run_side_by_side(visualiser):
 def recorded_poses(bag_root):
     """{stamp: (x, y, z, qw, qx, qy, qz)} of every pose a node recorded (no discovery losses)."""
     from rclpy.serialization import deserialize_message
-    from parafoil_sim_ros.bags.bag_files import messages_of
+    from parafoil_sim_ros.bags.bag_reading import messages_of
     (bag,) = [p for p in bag_root.iterdir() if p.is_dir()]
     poses = (deserialize_message(m.data, PoseStamped) for m in messages_of(bag) if m.topic.endswith("/pose"))
     return {stamp_ns(m.header.stamp): (m.pose.position.x, m.pose.position.y, m.pose.position.z, m.pose.orientation.w,

@@ -26,7 +26,8 @@ from visualization_msgs.msg import MarkerArray
 import ros_harness as rh
 from conftest import REPO
 from msg_adapters.state import stamp_ns
-from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, read_records, sealed_setup
+from parafoil_sim_ros.bags.bag_files import SETUP_METADATA, mcap_file, sealed_setup
+from parafoil_sim_ros.bags.mcap_records import read_records
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
 

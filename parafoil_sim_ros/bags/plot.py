@@ -8,7 +8,7 @@ import numpy as np
 from ..common.cli import parse_own_args
 from .figure import plot_flight
 from ..model import atmosphere_by_name
-from .bag_files import messages_of, setup_of
+from .bag_reading import messages_of, setup_of
 from .recorded_setup import recorded_scenario
 
 

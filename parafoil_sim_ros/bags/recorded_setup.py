@@ -1,13 +1,13 @@
 """A bag's recorded set-up read back: the scenario and canopies as the node loaded them, the run's
 session and parameters at its start, and whether it can be re-flown exactly here. The bag tools
-(resim, report, plot, identify) share it; bag_files.setup_of reads and checks the set-up itself.
+(resim, report, plot, identify) share it; bag_reading.setup_of reads and checks the set-up itself.
 """
 from .. import __version__
 from ..common.input_limits import load_json
 from ..core.commands import CommandSettings
 from ..core.conditions import Conditions, scenario_conditions
 from ..model import parse_canopy, parse_scenario
-from .bag_files import BagDamaged
+from .bag_reading import BagDamaged
 
 
 def recorded_scenario(setup):

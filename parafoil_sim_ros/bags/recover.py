@@ -4,7 +4,7 @@ import argparse
 import sys
 
 from ..common.cli import parse_own_args
-from .bag_files import recover
+from .recovery import recover
 
 
 def main(argv=None):

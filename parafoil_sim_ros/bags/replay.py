@@ -14,7 +14,7 @@ import time
 import yaml
 
 from ..common.input_limits import load_yaml
-from .bag_files import messages_of
+from .bag_reading import messages_of
 from .schema import message_class
 
 SPIN_WAIT_S = 0.002      # the last moments before a message are busy-waited for sub-millisecond timing

@@ -17,7 +17,8 @@ import numpy as np
 from ..common.cli import parse_own_args
 from .figure import stages
 from ..core.landing import LandingReport
-from .bag_files import PARAMETER_EVENTS_TOPIC, BagDamaged, messages_of, setup_of
+from .bag_files import PARAMETER_EVENTS_TOPIC
+from .bag_reading import BagDamaged, messages_of, setup_of
 from .plot import bag_columns
 from .recorded_setup import recorded_scenario
 

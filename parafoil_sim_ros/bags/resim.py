@@ -12,7 +12,8 @@ import sys
 from ..common.cli import parse_own_args
 from ..core.commands import BadToggleMessage
 from ..core.landing import LandingReport
-from .bag_files import PARAMETER_EVENTS_TOPIC, BagDamaged, messages_of, setup_of
+from .bag_files import PARAMETER_EVENTS_TOPIC
+from .bag_reading import BagDamaged, messages_of, setup_of
 from .recorded_setup import cannot_resimulate, parameter_error_text, recorded_session
 
 

@@ -15,8 +15,9 @@ import time
 from pathlib import Path
 
 from .. import __version__
-from .bag_files import DAMAGED_SUFFIX, METADATA_FILE, RECOVERING_SUFFIX, is_unfinished, recover
+from .bag_files import METADATA_FILE
 from .recorder import BAG_MARKER, BagRecorder, BagWriter
+from .recovery import DAMAGED_SUFFIX, RECOVERING_SUFFIX, is_unfinished, recover
 
 
 class RunRecordings:

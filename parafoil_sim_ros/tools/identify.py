@@ -446,7 +446,7 @@ def read_flight(source):
 
     path = Path(source)
     if path.is_dir():
-        from ..bags.bag_files import setup_of
+        from ..bags.bag_reading import setup_of
         from ..bags.plot import bag_columns
         from ..bags.recorded_setup import recorded_scenario
         if recorded_scenario(setup_of(path)).turbulence:

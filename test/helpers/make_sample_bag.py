@@ -22,7 +22,8 @@ from rclpy.parameter import Parameter  # noqa: E402
 import ros_harness as rh  # noqa: E402
 from conftest import REPO  # noqa: E402
 from parafoil_sim_ros.model import build_simulator  # noqa: E402
-from parafoil_sim_ros.bags.bag_files import mcap_file, recover  # noqa: E402
+from parafoil_sim_ros.bags.bag_files import mcap_file  # noqa: E402
+from parafoil_sim_ros.bags.recovery import recover  # noqa: E402
 from parafoil_sim_ros.common.paths import resolve_config_path  # noqa: E402
 from parafoil_sim_ros.model.files.scenario import load_scenario  # noqa: E402
 

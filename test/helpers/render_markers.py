@@ -15,7 +15,7 @@ from rclpy.serialization import deserialize_message  # noqa: E402
 from visualization_msgs.msg import MarkerArray  # noqa: E402
 
 from msg_adapters.state import rotate  # noqa: E402
-from parafoil_sim_ros.bags.bag_files import messages_of  # noqa: E402
+from parafoil_sim_ros.bags.bag_reading import messages_of  # noqa: E402
 
 
 def xyz(p):
