@@ -223,27 +223,32 @@ class JumpSimulator(Simulator):
         flying.events.clear()
 
     def _jumper_logic(self):
-        """What the falling jumper does before a step: pull at the deploy altitude, and the AAD's firing."""
+        """What the falling jumper does before a step: pull at the deploy altitude, and the AAD's firing
+        (the same rules the freefall loop stops for: _armed_below_m)."""
         height = -self.position_ned_m[2]
-        if (self.settings.deploy_altitude_m is not None and height <= self.settings.deploy_altitude_m
-                and self.stages["main"] == PACKED and self.stages["reserve"] == PACKED):
+        if height <= self._armed_below_m()[0]:
             before = len(self.events)
             self.events.insert(before, ("jump_action", self.act("deploy")))  # before what the pull brings
-        self._automatic_activation(height)
+        if height < self._armed_below_m()[1] and self.velocity_ned_mps[2] > AAD_DESCENT_MPS:
+            self.events.append(("aad_fired", f"AAD fired at {height:.0f} m, descending at "
+                                             f"{self.velocity_ned_mps[2]:.0f} m/s"))
+            self._pull("reserve")
+
+    def _armed_below_m(self):
+        """(pull altitude, AAD altitude) [m] below which the jumper's logic acts, -inf for one not armed:
+        the pull while main and reserve are packed; the AAD with a reserve packed and the main not on its
+        way to line stretch."""
+        settings, stages = self.settings, self.stages
+        pull_m = (settings.deploy_altitude_m if settings.deploy_altitude_m is not None
+                  and stages["main"] == PACKED and stages["reserve"] == PACKED else -math.inf)
+        aad_m = (settings.aad_altitude_m if settings.aad_altitude_m is not None and self.reserve is not None
+                 and stages["reserve"] == PACKED and "main" not in self.line_stretch_at_s else -math.inf)
+        return pull_m, aad_m
 
     def _touch_down(self, velocity_ned_mps):
         """The jumper is on the ground now, arriving at velocity_ned_mps."""
         self.touchdown = Touchdown(self.t_s, float(velocity_ned_mps[2]),
                                    float(math.hypot(velocity_ned_mps[0], velocity_ned_mps[1])))
-
-    def _automatic_activation(self, height_m):
-        aad_altitude_m = self.settings.aad_altitude_m
-        if (aad_altitude_m is not None and self.reserve is not None and self.stages["reserve"] == PACKED
-                and height_m < aad_altitude_m
-                and self.velocity_ned_mps[2] > AAD_DESCENT_MPS and "main" not in self.line_stretch_at_s):
-            self.events.append(("aad_fired", f"AAD fired at {height_m:.0f} m, descending at "
-                                             f"{self.velocity_ned_mps[2]:.0f} m/s"))
-            self._pull("reserve")
 
     def _line_stretch_step(self):
         """The freefall step at whose end a canopy's lines stretch, as a block of one; unless it
@@ -328,11 +333,7 @@ class JumpSimulator(Simulator):
         """Up to max_steps freefall steps in one call of its frame loop (advance_freefall), stopping
         before a step at which the jumper's logic acts or (with line_stretch) at whose end a line
         stretch falls; None when that is the next step."""
-        settings, stages = self.settings, self.stages
-        pull_below_m = (settings.deploy_altitude_m if settings.deploy_altitude_m is not None
-                        and stages["main"] == PACKED and stages["reserve"] == PACKED else -math.inf)
-        aad_below_m = (settings.aad_altitude_m if settings.aad_altitude_m is not None and self.reserve is not None
-                       and stages["reserve"] == PACKED and "main" not in self.line_stretch_at_s else -math.inf)
+        pull_below_m, aad_below_m = self._armed_below_m()
         stretch_at_s = min(self.line_stretch_at_s.values(), default=math.inf) if line_stretch else math.inf
         y = np.concatenate((self.position_ned_m, self.velocity_ned_mps))
         rows = np.empty((max_steps, ROW_WIDTH))

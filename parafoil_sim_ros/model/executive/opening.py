@@ -386,29 +386,8 @@ class Opening:
         return self.state[OPENING_WIND].copy()
 
     @property
-    def elapsed_s(self):
-        return float(self.state[OPENING_ELAPSED])
-
-    @property
-    def attached(self):
-        return float(self.state[OPENING_ATTACHED])
-
-    @property
     def height_m(self):
         return -float(self.state[OPENING_POSITION][2])
-
-    @property
-    def inflated_share(self):
-        return area_fraction(self.constants, self.elapsed_s)
-
-    @property
-    def flying(self):
-        """The flow has attached enough for the wing model to take over."""
-        return self.attached >= HANDOVER_ATTACHED
-
-    @property
-    def landed(self):
-        return payload_down_m(self.state, self.constants) >= 0.0
 
     @property
     def angles(self):
