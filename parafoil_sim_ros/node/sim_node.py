@@ -81,13 +81,12 @@ def parameter_value(value):
     return list(value) if isinstance(value, (array.array, tuple)) else value
 
 
-def target_in_map(scenario):
-    """The scenario's landing target as (east, north, radius) in the map frame (its origin on the ground
-    below the start: Session.origin_enu_m), or None."""
-    if scenario.target is None:
+def target_in_map(target, origin_enu_m):
+    """A scenario's landing target ({east_m, north_m, radius_m}, world ENU) as (east, north, radius) in
+    the map frame whose origin is origin_enu_m (Session.origin_enu_m), or None."""
+    if target is None:
         return None
-    return (scenario.target["east_m"] - scenario.east_m, scenario.target["north_m"] - scenario.north_m,
-            scenario.target["radius_m"])
+    return target["east_m"] - origin_enu_m[0], target["north_m"] - origin_enu_m[1], target["radius_m"]
 
 
 class StartupError(RuntimeError):
@@ -139,7 +138,8 @@ class ParafoilSimNode(Node):
             self._publisher(Clock, "/clock", STATE_QOS)
         self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", STATE_QOS)
         self._publisher(TFMessage, "/tf", TF_QOS)
-        self.frame_outputs = FrameOutputs(self.scene, p["publish_clock"], target_in_map(scenario))
+        self.frame_outputs = FrameOutputs(self.scene, p["publish_clock"],
+                                          target_in_map(scenario.target, self.session.origin_enu_m))
         self._log_input = CauseLog(self.log.warning)  # refused input: one line a second per cause
         self.toggles_recorded = StepInputCap(MAX_RECORDED_INPUTS_PER_STEP)
         self.sub_toggles = self.create_subscription(Joy, "toggles", self._on_toggles, COMMAND_QOS)
