@@ -32,7 +32,7 @@ from parafoil_sim_ros.bags.bag_reading import messages_of
 from parafoil_sim_ros.bags.recovery import recover
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
-from parafoil_sim_ros.bags.runs import StepInputCap
+from parafoil_sim_ros.core.inputs import StepInputCap
 from parafoil_sim_ros.node.log_limits import CauseLog
 from terminal import Terminal
 

@@ -13,6 +13,7 @@ from conftest import CONFIG, REPO
 from msg_adapters.state import ground_velocity_enu
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.core.conditions import Conditions, scenario_conditions
+from parafoil_sim_ros.core.inputs import ParameterChange
 from parafoil_sim_ros.core.session import Session
 from parafoil_sim_ros.model.files.scenario import load_scenario, parse_scenario
 from parafoil_sim_ros.model.physics.wind import MEAN_CHANGE_S, WindField, wind_at
@@ -53,7 +54,7 @@ def test_in_a_uniform_wind_the_glide_over_the_ground_differs_by_the_wind_galilea
     calm, windy = Session(scenario), Session(scenario)
     calm.start(), windy.start()
     fly(calm, 5.0), fly(windy, 5.0)
-    windy.set_conditions(conditions(scenario, wind_enu_mps=[3.0, -1.0, 0.0]))
+    windy.take(ParameterChange({"wind_enu_mps": [3.0, -1.0, 0.0]}))
     a, b = fly(calm, 40.0), fly(windy, 40.0)
     np.testing.assert_allclose(b.velocity_ned_mps - a.velocity_ned_mps, [-1.0, 3.0, 0.0], atol=0.01)
     assert np.linalg.norm(b.v_air_frd_mps) == pytest.approx(np.linalg.norm(a.v_air_frd_mps), abs=1e-3)
@@ -65,8 +66,7 @@ def test_starting_conditions_fly_exactly_as_a_scenario_file_that_says_the_same()
     text = CALM.read_text().replace("toggles:",
                                     "wind_enu_mps: [2.0, 1.0, 0.0]\nturbulence: {intensity: light}\ntoggles:")
     written = parse_scenario(text, "calm_windy.yaml", CALM.parent)
-    by_parameters = Session(scenario, conditions=conditions(scenario, wind_enu_mps=[2.0, 1.0, 0.0],
-                                                                 turbulence="light"))
+    by_parameters = Session(scenario, {"wind_enu_mps": [2.0, 1.0, 0.0], "turbulence": "light"})
     by_file = Session(written)
     by_parameters.start(), by_file.start()
     np.testing.assert_array_equal(fly(by_parameters, 20.0).x, fly(by_file, 20.0).x)
@@ -79,11 +79,11 @@ def test_turbulence_switched_on_while_flying_starts_stationary_and_repeats_with_
         session = Session(scenario)
         session.start()
         fly(session, 2.0)
-        session.set_conditions(conditions(scenario, turbulence="moderate"))
+        session.take(ParameterChange({"turbulence": "moderate"}))
         runs.append(np.array([session.step().observation.wind_ned_mps for _ in range(500)]))
     np.testing.assert_array_equal(runs[0], runs[1])
     assert np.abs(runs[0][0]).max() > 0.05   # gusting at once: stationary, not grown from calm
-    session.set_conditions(conditions(scenario, turbulence="none"))
+    session.take(ParameterChange({"turbulence": "none"}))
     np.testing.assert_array_equal(session.step().observation.wind_ned_mps, np.zeros(3))
 
 
@@ -91,13 +91,13 @@ def test_a_malfunction_set_for_the_next_opening_comes_with_it_and_needs_a_jump()
     jump = load_scenario(CONFIG / "scenarios" / "jump.yaml")
     session = Session(jump)
     session.start()
-    session.set_conditions(conditions(jump, malfunction="line_over:left"))
+    session.take(ParameterChange({"malfunction": "line_over:left"}))
     while session.frame.observation.canopy == "none":
         session.step()
     assert session.frame.observation.malfunction == "line_over"
     # line twists' course is drawn from the seed: seed 3 spins and never clears (test_emergencies.py)
     session.reset()
-    session.set_conditions(conditions(jump, malfunction="line_twists:right:3"))
+    session.take(ParameterChange({"malfunction": "line_twists:right:3"}))
     while session.frame.observation.phase != "flying":
         session.step()
     assert session.simulator.malfunction.model.clears_after_s is None

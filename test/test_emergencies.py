@@ -12,6 +12,7 @@ import ros_harness as rh
 from conftest import CONFIG, REPO
 from parafoil_sim_ros.bags.resim import resimulate
 from parafoil_sim_ros.core.flight_log import columns
+from parafoil_sim_ros.core.inputs import JumpAction
 from parafoil_sim_ros.core.session import Session
 from parafoil_sim_ros.model.physics.atmosphere import UNIFORM_SEA_LEVEL, AirState, air_values
 from parafoil_sim_ros.model.executive.jump import AAD_DESCENT_MPS
@@ -252,7 +253,7 @@ def test_the_cutaway_hands_the_payloads_own_velocity_back_to_freefall():
     c_b2n = dcm_body_to_ned(x[3:7])
     expected = c_b2n @ (x[7:10] + np.cross(x[10:13], r))
     assert np.linalg.norm(np.cross(x[10:13], r)) > 0.05  # the spin makes a difference (r is 0.45 m)
-    assert session.act("cutaway")[0]
+    assert session.take(JumpAction("cutaway")).taken
     np.testing.assert_allclose(simulator.velocity_ned_mps, expected, rtol=1e-12)
     np.testing.assert_allclose(simulator.position_ned_m, x[:3] + c_b2n @ r, rtol=1e-12)
 

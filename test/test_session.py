@@ -8,7 +8,8 @@ import pytest
 
 from conftest import CONFIG
 from parafoil_sim_ros.model import build_simulator
-from parafoil_sim_ros.core.commands import BadToggleMessage, CommandSettings
+from parafoil_sim_ros.core.commands import CommandSettings
+from parafoil_sim_ros.core.inputs import JumpAction, ParameterChange, Toggles
 from parafoil_sim_ros.core.session import LANDED, Session, run_scenario
 from parafoil_sim_ros.model.executive.observation import FLYING, Observation
 from parafoil_sim_ros.model.files.scenario import load_scenario
@@ -43,37 +44,60 @@ def test_clock_starts_one_step_in_and_never_goes_back_across_resets(default_scen
 
 
 def test_watchdog_eases_to_hands_up_after_the_timeout_in_sim_time(default_scenario):
-    session = Session(default_scenario, CommandSettings(command_timeout_s=0.5))
+    session = Session(default_scenario, {"command_timeout_s": 0.5})
     session.start()
-    session.receive_toggles([0.0, 1.0])
+    session.take(Toggles([0.0, 1.0]))
     received_ns = session.clock_ns
     while session.clock_ns - received_ns <= 500_000_000:
         assert session.command() == (0.0, 1.0)
         session.step()
     assert session.command() == (0.0, 0.0)
     assert session.status()["command_timed_out"] and session.commands.counters.timeouts == 1
-    session.receive_toggles([0.4, 0.0])  # fresh toggles take over again
+    session.take(Toggles([0.4, 0.0]))  # fresh toggles take over again
     assert session.command() == (0.4, 0.0) and not session.status()["command_timed_out"]
 
 
 def test_bad_messages_are_counted_and_the_last_command_holds(default_scenario):
     session = Session(default_scenario)
     session.start()
-    session.receive_toggles([0.3, 0.6])
+    session.take(Toggles([0.3, 0.6]))
     for bad in ([0.5], [math.nan, 0.0], [0.0, math.inf]):
-        with pytest.raises(BadToggleMessage):
-            session.receive_toggles(bad)
-    assert session.receive_toggles([0.0, 1.7]) is True  # clamped
+        taken = session.take(Toggles(bad))
+        assert not taken.taken and ("axes" in taken.detail or "axis" in taken.detail)
+    taken = session.take(Toggles([0.0, 1.7]))
+    assert taken.taken and "clamped" in taken.detail
     assert session.command() == (0.0, 1.0)
     counters = session.commands.counters
     assert (counters.received, counters.rejected, counters.clamped) == (5, 3, 1)
 
 
+def test_inputs_go_on_record_as_taken_a_flood_capped_and_toggles_before_the_parameters_after_them(
+        default_scenario):
+    session = Session(default_scenario)
+    session.start()
+    clock_ns = session.clock_ns
+    flood = [Toggles([0.1 * i, 0.0]) for i in range(7)]
+    recorded = [r for toggles in flood for r in session.take(toggles).to_record]
+    assert recorded == [(clock_ns, toggles) for toggles in flood[:4]]  # four a step, the last valid one held
+    change = ParameterChange({"command_timeout_s": 1.0, "rate_hz": 50.0})  # rate_hz is the node's own
+    assert session.take(change).to_record == ((clock_ns, flood[-1]), (clock_ns, change))
+    assert session.status()["toggles_not_recorded"] == 2 and session.commands.settings.command_timeout_s == 1.0
+    refused = session.take(JumpAction("cutaway"))  # a canopy start has nothing to cut away
+    assert not refused.taken and refused.detail and refused.to_record == ((clock_ns, JumpAction("cutaway")),)
+    with pytest.raises(ValueError, match="command_timeout_s"):
+        session.take(ParameterChange({"command_timeout_s": -1.0}))
+    assert session.parameters["command_timeout_s"] == 1.0  # a refused change changes nothing
+    last = Toggles([0.5, 0.5])
+    assert session.take(last).to_record == ()  # still beyond the step's four: held as its last valid one
+    session.step()
+    assert session.records_due() == ((clock_ns, last),) and session.records_due() == ()
+
+
 def test_live_settings_remap_the_next_messages(default_scenario):
     session = Session(default_scenario)
     session.start()
-    session.configure(CommandSettings(toggle_axes=(2, 5), toggle_input_range=(1.0, -1.0)))
-    session.receive_toggles([0, 0, 1.0, 0, 0, -1.0])  # gamepad triggers: left at rest, right fully in
+    session.take(ParameterChange({"toggle_axes": [2, 5], "toggle_input_range": [1.0, -1.0]}))
+    session.take(Toggles([0, 0, 1.0, 0, 0, -1.0]))  # gamepad triggers: left at rest, right fully in
     assert session.command() == (0.0, 1.0)
     with pytest.raises(ValueError, match="toggle_axes"):
         CommandSettings(toggle_axes=(1, 1))

@@ -4,8 +4,6 @@ session and parameters at its start, and whether it can be re-flown exactly here
 """
 from .. import __version__
 from ..common.input_limits import load_json
-from ..core.commands import CommandSettings
-from ..core.conditions import Conditions, scenario_conditions
 from ..model import parse_canopy, parse_scenario
 from .bag_reading import BagDamaged
 
@@ -19,20 +17,18 @@ def recorded_scenario(setup):
 
 
 def recorded_session(setup):
-    """A Session of the run a bag's set-up describes, and the node's parameters at its start."""
+    """A Session of the run a bag's set-up describes, from the node's parameters at its start (the
+    conditions' default to the scenario's own: a set-up may store none of them)."""
     from ..core.session import Session
     scenario = recorded_scenario(setup)
-    # the conditions' parameters default to the scenario's own (a set-up may store none of them)
     try:
         recorded_params = load_json(setup["parameters_json"])
     except ValueError as error:
         raise BagDamaged(f"the recorded set-up's parameters_json: {error}") from None
     if not isinstance(recorded_params, dict):
         raise BagDamaged("the recorded set-up's parameters_json is not a mapping")
-    params = {**scenario_conditions(scenario), **recorded_params}
     try:
-        return (Session(scenario, CommandSettings.from_parameters(params),
-                        conditions=Conditions.from_parameters(params)), params)
+        return Session(scenario, recorded_params)
     except (KeyError, TypeError, ValueError) as error:  # values the node refuses: not its recording
         raise BagDamaged(f"the recorded set-up's parameters: {parameter_error_text(error)}") from None
 

@@ -3,14 +3,15 @@
 The model is rebuilt from the set-up stored in the bag (scenario and canopy files as loaded, the
 node's parameters) and driven by the same run core as the live node (session.Session): every
 recorded input (toggles as received, jump actions, parameter changes: the instructor's conditions
-among them) is applied at the sim time it was received, between the same two steps. Every recorded
-pose and twist must then match bit for bit.
+among them) is decoded into the record the node handed over (core/inputs.py) and taken at the sim
+time it was received, between the same two steps. Every recorded pose and twist must then match bit
+for bit.
 """
 import argparse
 import sys
 
 from ..common.cli import parse_own_args
-from ..core.commands import BadToggleMessage
+from ..core.inputs import JumpAction, ParameterChange, Toggles
 from ..core.landing import LandingReport
 from .bag_files import PARAMETER_EVENTS_TOPIC
 from .bag_reading import BagDamaged, messages_of, setup_of
@@ -33,11 +34,11 @@ def resimulate(bag):
     reason = cannot_resimulate(setup)
     if reason is not None:
         raise ValueError(f"{bag}: {reason}")
-    session, params = recorded_session(setup)
+    session = recorded_session(setup)
     recorded = messages_of(bag)
     poses = {}
     twists = {}
-    inputs = []  # (log time, kind, message) in recorded order
+    inputs = []  # (log time, input record) in recorded order
     landing = None  # the landing report the node published, if the run landed
     for m in recorded:
         if m.topic.endswith("/pose"):
@@ -47,18 +48,19 @@ def resimulate(bag):
             twist = m.decode(TwistStamped)
             twists[stamp_ns(twist.header.stamp)] = twist
         elif m.topic.endswith("/toggles"):
-            inputs.append((m.log_time_ns, "toggles", m.decode(Joy)))
+            inputs.append((m.log_time_ns, Toggles(m.decode(Joy).axes)))
         elif m.topic.endswith("/landing"):
             try:
                 landing = LandingReport.from_json(m.decode(String).data)
             except ValueError as error:
                 raise BagDamaged(f"{m.topic}: {error}") from None
         elif m.topic.endswith("/jump_actions"):
-            inputs.append((m.log_time_ns, "jump_action", m.decode(String)))
+            inputs.append((m.log_time_ns, JumpAction(m.decode(String).data)))
         elif m.topic == PARAMETER_EVENTS_TOPIC:
             event = m.decode(ParameterEvent)
             if event.node == setup["node"]:
-                inputs.append((m.log_time_ns, "parameters", event))
+                inputs.append((m.log_time_ns, ParameterChange({changed.name: parameter_value_to_python(changed.value)
+                                                               for changed in event.changed_parameters})))
     if not poses:
         raise ValueError(f"{bag}: no pose messages")
     stamps = sorted(poses)
@@ -77,28 +79,17 @@ def resimulate(bag):
                     f"re-simulated {expected.pose.pose.position}")
         return None
 
-    def apply(kind, msg):
-        if kind == "toggles":
-            try:
-                session.receive_toggles(msg.axes)
-            except BadToggleMessage:
-                pass  # counted and dropped, as the node did
-        elif kind == "jump_action":
-            session.act(msg.data)
-        else:
-            names = {changed.name for changed in msg.changed_parameters}
-            for changed in msg.changed_parameters:
-                params[changed.name] = parameter_value_to_python(changed.value)
-            try:
-                session.apply_parameters(params, names)
-            except (KeyError, TypeError, ValueError) as error:  # the node refused such values: not its recording
-                raise BagDamaged(f"a recorded parameter change ({', '.join(sorted(names))}) the node would "
-                                 f"have refused: {parameter_error_text(error)}") from None
+    def take(record):
+        try:
+            session.take(record)
+        except (KeyError, TypeError, ValueError) as error:  # the node refused such values: not its recording
+            raise BagDamaged(f"a recorded parameter change ({', '.join(sorted(record.values))}) the node would "
+                             f"have refused: {parameter_error_text(error)}") from None
 
     step, next_input = 0, 0
     while True:
         while next_input < len(inputs) and inputs[next_input][0] <= session.clock_ns:
-            apply(*inputs[next_input][1:])  # received before the next step, as in the node
+            take(inputs[next_input][1])  # received before the next step, as in the node
             next_input += 1
         if (detail := compare(frame)) is not None:
             return step, step, f"step {step} ({detail})"

@@ -4,30 +4,36 @@ A Session owns the commands and their watchdog, the sim clock, the stepping of t
 phases and the events of each run. The live node, the headless runner and re-simulation of a
 recording all drive one, so a re-simulated run matches the live one by construction:
 
-    session = Session(scenario, CommandSettings(...))
+    session = Session(scenario, {"command_timeout_s": 0.5})  # the run's live parameters
     frame = session.start()                  # the first state of run 0
-    session.receive_toggles(axes)            # inputs arrive between steps, at session.clock_ns
-    session.act("cutaway")                   # a jump action, likewise (model/executive/jump.py)
+    taken = session.take(Toggles(axes))      # inputs arrive between steps, at session.clock_ns
+    taken = session.take(JumpAction("cutaway"))  # likewise (inputs.py; model/executive/jump.py)
     frame = session.step()                   # one fixed model step; publish and record the frame
+    session.records_due()                    # inputs held back for the bag, due now
     frame = session.reset()                  # a new run from the scenario's initial state
 
 Sim time is integer nanoseconds. ``clock_ns`` is the stamp of the state last produced (never 0,
 and it keeps growing across resets, so /clock is monotonic); the command of the next step is the
 one in force at ``clock_ns``.
 """
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
 from ..model import (MEAN_CHANGE_S, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ActionRefused, DrydenTurbulence, Flight,
                      SimulationStopped, StepBlock, build_simulator, jumper_heights_m)
-from .commands import COMMAND_PARAMETERS, CommandSettings, ToggleCommands
-from .conditions import CONDITION_PARAMETERS, NO_TURBULENCE, Conditions
+from .commands import COMMAND_PARAMETERS, BadToggleMessage, CommandSettings, ToggleCommands
+from .conditions import CONDITION_PARAMETERS, NO_TURBULENCE, Conditions, scenario_conditions
+from .inputs import JumpAction, ParameterChange, StepInputCap, Taken, Toggles
 from .landing import LandingJudge
 
 LANDED = "landed"
 # A run's recording ends one sim second after touchdown: the landed state is then on record.
 RUN_COMPLETE_AFTER_TOUCHDOWN_NS = 1_000_000_000
+# The live parameters a run owns (the node's others pace, record and serve it)
+RUN_PARAMETERS = COMMAND_PARAMETERS + CONDITION_PARAMETERS
+# Toggle messages a sim step records (inputs.StepInputCap): a flood cannot grow the bag without bound
+MAX_RECORDED_TOGGLES_PER_STEP = 4
 
 
 @dataclass(frozen=True)
@@ -56,21 +62,25 @@ class Frame:
 class Session:
     """One simulator instance: runs of one scenario, stepped on request.
 
+    parameters, if given, holds values of RUN_PARAMETERS (the node's live parameters of the same
+    names, commands.py and conditions.py); the others are the defaults: CommandSettings' and the
+    scenario's own conditions. ValueError (or KeyError, TypeError) for values the node refuses.
     schedule, if given (a scenario's ToggleSchedule), commands the toggles by run time instead
-    of received messages: the headless runner flies a scenario this way. conditions, if given
-    (conditions.Conditions), replace the scenario's wind, turbulence and malfunction from the start.
+    of received messages: the headless runner flies a scenario this way.
     """
 
-    def __init__(self, scenario, settings=None, schedule=None, conditions=None):
+    def __init__(self, scenario, parameters=None, schedule=None):
         self.scenario = scenario
         self.simulator = build_simulator(scenario)
-        if conditions is not None:
-            reason = self.conditions_refusal(conditions)
-            if reason is not None:
-                raise ValueError(reason)
-            self._apply_conditions(conditions, at_once=True)
-            self.simulator.reset()  # the initial state in the conditions' air
-        self.commands = ToggleCommands(settings or CommandSettings())
+        defaults = {**asdict(CommandSettings()), **scenario_conditions(scenario)}
+        self.parameters = {name: (parameters or {}).get(name, defaults[name]) for name in RUN_PARAMETERS}
+        conditions = Conditions.from_parameters(self.parameters)
+        if (reason := self.conditions_refusal(conditions)) is not None:
+            raise ValueError(reason)
+        self._apply_conditions(conditions, at_once=True)
+        self.simulator.reset()  # the initial state in the conditions' air
+        self.commands = ToggleCommands(CommandSettings.from_parameters(self.parameters))
+        self.toggles_on_record = StepInputCap(MAX_RECORDED_TOGGLES_PER_STEP)
         self.schedule = schedule
         self.dt_ns = int(round(scenario.dt_s * 1e9))
         self.clock_ns = 0
@@ -96,24 +106,51 @@ class Session:
         """The map frame's origin: on the ground below the scenario's start."""
         return (self.scenario.east_m, self.scenario.north_m, 0.0)
 
-    # -- inputs (between steps) ----------------------------------------------------------------
-    def receive_toggles(self, axes):
-        """A console's axes, received now; True if clamped. Raises BadToggleMessage if unusable."""
-        return self.commands.accept(axes, self.clock_ns)
+    # -- inputs (between steps: inputs.py) ------------------------------------------------------
+    def take(self, record):
+        """Apply one input record now, between steps; a Taken says what it did and what to record.
 
-    def configure(self, settings):
-        """New toggle mapping or watchdog (live parameters); the latest command still holds."""
-        self.commands.settings = settings
+        A toggle message that cannot be used is counted and dropped (the last command holds); one
+        outside toggle_input_range is clamped. A ParameterChange the node would have refused raises
+        ValueError (or KeyError, TypeError) and changes nothing.
+        """
+        if isinstance(record, Toggles):
+            try:
+                clamped = self.commands.accept(record.axes, self.clock_ns)
+                taken, detail = True, "toggle value outside toggle_input_range: clamped" if clamped else ""
+            except BadToggleMessage as error:
+                taken, detail = False, str(error)
+            return Taken(taken, detail, tuple(self.toggles_on_record.offer(self.clock_ns, record, taken)))
+        due = self.toggles_on_record.due(self.clock_ns)
+        if isinstance(record, JumpAction):
+            taken, detail = self._act(record.action)
+        elif isinstance(record, ParameterChange):
+            self._change_parameters(record.values)
+            due = self.records_due()  # toggles taken under the old settings go on record first
+            taken, detail = True, ""
+        else:
+            raise TypeError(f"not an input record: {record!r}")
+        return Taken(taken, detail, (*due, (self.clock_ns, record)))
 
-    def apply_parameters(self, values, changed):
-        """The run's side of a live parameter change: values holds every parameter after it, changed
-        the names it changed. The node hands each accepted change here and re-simulation each recorded
-        one, so a recording replays as it ran. ValueError (or KeyError, TypeError) for values the node
-        would have refused."""
-        if set(changed) & set(COMMAND_PARAMETERS):
-            self.configure(CommandSettings.from_parameters(values))
-        if set(changed) & set(CONDITION_PARAMETERS):
-            self.set_conditions(Conditions.from_parameters(values))
+    def records_due(self):
+        """Input records held back for the bag (a step's last valid toggles beyond the cap), due now:
+        after each step, and before a run's bag is finished."""
+        return tuple(self.toggles_on_record.due())
+
+    def _change_parameters(self, values):
+        """The run's side of a live parameter change: the names it owns take effect now."""
+        changed = {name: value for name, value in values.items() if name in RUN_PARAMETERS}
+        parameters = {**self.parameters, **changed}
+        settings = CommandSettings.from_parameters(parameters) if set(changed) & set(COMMAND_PARAMETERS) else None
+        conditions = (Conditions.from_parameters(parameters) if set(changed) & set(CONDITION_PARAMETERS)
+                      else None)
+        if conditions is not None and (reason := self.conditions_refusal(conditions)) is not None:
+            raise ValueError(reason)
+        self.parameters = parameters
+        if settings is not None:
+            self.commands.settings = settings  # a new mapping or watchdog; the latest command still holds
+        if conditions is not None:
+            self._apply_conditions(conditions, at_once=False)  # the instructor's, from now on: conditions.py
 
     def set_paused(self, paused):
         self.paused = bool(paused)
@@ -123,10 +160,6 @@ class Session:
         if conditions.malfunction is not None and not self.is_jump:
             return "malfunction needs a jump scenario (one with a jump section): this one starts under canopy"
         return None
-
-    def set_conditions(self, conditions):
-        """The instructor's conditions, from now on (between steps): conditions.py."""
-        self._apply_conditions(conditions, at_once=False)
 
     def _apply_conditions(self, conditions, at_once):
         wind = self.simulator.wind
@@ -143,7 +176,7 @@ class Session:
         if self.is_jump:  # the main's next opening
             self.simulator.settings = replace(self.simulator.settings, malfunction=conditions.malfunction)
 
-    def act(self, action):
+    def _act(self, action):
         """A jump action (deploy, cutaway, deploy_reserve: jump.py) taken now, between steps:
         (taken, what happened or why not). Either way the next frame carries it as an event."""
         try:
@@ -207,7 +240,7 @@ class Session:
         """The scenario's jump actions due by the run time of the next step."""
         run_time_s = self.simulator.step_index * self.scenario.dt_s
         while self.next_event < len(self.scenario.events) and self.scenario.events[self.next_event][0] <= run_time_s:
-            self.act(self.scenario.events[self.next_event][1])
+            self._act(self.scenario.events[self.next_event][1])
             self.next_event += 1
 
     def _steps_before_next_event(self, max_steps):
@@ -285,6 +318,7 @@ class Session:
             "commands_rejected": counters.rejected,
             "commands_clamped": counters.clamped,
             "command_timeouts": counters.timeouts,
+            "toggles_not_recorded": self.toggles_on_record.not_recorded,
             "toggle_left": observation.toggles.left,
             "toggle_right": observation.toggles.right,
             "altitude_m": observation.height_m,

@@ -35,12 +35,12 @@ from msg_adapters.state import stamp
 
 from .. import __version__
 from ..bags.bag_files import PARAMETER_EVENTS_TOPIC
-from ..bags.runs import RunRecordings, StepInputCap
+from ..bags.runs import RunRecordings
 from ..common.cli import StopRequest, split_ros_args, start_rclpy
 from ..common.paths import resolve_config_path
-from ..core.commands import BadToggleMessage, CommandSettings
 from ..core.conditions import CONDITION_PARAMETERS, Conditions, scenario_conditions
 from ..core.frames import canopy_offset_flu, enu_state
+from ..core.inputs import JumpAction, ParameterChange, Toggles
 from ..core.session import Session
 from ..model import ACTIONS as JUMP_ACTIONS, CanopyFileError, ScenarioFileError, load_scenario
 from .diagnostics import simulator_status
@@ -59,13 +59,12 @@ PARAMETER_EVENTS_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELI
 DIAGNOSTICS_PERIOD_S = 1.0
 UNPACED_MAX_BACKLOG = 5_000  # messages (about 5 sim seconds): at real_time_factor 0 the writer sets the pace
 UNPACED_ACTION_STEPS = 100   # a simulate_steps goal's steps a tick at real_time_factor 0 (1 s of sim time)
-MAX_RECORDED_INPUTS_PER_STEP = 4  # toggle messages a sim step records (bags/runs.StepInputCap)
 LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
 
 RESET = "reset"  # the service that starts a new run (also offered to viewers that may steer)
 # What a live change of each of the node's own parameters does: a method of the node, called once the
 # change is in self.params. The run's own parameters (the toggle mapping, the watchdog, the conditions)
-# are the session's (Session.apply_parameters); any other parameter is fixed_because (parameters.py).
+# are the session's (Session.take); any other parameter is fixed_because (parameters.py).
 NODE_PARAMETER_EFFECTS = {"real_time_factor": "_retime", "rate_hz": "_retime", "max_catch_up_steps": "_set_catch_up",
                           "foxglove_client_publish": "_set_client_publish", "bag_dir": "_set_bag_dir",
                           "bag_dir_max_mb": "_set_bag_dir_max_mb", "record": "_set_record"}
@@ -105,8 +104,7 @@ class ParafoilSimNode(Node):
             # the conditions' parameters default to the scenario's own
             p.update(self._declare_parameters([q for q in PARAMETERS if q.default is None],
                                               scenario_conditions(scenario)))
-            self.session = Session(scenario, CommandSettings.from_parameters(p),
-                                   conditions=Conditions.from_parameters(p))
+            self.session = Session(scenario, p)
             self.pacer = Pacer(scenario.dt_s, p["real_time_factor"], p["max_catch_up_steps"],
                                tick_period_s=1.0 / p["rate_hz"])
         except (ScenarioFileError, CanopyFileError, ValueError, RuntimeError) as error:
@@ -141,7 +139,6 @@ class ParafoilSimNode(Node):
         self.frame_outputs = FrameOutputs(self.scene, p["publish_clock"],
                                           target_in_map(scenario.target, self.session.origin_enu_m))
         self._log_input = CauseLog(self.log.warning)  # refused input: one line a second per cause
-        self.toggles_recorded = StepInputCap(MAX_RECORDED_INPUTS_PER_STEP)
         self.sub_toggles = self.create_subscription(Joy, "toggles", self._on_toggles, COMMAND_QOS)
         self.live_view = self._open_live_view()
         self.create_service(Trigger, RESET, self._on_reset)
@@ -254,7 +251,7 @@ class ParafoilSimNode(Node):
 
     def _output(self, frame):
         """Publish and record one frame's messages (frame_outputs.py), then act on its events."""
-        self._record_toggles(self.toggles_recorded.due(frame.clock_ns))  # the last step's last valid toggles
+        self._record(self.session.records_due())  # the last step's last valid toggles, if held back
         outputs = self.frame_outputs.messages(frame, self.session.origin_enu_m, self.session.landing)
         if self.live_view is not None:
             self.live_view.begin_frame(frame.clock_ns)
@@ -296,22 +293,28 @@ class ParafoilSimNode(Node):
 
     # -- inputs ---------------------------------------------------------------------------------
     def _on_toggles(self, msg):
-        """Validated first, then recorded as received with the sim time of receipt (at most
-        MAX_RECORDED_INPUTS_PER_STEP a step, the step's last valid one always); a refused or clamped
-        message costs microseconds, its log line at most one a second."""
-        valid = True
-        try:
-            if self.session.receive_toggles(msg.axes):
-                self._log_input("clamped", "toggle value outside toggle_input_range: clamped")
-        except BadToggleMessage as error:
-            valid = False
-            self._log_input("rejected", lambda error=error: f"rejected toggle message: {error} "
-                                                f"({self.session.commands.counters.rejected} rejected so far)")
-        self._record_toggles(self.toggles_recorded.offer(self.session.clock_ns, msg, valid))
+        """Taken by the run core, then recorded as received with the sim time of receipt, as far as
+        it says (core/inputs.py); a refused or clamped message costs microseconds, its log line at
+        most one a second."""
+        taken = self.session.take(Toggles(msg.axes, msg))
+        if not taken.taken:
+            self._log_input("rejected", lambda detail=taken.detail: f"rejected toggle message: {detail} "
+                                        f"({self.session.commands.counters.rejected} rejected so far)")
+        elif taken.detail:
+            self._log_input("clamped", taken.detail)
+        self._record(taken.to_record)
 
-    def _record_toggles(self, messages):
-        for clock_ns, msg in messages:
-            self.recordings.record(self.sub_toggles.topic_name, Joy, to_cdr(msg), clock_ns, offered(COMMAND_QOS))
+    def _record(self, records):
+        """Input records (core/inputs.py) into the run's bag, each as the message it came in."""
+        for clock_ns, record in records:
+            if isinstance(record, Toggles):
+                self.recordings.record(self.sub_toggles.topic_name, Joy, to_cdr(record.message), clock_ns,
+                                       offered(COMMAND_QOS))
+            elif isinstance(record, JumpAction):
+                self._emit(self.pub_jump_actions, record.message)  # also published: what a debrief sees
+            else:
+                self.recordings.record(PARAMETER_EVENTS_TOPIC, ParameterEvent, to_cdr(record.message), clock_ns,
+                                       offered(PARAMETER_EVENTS_QOS))
 
     def _on_reset(self, _request, response):
         frame = self.start_new_run()
@@ -322,7 +325,7 @@ class ParafoilSimNode(Node):
     # -- the run as simulation_interfaces drive it (sim_control.ControlledRun), and reset ----------
     def start_new_run(self):
         """A new run from the scenario's initial state, in a new bag (reset, reset_simulation)."""
-        self._record_toggles(self.toggles_recorded.due())  # the old run's last toggles, in its own bag
+        self._record(self.session.records_due())  # the old run's last toggles, in its own bag
         self.recordings.finish()
         frame = self.session.reset()
         self.pacer.restart(time.monotonic())
@@ -370,9 +373,10 @@ class ParafoilSimNode(Node):
         call.reply(response.success, response.message)
 
     def _on_jump_action(self, action, response):
-        """deploy, cutaway, deploy_reserve: recorded as received (jump_actions), taken between steps."""
-        self._emit(self.pub_jump_actions, String(data=action))
-        response.success, response.message = self.session.act(action)
+        """deploy, cutaway, deploy_reserve: taken between steps, recorded as received (jump_actions)."""
+        taken = self.session.take(JumpAction(action, String(data=action)))
+        self._record(taken.to_record)
+        response.success, response.message = taken.taken, taken.detail
         return response
 
     def _on_pause(self, request, response):
@@ -424,23 +428,18 @@ class ParafoilSimNode(Node):
         """Each accepted change takes effect now; it is recorded, so re-simulation honours it."""
         changed = {p.name: parameter_value(p.value) for p in parameters if p.name in self.params}
         self.params.update(changed)
-        self.session.apply_parameters(self.params, changed)
+        event = ParameterEvent(node=self.get_fully_qualified_name(), stamp=stamp(self.session.clock_ns),
+                               changed_parameters=[p.to_parameter_msg() for p in parameters if p.name in changed])
+        self._record(self.session.take(ParameterChange(changed, event)).to_record)
         for effect in dict.fromkeys(NODE_PARAMETER_EFFECTS[name] for name in changed if name in NODE_PARAMETER_EFFECTS):
             getattr(self, effect)()  # each once, however many of its parameters changed
-        self._record_toggles(self.toggles_recorded.due())  # toggles taken under the old settings come first
-        event = ParameterEvent(node=self.get_fully_qualified_name(),
-                               changed_parameters=[p.to_parameter_msg() for p in parameters if p.name in changed])
-        event.stamp = stamp(self.session.clock_ns)
-        self.recordings.record(PARAMETER_EVENTS_TOPIC, ParameterEvent, to_cdr(event), self.session.clock_ns,
-                               offered(PARAMETER_EVENTS_QOS))
         self.log.info("parameters changed: " + ", ".join(f"{k} = {v}" for k, v in changed.items()))
 
     # -- diagnostics ----------------------------------------------------------------------------
     def _publish_diagnostics(self):
         pacing = {k: f"{v:.3f}" for k, v in self.pacer.stats.summary().items()}
         pacing.update(steps=self.pacer.stats.steps, overruns=self.pacer.stats.overruns, **self._rate_figures(),
-                      real_time_factor_asked=self.pacer.real_time_factor,
-                      toggles_not_recorded=self.toggles_recorded.not_recorded)
+                      real_time_factor_asked=self.pacer.real_time_factor)
         level, message, values = simulator_status(self.session.status(), self.recordings.status(), pacing)
         status = DiagnosticStatus(level=LEVELS[level], name=f"{self.get_fully_qualified_name()}: simulator",
                                   hardware_id=self.session.scenario.canopy.name, message=message,

@@ -1,0 +1,83 @@
+"""What reaches a run from outside, as plain records, and which of them go on record.
+
+Every input a run takes between two steps is one of three records: a console's ``Toggles``, a
+``JumpAction`` or a ``ParameterChange``. The node decodes a message into a record and hands it to
+``Session.take``, which applies it and answers with a ``Taken``: whether it was taken, what happened
+or why not, and the records to write to the run's bag now. Re-simulation decodes the recorded
+messages into the same records and hands them to the same method between the same two steps, so a
+recording replays as it ran. Each record carries the message it was decoded from (``message``), which
+the core never reads: the bag keeps an input as it was received.
+"""
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class Toggles:
+    """A console's axis values (commands.toggles_from_axes maps them to toggles)."""
+
+    axes: tuple
+    message: object = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class JumpAction:
+    """deploy, cutaway or deploy_reserve (model/executive/jump.py)."""
+
+    action: str
+    message: object = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class ParameterChange:
+    """Live parameters set together: {name: value}. The run takes the names it owns
+    (session.RUN_PARAMETERS); the rest are the node's own and only go on record."""
+
+    values: dict
+    message: object = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Taken:
+    """What a run made of one input."""
+
+    taken: bool       # False: refused (a toggle message counted and dropped, a jump action refused)
+    detail: str       # what happened or why not; "" when there is nothing to say
+    to_record: tuple  # ((clock_ns, record), ...) to write to the bag now, in order
+
+
+class StepInputCap:
+    """Which toggle records go on record: at most ``per_step`` in one sim step, so a flood cannot
+    grow the bag without bound, and always the step's last valid one, which alone decides the
+    command (commands.ToggleCommands: the latest valid message holds, stamped with the step's clock),
+    so re-simulation stays exact. A valid record beyond the cap waits as the step's last; ``due``
+    hands it over once the clock has moved on. ``not_recorded`` counts those left out."""
+
+    def __init__(self, per_step):
+        self.per_step = per_step
+        self.not_recorded = 0
+        self._clock_ns = None
+        self._taken = 0
+        self._waiting = None         # (clock_ns, record): the step's last valid record beyond the cap
+
+    def offer(self, clock_ns, record, valid):
+        """The records to write now for one received at clock_ns (a list of (clock_ns, record))."""
+        out = self.due(clock_ns)
+        if clock_ns != self._clock_ns:
+            self._clock_ns, self._taken = clock_ns, 0
+        if self._taken < self.per_step:
+            self._taken += 1
+            out.append((clock_ns, record))
+        elif valid:
+            if self._waiting is not None:
+                self.not_recorded += 1
+            self._waiting = (clock_ns, record)
+        else:
+            self.not_recorded += 1
+        return out
+
+    def due(self, clock_ns=None):
+        """The waiting record, once its step is over (clock_ns later than its own; None: now)."""
+        if self._waiting is not None and (clock_ns is None or clock_ns != self._waiting[0]):
+            waiting, self._waiting = self._waiting, None
+            return [waiting]
+        return []
