@@ -4,7 +4,7 @@ import pytest
 import yaml
 
 from conftest import CONFIG
-from parafoil_sim_ros.model.files.canopy import CanopyFileError, load_canopy, parse_canopy
+from parafoil_sim_ros.model.files.canopy import CanopyFileError, load_canopy, mass_parameters, parse_canopy
 from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 
 RA1_TEXT = (CONFIG / "canopies" / "ra1.yaml").read_text()
@@ -26,7 +26,7 @@ def test_shipped_canopies_load_with_their_assumptions_listed(ra1, research_2kg):
 
 def test_research_2kg_reproduces_published_set_a_mass_properties(research_2kg):
     # set A as published (docs/model.md section 7): 2.2 kg, I about the c.g., aero centre (0,0,-1.2), payload (0,0,0.1).
-    props = system_mass_properties(research_2kg, 2.0308)
+    props = system_mass_properties(mass_parameters(research_2kg), 2.0308)
     assert props.mass_kg == pytest.approx(2.2, abs=1e-9)
     np.testing.assert_allclose(props.inertia_kgm2, [[1.68, 0, 0.09], [0, 0.80, 0], [0.09, 0, 0.32]], atol=2e-4)
     np.testing.assert_allclose(props.r_canopy_from_cg_m, [0, 0, -1.2], atol=1e-3)

@@ -8,8 +8,7 @@ import pytest
 
 from conftest import CONFIG, REPO, assert_edit_refused_naming_the_key
 from parafoil_sim_ros.core.flight_log import read_csv
-from parafoil_sim_ros.model.files.canopy import aero_parameters
-from parafoil_sim_ros.model.files.canopy import load_canopy
+from parafoil_sim_ros.model.files.canopy import aero_parameters, load_canopy, mass_parameters
 from parafoil_sim_ros.model.physics.equations_of_motion import state_derivative, step_inputs
 from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 from parafoil_sim_ros.model.physics.rotation import dcm_rows
@@ -26,7 +25,7 @@ def canopy(name):
 
 
 def trimmed(c):
-    aero, props = aero_parameters(c), system_mass_properties(c, MASS_KG)
+    aero, props = aero_parameters(c), system_mass_properties(mass_parameters(c), MASS_KG)
     v_air, pitch = trim_glide(aero, props, RHO)
     return aero, props, v_air, pitch
 
@@ -111,7 +110,7 @@ def test_alpha_dot_lift_in_level_flight_is_heave_added_mass_of_a_quarter_rho_s_c
     base = canopy("ghoreyshi_closed_inlet")
     aero = aero_parameters(base)._replace(rigging_angle_rad=0.0, quarter_chord_ahead_of_centre_m=0.0, Cm_alpha_dot=0.0,
                                           CL0=0.0, Cm0=0.0)
-    props = system_mass_properties(base, MASS_KG)._replace(r_canopy_from_cg_m=np.zeros(3),
+    props = system_mass_properties(mass_parameters(base), MASS_KG)._replace(r_canopy_from_cg_m=np.zeros(3),
                                                            r_payload_from_cg_m=np.zeros(3))
     x = make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), np.array([9.0, 0.0, 0.0]), np.zeros(3))
     with_rate = state_derivative(x, 0.0, props, aero, step_inputs(props, RHO, np.zeros(3)))

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from parafoil_sim_ros.model.files.canopy import aero_parameters
+from parafoil_sim_ros.model.files.canopy import aero_parameters, mass_parameters
 from parafoil_sim_ros.model.physics.equations_of_motion import fluid_kinetic_energy_j, state_derivative, step_inputs
 from parafoil_sim_ros.model.physics.integrator import CLASSIC_RK4, propagate
 from parafoil_sim_ros.model.physics.mass_properties import MassProperties, system_mass_properties
@@ -24,7 +24,7 @@ def fly(x, mass_props, aero, inputs, duration_s, h=H):
 def rigid(ra1, rho=0.0, **loads):
     """RA-1 mass properties, aerodynamics off, all of Kirchhoff's fluid terms (a body in an ideal
     fluid); rho 0 removes the apparent mass."""
-    props = system_mass_properties(ra1, 80.0)
+    props = system_mass_properties(mass_parameters(ra1), 80.0)
     inputs = step_inputs(props, rho, np.zeros(3), aerodynamics_on=False, gravity_mps2=0.0, **loads)
     return props, aero_parameters(ra1)._replace(coefficients_hold_steady_munk_moment=False), inputs
 
@@ -70,7 +70,7 @@ def test_closed_form_spinning_body_under_body_fixed_force_draws_a_cycloid(ra1):
 
 
 def test_closed_form_free_fall_is_a_parabola(ra1):
-    props = system_mass_properties(ra1, 80.0)
+    props = system_mass_properties(mass_parameters(ra1), 80.0)
     inputs = step_inputs(props, 0.0, np.zeros(3), aerodynamics_on=False)
     v0 = np.array([5.0, -2.0, 1.0])
     x = fly(make_state(np.zeros(3), np.array([1.0, 0, 0, 0]), v0, np.zeros(3)), props, aero_parameters(ra1),
@@ -80,7 +80,7 @@ def test_closed_form_free_fall_is_a_parabola(ra1):
 
 def test_heave_from_rest_accelerates_at_weight_over_mass_plus_normal_apparent_mass(ra1):
     # docs/model.md section 2: with apparent mass only in heave (r_am = 0), dw/dt = m g / (m + rho C).
-    base = system_mass_properties(ra1, 80.0)
+    base = system_mass_properties(mass_parameters(ra1), 80.0)
     props = MassProperties(base.mass_kg, base.inertia_kgm2, np.zeros(3), np.zeros(3),
                            base.fluid_mass_per_rho_m3, base.fluid_inertia_per_rho_m5)
     rho = 1.225
@@ -99,7 +99,7 @@ def test_enclosed_air_adds_its_mass_at_the_canopy_to_the_inertia_about_the_cg(ra
     from parafoil_sim_ros.model.physics.equations_of_motion import generalized_mass
     empty = ra1.model_copy(update={"mass": ra1.mass.model_copy(update={"enclosed_air_volume_m3": 0.0})})
     rho, volume = 1.225, ra1.mass.enclosed_air_volume_m3
-    with_air, without = system_mass_properties(ra1, 80.0), system_mass_properties(empty, 80.0)
+    with_air, without = (system_mass_properties(mass_parameters(canopy), 80.0) for canopy in (ra1, empty))
     difference = np.linalg.inv(generalized_mass(with_air, rho)[2]) - np.linalg.inv(generalized_mass(without, rho)[2])
     r = with_air.r_canopy_from_cg_m
     g = ra1.geometry
@@ -115,7 +115,7 @@ def test_enclosed_air_being_isotropic_leaves_the_steady_glide_unchanged(ra1):
     # v x (rho V v) = 0: an isotropic added mass has no Munk moment, so the trim cannot move.
     empty = ra1.model_copy(update={"mass": ra1.mass.model_copy(update={"enclosed_air_volume_m3": 0.0})})
     from parafoil_sim_ros.model.executive.simulator import trim_glide
-    trims = [trim_glide(aero_parameters(canopy), system_mass_properties(canopy, 80.0), 1.225)
+    trims = [trim_glide(aero_parameters(canopy), system_mass_properties(mass_parameters(canopy), 80.0), 1.225)
              for canopy in (ra1, empty)]
     np.testing.assert_allclose(trims[0][0], trims[1][0], atol=1e-8)
     assert trims[0][1] == pytest.approx(trims[1][1], abs=1e-9)
@@ -125,7 +125,7 @@ def test_the_generalized_mass_and_its_inverse_match_the_block_formula_inverted_b
     # The module docstring's left-hand matrix written as numpy blocks, inverted by numpy's LAPACK,
     # against the stepper's own assembly and Gauss-Jordan inverse, for a canopy centre off every axis.
     from parafoil_sim_ros.model.physics.equations_of_motion import generalized_mass
-    props = system_mass_properties(ra1, 80.0)._replace(r_canopy_from_cg_m=np.array([0.4, -0.3, -6.5]))
+    props = system_mass_properties(mass_parameters(ra1), 80.0)._replace(r_canopy_from_cg_m=np.array([0.4, -0.3, -6.5]))
     rho = 1.07
     m_a, i_a, inverse = generalized_mass(props, rho)
     s_r = np.array([[0.0, -props.r_canopy_from_cg_m[2], props.r_canopy_from_cg_m[1]],
@@ -189,7 +189,7 @@ def test_torque_free_tumbling_conserves_energy_and_impulse(ra1, rho):
 
 def test_rk4_error_falls_sixteen_fold_when_the_step_halves(ra1):
     # Convergence order 4 on the full aerodynamic model in a descending turn, inputs held.
-    props = system_mass_properties(ra1, 80.0)
+    props = system_mass_properties(mass_parameters(ra1), 80.0)
     aero = aero_parameters(ra1)
     inputs = step_inputs(props, 1.1, np.array([2.0, -3.0, 0.0]), delta_s=0.2, delta_a=0.4)
     x0 = make_state(np.array([0, 0, -500.0]), quaternion_from_euler(0.1, -0.05, 0.3),
@@ -242,7 +242,7 @@ def test_froude_scaling_at_constant_density_scales_every_derivative(ra1, length_
                    np.array([8.0, 0.6, 2.1]), np.array([0.08, -0.05, 0.12]))
     derivatives = []
     for ratio, canopy in ((1.0, ra1), (L, scaled_canopy(ra1, L))):
-        props = system_mass_properties(canopy, 80.0 * ratio ** 3)
+        props = system_mass_properties(mass_parameters(canopy), 80.0 * ratio ** 3)
         inputs = step_inputs(props, 1.1, wind * math.sqrt(ratio), delta_s=0.3, delta_a=0.4)
         state = x.copy()
         state[0:3] *= ratio
@@ -266,7 +266,7 @@ def test_a_rigged_canopy_resists_most_along_its_own_normal_not_the_bodys(ra1):
     # normal z_c = (sin mu, 0, cos mu) in body axes for a chord pitched nose-up by mu. Along each the
     # body-axis fluid mass must give back that axis's value; across them, nothing.
     mu = -0.21  # set B's -12 deg
-    props, level = system_mass_properties(rigged(ra1, mu), 80.0), system_mass_properties(ra1, 80.0)
+    props, level = (system_mass_properties(mass_parameters(canopy), 80.0) for canopy in (rigged(ra1, mu), ra1))
     x_c, y_c = np.array([math.cos(mu), 0, -math.sin(mu)]), np.array([0, 1.0, 0])
     z_c = np.array([math.sin(mu), 0, math.cos(mu)])
     m, m0 = props.fluid_mass_per_rho_m3, level.fluid_mass_per_rho_m3
@@ -281,7 +281,7 @@ def test_heave_from_rest_of_a_rigged_canopy_follows_the_full_fluid_mass_matrix(r
     # From rest, gravity only, fluid centre at the c.g.: (m 1 + rho M) a = m g e_z, so a rigged canopy
     # slides along its chord as it sinks (a = solve(...), with M from the canopy's own axes).
     mu, rho = -0.21, 1.225
-    base = system_mass_properties(rigged(ra1, mu), 80.0)
+    base = system_mass_properties(mass_parameters(rigged(ra1, mu)), 80.0)
     props = MassProperties(base.mass_kg, base.inertia_kgm2, np.zeros(3), np.zeros(3),
                            base.fluid_mass_per_rho_m3, base.fluid_inertia_per_rho_m5)
     inputs = step_inputs(props, rho, np.zeros(3), aerodynamics_on=False)
@@ -314,7 +314,7 @@ def test_a_body_in_a_uniformly_accelerating_stream_is_dragged_at_its_fluid_mass_
     # velocity grows at a has (m + M_f) dv/dt = M_f a along each principal axis of its fluid mass
     # M_f (apparent mass plus enclosed air). Apparent mass at the c.g., aerodynamics and gravity off.
     from parafoil_sim_ros.model.physics.wind import WindStep
-    base = system_mass_properties(ra1, 80.0)
+    base = system_mass_properties(mass_parameters(ra1), 80.0)
     props = MassProperties(base.mass_kg, base.inertia_kgm2, np.zeros(3), np.zeros(3),
                            base.fluid_mass_per_rho_m3, base.fluid_inertia_per_rho_m5)
     stream_accel = np.array([0.3, -0.2, 1.5])
@@ -335,7 +335,7 @@ def test_wind_is_looked_up_at_the_canopys_and_the_payloads_own_heights(ra1):
     # Log law at each point's height (Stull 1988 eq. 9.7.5b), and its rate along each point's path.
     from parafoil_sim_ros.model.physics.equations_of_motion import point_wind
     from parafoil_sim_ros.model.physics.wind import WindField, WindShear
-    props = system_mass_properties(ra1, 80.0)
+    props = system_mass_properties(mass_parameters(ra1), 80.0)
     field = WindField([5.0, 2.0, 0.0], WindShear(0.03, 100.0)).now()
     x = make_state(np.array([0.0, 0.0, -20.0]), quaternion_from_euler(0.0, 0.0, 0.7), np.array([8.0, 0.0, 2.0]),
                    np.array([0.0, 0.1, 0.0]))

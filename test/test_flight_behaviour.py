@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from parafoil_sim_ros.model.physics.aerodynamics import StallState, canopy_angle_of_attack, stall_angle
-from parafoil_sim_ros.model.files.canopy import aero_parameters
+from parafoil_sim_ros.model.files.canopy import aero_parameters, mass_parameters
 from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 from parafoil_sim_ros.model.executive.environment import Environment
 from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator, SimulationDiverged, trim_glide
@@ -112,7 +112,8 @@ def test_flare_halves_the_sink_rate_for_at_least_a_second(ra1):
 def canopy_trim(canopy, mass_kg, rho_kgpm3, delta_s):
     """(canopy angle of attack [rad], airspeed [m/s], sink [m/s]) of the steady glide at delta_s (trim_glide)."""
     aero = aero_parameters(canopy)
-    v_air, pitch = trim_glide(aero, system_mass_properties(canopy, mass_kg), rho_kgpm3, delta_s=delta_s)
+    props = system_mass_properties(mass_parameters(canopy), mass_kg)
+    v_air, pitch = trim_glide(aero, props, rho_kgpm3, delta_s=delta_s)
     alpha = math.atan2(v_air[2], v_air[0])
     airspeed = float(np.linalg.norm(v_air))
     return canopy_angle_of_attack(aero, alpha, delta_s), airspeed, airspeed * math.sin(alpha - pitch)
@@ -242,7 +243,7 @@ def test_viterna_corrigan_separated_polar_meets_the_attached_at_the_stall_and_is
 
 def test_calibration_ra1_at_80kg_trims_at_the_glide_ratio_cd0_and_cm0_were_tuned_to(ra1):
     # docs/model.md sections 7-8: L/D about 4; at 24 N/m^2 and rho 1.225, V 7.4-8.7 m/s, sink 1.8-2.7 m/s.
-    props = system_mass_properties(ra1, 80.0)
+    props = system_mass_properties(mass_parameters(ra1), 80.0)
     v_air, pitch = trim_glide(aero_parameters(ra1), props, 1.225)
     gamma = math.atan2(v_air[2], v_air[0]) - pitch  # flight-path angle below the horizon
     airspeed = float(np.linalg.norm(v_air))
@@ -298,7 +299,7 @@ def test_a_rigged_canopys_rate_damping_acts_about_its_own_axes(research_2kg):
 
 def test_regression_against_set_a_source_code_glide_4_82_and_1_515_mps(research_2kg):
     # set A's own simulation (docs/model.md section 7): 4.82 m/s horizontal, 1.515 m/s vertical at delta_s 0.
-    props = system_mass_properties(research_2kg, 2.0308)
+    props = system_mass_properties(mass_parameters(research_2kg), 2.0308)
     v_air, pitch = trim_glide(aero_parameters(research_2kg), props, 1.225)
     gamma = math.atan2(v_air[2], v_air[0]) - pitch
     airspeed = float(np.linalg.norm(v_air))
@@ -309,7 +310,7 @@ def test_regression_against_set_a_source_code_glide_4_82_and_1_515_mps(research_
 def test_regression_against_set_a_source_code_stall_free_full_brakes_3_35_and_1_653_mps(research_2kg):
     # set A's own simulation, which has no stall: 3.35 m/s horizontal, 1.653 m/s vertical at delta_s 1.
     # The trim (attached flow) and a flight of the canopy with its stall section removed both give it.
-    props = system_mass_properties(research_2kg, 2.0308)
+    props = system_mass_properties(mass_parameters(research_2kg), 2.0308)
     v_air, pitch = trim_glide(aero_parameters(research_2kg), props, 1.225, delta_s=1.0)
     gamma = math.atan2(v_air[2], v_air[0]) - pitch
     airspeed = float(np.linalg.norm(v_air))
@@ -328,7 +329,8 @@ def test_seed_001_stall_on_set_a_its_published_braked_glide_flies_past_a_closed_
     aero = aero_parameters(research_2kg)
     trim_alpha = {}
     for delta_s in (0.0, 1.0):
-        v_air, _ = trim_glide(aero, system_mass_properties(research_2kg, 2.0308), 1.225, delta_s=delta_s)
+        props = system_mass_properties(mass_parameters(research_2kg), 2.0308)
+        v_air, _ = trim_glide(aero, props, 1.225, delta_s=delta_s)
         trim_alpha[delta_s] = math.atan2(v_air[2], v_air[0]) + aero.rigging_angle_rad
     assert trim_alpha[0.0] < research_2kg.stall.alpha_stall_rad < trim_alpha[1.0]
     hands_up = fly(ParafoilSimulator(research_2kg, 2.0308, altitude_m=500.0), lambda t: (0.0, 0.0), 30.0)
@@ -383,7 +385,7 @@ def test_closed_form_set_a_stalls_at_the_brake_depth_where_its_trim_reaches_the_
 def test_stall_lag_is_a_first_order_relaxation_over_chord_transit_times(ra1):
     # Goman & Khrabrov 1994: tau dsigma/dt + sigma = target with tau = n c / V; exact over steps.
     from parafoil_sim_ros.model.physics.aerodynamics import ATTACHED, advance_stall
-    stall, chord, airspeed, dt = ra1.stall, 4.0, 8.0, 0.01
+    stall, chord, airspeed, dt = aero_parameters(ra1), 4.0, 8.0, 0.01
     state = ATTACHED
     for _ in range(100):
         state = advance_stall(stall, state, stall.alpha_stall_rad + 0.01, 0.0, airspeed, chord, dt)
@@ -394,7 +396,7 @@ def test_stall_lag_is_a_first_order_relaxation_over_chord_transit_times(ra1):
 
 def test_separated_flow_stays_separated_until_alpha_falls_below_the_hysteresis_band(ra1):
     from parafoil_sim_ros.model.physics.aerodynamics import ATTACHED, StallState, advance_stall
-    stall = ra1.stall
+    stall = aero_parameters(ra1)
     alpha_stall_full_brakes = stall.alpha_stall_rad - stall.alpha_stall_drop_full_brake_rad
     inside_band = alpha_stall_full_brakes - 0.5 * stall.reattachment_hysteresis_rad
     below_band = alpha_stall_full_brakes - 1.5 * stall.reattachment_hysteresis_rad

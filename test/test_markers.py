@@ -11,6 +11,7 @@ from visualization_msgs.msg import MarkerArray
 import ros_harness as rh
 from msg_adapters.state import rotate, stamp_ns
 from parafoil_sim_ros.model import build_simulator
+from parafoil_sim_ros.model.files.canopy import mass_parameters
 from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 
 PARTS = {"canopy", "lines", "payload", "trail", "ground", "wind", "target"}
@@ -33,7 +34,7 @@ def test_markers_show_the_canopy_lines_payload_trail_ground_and_wind_where_the_s
     wind = {stamp_ns(m.header.stamp): m for _, m in visualiser.get("/air_data/wind")}
     stamps = [stamp_ns(a.markers[0].header.stamp) for a in arrays]
     assert set(np.diff(stamps[1:])) == {100_000_000}  # 10 Hz of sim time
-    props = system_mass_properties(ra1, 80.0)
+    props = system_mass_properties(mass_parameters(ra1), 80.0)
     # odom's pose is the jumper's (the payload's c.g.): the canopy is above it along the lines
     r_canopy_flu = (props.r_canopy_from_cg_m - props.r_payload_from_cg_m) * [1, -1, -1]
     checked = 0

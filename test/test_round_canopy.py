@@ -7,9 +7,9 @@ import pytest
 
 from conftest import CONFIG, assert_edit_refused_naming_the_key
 from parafoil_sim_ros.core.flight_log import read_csv
-from parafoil_sim_ros.model.files.canopy import aero_parameters
+from parafoil_sim_ros.model.files.canopy import (CanopyFileError, aero_parameters, load_canopy, mass_parameters,
+                                                 parse_canopy)
 from parafoil_sim_ros.model.physics.atmosphere import isa_1976
-from parafoil_sim_ros.model.files.canopy import CanopyFileError, load_canopy, parse_canopy
 from parafoil_sim_ros.model.physics.equations_of_motion import state_derivative, step_inputs
 from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator, trim_glide
@@ -37,7 +37,7 @@ def speeds(observation):
 
 @pytest.mark.parametrize("altitude_m", [0.0, 3000.0])
 def test_round_canopy_descends_at_the_closed_form_balance_of_drag_and_weight(g12, altitude_m):
-    props, aero = system_mass_properties(g12, LOAD_KG), aero_parameters(g12)
+    props, aero = system_mass_properties(mass_parameters(g12), LOAD_KG), aero_parameters(g12)
     rho = isa_1976(altitude_m).rho_kgpm3
     v_air, pitch = trim_glide(aero, props, rho)
     drag_area = aero.CT0 * aero.area_m2 + aero.payload_drag_coefficient * aero.payload_drag_area_m2
@@ -47,7 +47,7 @@ def test_round_canopy_descends_at_the_closed_form_balance_of_drag_and_weight(g12
 
 
 def test_calibration_g12_at_2200_lb_descends_at_28_ft_s_at_sea_level(g12):
-    v_air, _ = trim_glide(aero_parameters(g12), system_mass_properties(g12, LOAD_KG), 1.225)
+    v_air, _ = trim_glide(aero_parameters(g12), system_mass_properties(mass_parameters(g12), LOAD_KG), 1.225)
     assert v_air[2] == pytest.approx(28 * 0.3048, rel=0.005)
 
 
@@ -56,7 +56,7 @@ def test_round_canopy_heaves_from_rest_with_lambs_disc_added_mass_and_its_enclos
     # canopy moves with it. From rest with the fluid centre at the c.g. and no aerodynamics, a
     # force F along the axis gives a = F / (m + rho ((8/3) R^3 + V_enclosed)).
     rho, force = 1.225, 5000.0
-    props = system_mass_properties(g12, LOAD_KG)._replace(r_canopy_from_cg_m=np.zeros(3))
+    props = system_mass_properties(mass_parameters(g12), LOAD_KG)._replace(r_canopy_from_cg_m=np.zeros(3))
     radius = 0.5 * g12.geometry.projected_diameter_m
     inputs = step_inputs(props, rho, np.zeros(3), aerodynamics_on=False, gravity_mps2=0.0,
                          prescribed_force_frd=np.array([0.0, 0.0, force]))
@@ -67,7 +67,7 @@ def test_round_canopy_heaves_from_rest_with_lambs_disc_added_mass_and_its_enclos
 
 
 def test_round_canopy_apparent_mass_across_its_axis_is_half_a_spheres_and_none_about_it(g12):
-    props = system_mass_properties(g12, LOAD_KG)
+    props = system_mass_properties(mass_parameters(g12), LOAD_KG)
     radius, volume = 0.5 * g12.geometry.projected_diameter_m, g12.mass.enclosed_air_volume_m3
     np.testing.assert_allclose(np.diag(props.fluid_mass_per_rho_m3),
                                [math.pi / 3 * radius ** 3 + volume] * 2 + [8 / 3 * radius ** 3 + volume], rtol=1e-12)

@@ -17,6 +17,7 @@ from simulation_interfaces.srv import (GetEntities, GetEntityState, GetSimulatio
 import ros_harness as rh
 from conftest import CONFIG
 from msg_adapters.state import stamp_ns
+from parafoil_sim_ros.model.files.canopy import mass_parameters
 from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 from parafoil_sim_ros.model.files.scenario import load_scenario
 
@@ -145,7 +146,7 @@ def test_the_jumper_and_the_canopy_are_entities_on_the_rigid_body_through_the_cg
     # canopy centre, which is |r_canopy - r_payload| long and above the jumper; each entity moves at
     # v + omega x r, so their velocities differ by omega x (r_canopy - r_payload).
     scenario = load_scenario(CONFIG / "scenarios" / "default.yaml")
-    props = system_mass_properties(scenario.canopy, scenario.payload_mass_kg)
+    props = system_mass_properties(mass_parameters(scenario.canopy), scenario.payload_mass_kg)
     line_m = float(np.linalg.norm(props.r_canopy_from_cg_m - props.r_payload_from_cg_m))
     visualiser.subscribe(PoseStamped, "/pose")
     with rh.running_node():

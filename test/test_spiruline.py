@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 
 from parafoil_sim_ros.common.paths import resolve_config_path
-from parafoil_sim_ros.model.files.canopy import aero_parameters
-from parafoil_sim_ros.model.files.canopy import load_canopy
+from parafoil_sim_ros.model.files.canopy import aero_parameters, load_canopy, mass_parameters
 from parafoil_sim_ros.model.physics.mass_properties import system_mass_properties
 from parafoil_sim_ros.model.executive.simulator import ParafoilSimulator, trim_glide
 from parafoil_sim_ros.model.physics.toggles import TogglePositions, rate_limited
@@ -20,7 +19,7 @@ def spiruline():
 
 def test_spiruline_flies_with_its_published_apparent_masses_not_lissaman_browns(spiruline):
     # published: A 0.984, B 0.0988, C 36.405 kg; I_A 194.21, I_B 7.53, I_C 6.91 kg m^2 (sea level)
-    props = system_mass_properties(spiruline, 80.0)
+    props = system_mass_properties(mass_parameters(spiruline), 80.0)
     np.testing.assert_allclose(1.225 * np.diag(props.fluid_mass_per_rho_m3), [0.984, 0.0988, 36.405], rtol=1e-12)
     np.testing.assert_allclose(1.225 * np.diag(props.fluid_inertia_per_rho_m5), [194.21, 7.53, 6.91], rtol=1e-12)
 
@@ -48,7 +47,8 @@ def test_brake_actuator_is_a_first_order_lag_of_2_s_held_to_16_cm_s_of_68_cm(spi
 
 def test_calibration_spiruline_at_80kg_glides_at_8_at_alpha_8_deg(spiruline):
     # published: glide 8 at alpha 8 deg with 80 kg; Cm0 and the payload drag were tuned to it
-    v_air, pitch = trim_glide(aero_parameters(spiruline), system_mass_properties(spiruline, 80.0), 1.225)
+    props = system_mass_properties(mass_parameters(spiruline), 80.0)
+    v_air, pitch = trim_glide(aero_parameters(spiruline), props, 1.225)
     alpha = math.atan2(v_air[2], v_air[0])
     assert math.degrees(alpha) == pytest.approx(8.0, abs=0.05)
     assert 1.0 / math.tan(alpha - pitch) == pytest.approx(8.0, rel=0.005)

@@ -6,7 +6,7 @@ Three rooms, each importing only the ones below it (test_packaging.py checks):
                 wing's frame (simulator.py), the jump's freefall and opening (jump.py, opening.py),
                 their rows (observation.py), and a scenario's simulator built (build.py)
     files/      canopy and scenario files, their schema and checks, and what they build for the
-                physics (a canopy's AeroParameters)
+                physics, which never reads a file's schema (a canopy's AeroParameters, CanopyMass)
     physics/    the equations: atmosphere, wind and turbulence, aerodynamics of each canopy type,
                 mass properties and apparent mass, equations of motion, the integrator, rotations,
                 toggles, the point-mass attitude, malfunctions; and the packed layouts
@@ -19,7 +19,7 @@ from .executive.observation import (DEPLOYING, ROW_AIRSPEED, ROW_ALPHA, ROW_BETA
                                     ROW_RHO, ROW_STALL_FRACTION, ROW_TOGGLE_LEFT, ROW_TOGGLE_RIGHT, ROW_V_AIR,
                                     ROW_VELOCITY_NED, ROW_WIND, Flight, StepBlock, jumper_heights_m)
 from .executive.simulator import ActionRefused, SimulationStopped, trim_glide
-from .files.canopy import CanopyFileError, aero_parameters, load_canopy, parse_canopy
+from .files.canopy import CanopyFileError, aero_parameters, load_canopy, mass_parameters, parse_canopy
 from .files.scenario import (ACTIONS, WIND_LIMIT_MPS, MalfunctionSettings, ScenarioFileError, load_scenario,
                              parse_scenario)
 from .files.sections import FileSection, Integer, Number, describe, read_text, validate, yaml_mapping
@@ -41,7 +41,7 @@ __all__ = [
     "DEPLOYING", "ROW_AIRSPEED", "ROW_ALPHA", "ROW_BETA", "ROW_JUMPER_FROM_CG", "ROW_LOAD_FACTOR", "ROW_RHO",
     "ROW_STALL_FRACTION", "ROW_TOGGLE_LEFT", "ROW_TOGGLE_RIGHT", "ROW_V_AIR", "ROW_VELOCITY_NED", "ROW_WIND",
     "Flight", "StepBlock", "jumper_heights_m", "ActionRefused", "SimulationStopped", "trim_glide",
-    "CanopyFileError", "aero_parameters", "load_canopy", "parse_canopy",
+    "CanopyFileError", "aero_parameters", "load_canopy", "mass_parameters", "parse_canopy",
     "ACTIONS", "WIND_LIMIT_MPS", "MalfunctionSettings", "ScenarioFileError", "load_scenario", "parse_scenario",
     "FileSection", "Integer", "Number", "describe", "read_text", "validate", "yaml_mapping",
     "DERIVATIVES", "ROUND", "canopy_angle_of_attack", "stall_angle", "atmosphere_by_name",

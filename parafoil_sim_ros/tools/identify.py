@@ -43,8 +43,8 @@ import yaml
 from ..common.cli import parse_own_args
 from ..model import (DERIVATIVES, ROUND, CanopyFileError, TogglePositions, WindStep, aero_parameters, angle_rate_row,
                      body_to_canopy, canopy_angle_of_attack, canopy_generalized_loads, compiled, dcm_body_to_ned,
-                     deflections, load_canopy, moment_reference_from_cg, quaternion_from_euler, stall_angle,
-                     state_derivative, step_inputs, system_mass_properties, trim_glide)
+                     deflections, load_canopy, mass_parameters, moment_reference_from_cg, quaternion_from_euler,
+                     stall_angle, state_derivative, step_inputs, system_mass_properties, trim_glide)
 
 # Keys of an aerodynamics section that are geometry or switches, not coefficients of the loads (the
 # loads are not linear in them: the brakes' incidence turns the angle the polar is read at).
@@ -327,7 +327,7 @@ def tunnel_samples(canopy, aero, airspeed_mps, motions="all", rho_kgpm3=1.225):
 
 
 def identify_in_tunnel(canopy, payload_mass_kg, motions="all"):
-    aero, props = aero_parameters(canopy), system_mass_properties(canopy, payload_mass_kg)
+    aero, props = aero_parameters(canopy), system_mass_properties(mass_parameters(canopy), payload_mass_kg)
     v_air, _ = trim_glide(aero, props, 1.225)
     names = coefficient_names(canopy)
     samples = tunnel_samples(canopy, aero, float(np.linalg.norm(v_air)), motions)
@@ -348,7 +348,7 @@ def five_point_derivative(values, dt_s):
 
 def flight_samples(canopy, payload_mass_kg, cols):
     """(samples, measured generalized loads) of a recorded flight's usable instants (module docstring)."""
-    aero, props = aero_parameters(canopy), system_mass_properties(canopy, payload_mass_kg)
+    aero, props = aero_parameters(canopy), system_mass_properties(mass_parameters(canopy), payload_mass_kg)
     t = cols["t_s"]
     if len(t) < 20:
         raise IdentifyError(f"{len(t)} samples: a flight needs at least 20")

@@ -347,13 +347,13 @@ class Opening:
     def __init__(self, simulator, payload_ned_m, velocity_ned_mps, attitude, wind_ned_mps, heading_rad, inflation_s,
                  stowed_brake, wing_trim, area_limit=1.0, flies=True, towed_drag_area_m2=0.0):
         self.simulator = simulator
-        aero, stall, props = simulator.aero, simulator.canopy.stall, simulator.mass_props
+        aero, props = simulator.aero, simulator.mass_props
         self.constants = OpeningConstants(
             props.mass_kg, props.fluid_mass_per_rho_m3, props.r_payload_from_cg_m, float(heading_rad),
             float(inflation_s), float(area_limit), bool(flies),
-            stall.CD_post_stall + stall.CD_post_stall_delta_s * stowed_brake,
+            aero.CD_post_stall + aero.CD_post_stall_delta_s * stowed_brake,
             aero.payload_drag_area_m2 * aero.payload_drag_coefficient, float(towed_drag_area_m2),
-            stall.reattachment_lag_chords, aero.chord_m,
+            aero.reattachment_lag_chords, aero.chord_m,
             aero.area_m2, wing_trim.alpha_rad, wing_trim.CD, wing_trim.CL)
         velocity = np.asarray(velocity_ned_mps, dtype=float)
         state = self.state = np.zeros(OPENING_WIDTH)

@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from ..compiled import compiled
-from ..files.canopy import AeroParameters, aero_parameters
+from ..files.canopy import AeroParameters, aero_parameters, mass_parameters
 from ..physics.aerodynamics import (ATTACHED, ROUND, StallState, canopy_angle_of_attack, payload_loads, stall_law,
                                     stall_step)
 from ..physics.atmosphere import G0_MPS2, air_values
@@ -158,7 +158,7 @@ class ParafoilSimulator(Simulator):
                 raise ValueError(f"initial velocity must be 3 finite numbers, got {initial_velocity_ned_mps}")
         self.canopy = canopy
         self.aero = aero_parameters(canopy)
-        self.mass_props = system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2)
+        self.mass_props = system_mass_properties(mass_parameters(canopy), payload_mass_kg, payload_inertia_kgm2)
         self.environment = environment if environment is not None else Environment()
         self.initial = (altitude_m, heading_rad, north_m, east_m)
         self.initial_velocity_ned_mps = initial_velocity_ned_mps
@@ -167,7 +167,7 @@ class ParafoilSimulator(Simulator):
         controls = canopy.controls
         self.control_values = (float(controls.toggle_rate_limit_per_s), float(controls.toggle_lag_s),
                                BRAKE_MAPPINGS[controls.brake_mapping], float(canopy.geometry.span_m))
-        self.stall_values = ((True, tuple(float(v) for v in stall_law(canopy.stall))) if canopy.stall is not None
+        self.stall_values = ((True, stall_law(self.aero)) if canopy.stall is not None
                              else (False, (0.0,) * 5))
         self.carry = np.zeros(CARRY.width)
         self.role = "main"  # or "reserve" (jump.py): what the observations call this canopy

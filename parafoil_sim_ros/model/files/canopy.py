@@ -20,8 +20,9 @@ from typing import ClassVar, Literal, Optional
 import numpy as np
 from pydantic import PrivateAttr, field_validator, model_validator
 
-from ..physics import froude
+from ..physics import froude, round_canopy
 from ..physics.aerodynamics import FORMS
+from ..physics.mass_properties import CanopyMass, enclosed_air_per_rho, lissaman_brown_per_rho
 from .sections import FileSection, Number, Vector3, bounded, read_text, rule, validate, yaml_mapping
 
 POSITIVE = rule(lambda v: v > 0, "must be > 0")
@@ -358,7 +359,9 @@ GEOMETRY_FIELDS = ("area_m2", "span_m", "chord_m", "rigging_angle_rad", "nominal
 STALL_FIELDS = {"alpha_stall_rad": "alpha_stall_rad",
                 "alpha_stall_drop_full_brake_rad": "alpha_stall_drop_full_brake_rad",
                 "CD_post_stall": "CD_post_stall", "CD_post_stall_delta_s": "CD_post_stall_delta_s",
-                "Cm_post_stall": "Cm_post_stall", "Cm_post_stall_delta_s": "Cm_post_stall_delta_s"}
+                "Cm_post_stall": "Cm_post_stall", "Cm_post_stall_delta_s": "Cm_post_stall_delta_s",
+                "reattachment_hysteresis_rad": "reattachment_hysteresis_rad",
+                "separation_lag_chords": "separation_lag_chords", "reattachment_lag_chords": "reattachment_lag_chords"}
 PAYLOAD_FIELDS = {"payload_drag_area_m2": "drag_area_m2", "payload_drag_coefficient": "drag_coefficient"}
 COEFFICIENTS = tuple(dict.fromkeys(name for section in (Aerodynamics, StabilityDerivatives, RoundAerodynamics)
                                    for name in section.model_fields if name not in ("coefficient_source", "form")))
@@ -377,3 +380,27 @@ def aero_parameters(canopy):
     values.update({name: float(getattr(canopy.stall, key, 0.0)) for name, key in STALL_FIELDS.items()})
     values.update({name: float(getattr(canopy.payload, key)) for name, key in PAYLOAD_FIELDS.items()})
     return AeroParameters(**values)
+
+
+# Published apparent masses and inertias are given at sea level; the model takes them per unit density.
+SEA_LEVEL_RHO_KGPM3 = 1.225
+
+
+def mass_parameters(canopy):
+    """CanopyMass of a loaded canopy file: its mass section, and the air it moves: the file's
+    published apparent masses when it has them, else Lissaman & Brown's for a ram-air wing and
+    round_canopy's for a round canopy; the enclosed air of either kind's shape."""
+    mass, geometry, is_round = canopy.mass, canopy.geometry, canopy.canopy_type == "round"
+    if mass.apparent_mass_sea_level_kg is not None:
+        apparent = (np.array(mass.apparent_mass_sea_level_kg) / SEA_LEVEL_RHO_KGPM3,
+                    np.array(mass.apparent_inertia_sea_level_kgm2) / SEA_LEVEL_RHO_KGPM3)
+    elif is_round:
+        apparent = round_canopy.apparent_mass_per_rho(geometry.projected_diameter_m)
+    else:
+        apparent = lissaman_brown_per_rho(geometry.span_m, geometry.chord_m, geometry.thickness_m,
+                                          geometry.arc_height_m)
+    volume_m3 = mass.enclosed_air_volume_m3
+    enclosed = (round_canopy.enclosed_air_per_rho(geometry.projected_diameter_m, volume_m3) if is_round else
+                enclosed_air_per_rho(geometry.span_m, geometry.chord_m, geometry.thickness_m, volume_m3))
+    return CanopyMass(mass.canopy_mass_kg, np.array(mass.canopy_centre_from_payload_m),
+                      np.array(mass.canopy_inertia_kgm2), *apparent, *enclosed, geometry.rigging_angle_rad)

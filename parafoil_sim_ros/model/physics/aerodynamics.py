@@ -78,10 +78,10 @@ class StallState(NamedTuple):
 ATTACHED = StallState(False, 0.0)
 
 
-def stall_law(stall):
-    """The canopy file's Stall section as stall_step takes it (a tuple of floats)."""
-    return (stall.alpha_stall_rad, stall.alpha_stall_drop_full_brake_rad, stall.reattachment_hysteresis_rad,
-            stall.separation_lag_chords, stall.reattachment_lag_chords)
+def stall_law(aero):
+    """A canopy's stall (its AeroParameters' stall fields) as stall_step takes it, a tuple of floats."""
+    return (aero.alpha_stall_rad, aero.alpha_stall_drop_full_brake_rad, aero.reattachment_hysteresis_rad,
+            aero.separation_lag_chords, aero.reattachment_lag_chords)
 
 
 @compiled
@@ -106,9 +106,9 @@ def stall_step(law, separated, fraction, alpha_c_rad, delta_s, airspeed_mps, cho
     return separated, target + (fraction - target) * math.exp(-dt_s / time_constant_s)
 
 
-def advance_stall(stall, state, alpha_c_rad, delta_s, airspeed_mps, chord_m, dt_s):
-    """StallState after dt_s (stall_step); stall is the canopy file's Stall section."""
-    return StallState(*stall_step(stall_law(stall), state.separated, state.fraction, alpha_c_rad, delta_s,
+def advance_stall(aero, state, alpha_c_rad, delta_s, airspeed_mps, chord_m, dt_s):
+    """StallState after dt_s (stall_step) of a canopy with AeroParameters aero."""
+    return StallState(*stall_step(stall_law(aero), state.separated, state.fraction, alpha_c_rad, delta_s,
                                   airspeed_mps, chord_m, dt_s))
 
 

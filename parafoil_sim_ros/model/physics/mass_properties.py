@@ -14,7 +14,6 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import round_canopy
 
 
 class MassProperties(NamedTuple):
@@ -44,7 +43,7 @@ def point_mass_inertia(mass_kg, r_m):
     return mass_kg * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
 
 
-def lissaman_brown_per_rho(geometry):
+def lissaman_brown_per_rho(span_m, chord_m, thickness_m, arc_height_m):
     """Apparent masses A, B, C [m^3] and inertias I_A, I_B, I_C [m^5] per unit air density.
 
     Lissaman & Brown 1993, AIAA-93-1236, as restated in docs/model.md section 3, with
@@ -52,8 +51,7 @@ def lissaman_brown_per_rho(geometry):
     avoided: the relative values a*, t* are used where the formulas want them, a*^2 (not a^3),
     and 8/3 in floating point.
     """
-    b, c = geometry.span_m, geometry.chord_m
-    t, a = geometry.thickness_m, geometry.arc_height_m
+    b, c, t, a = span_m, chord_m, thickness_m, arc_height_m
     a_rel, t_rel, aspect = a / b, t / c, b / c
     aspect_factor = aspect / (1.0 + aspect)
     mass = np.array([
@@ -70,20 +68,29 @@ def lissaman_brown_per_rho(geometry):
     return mass, inertia
 
 
-SEA_LEVEL_RHO_KGPM3 = 1.225
+class CanopyMass(NamedTuple):
+    """A canopy's own mass and the air it moves, as system_mass_properties takes them
+    (files/canopy.py mass_parameters builds them from a canopy file).
 
+    canopy_mass_kg : the canopy's solid mass [kg]
+    canopy_centre_from_payload_m : array (3,), payload c.g. -> canopy centre, FRD [m]
+    canopy_inertia_kgm2 : array (3, 3), the canopy's inertia about its own centre, FRD [kg m^2]
+    apparent_mass_per_rho_m3, apparent_inertia_per_rho_m5 : arrays (3,), (A, B, C) and
+        (I_A, I_B, I_C) per unit density, canopy axes (lissaman_brown_per_rho, round_canopy's, or
+        a file's published values)
+    enclosed_air_mass_per_rho_m3, enclosed_air_inertia_per_rho_m5 : arrays (3,), the air inside
+        the canopy, per unit density, canopy axes (enclosed_air_per_rho, round_canopy's)
+    rigging_angle_rad : mu, canopy axes from body axes (body_to_canopy)
+    """
 
-def apparent_mass_per_rho(canopy):
-    """(A, B, C) [m^3], (I_A, I_B, I_C) [m^5] per unit density, canopy axes: the canopy file's
-    published values (given at sea level) when it has them, else Lissaman & Brown's for a ram-air
-    wing and round_canopy's for a round canopy."""
-    published = canopy.mass.apparent_mass_sea_level_kg
-    if published is None and canopy.canopy_type == "round":
-        return round_canopy.apparent_mass_per_rho(canopy.geometry)
-    if published is None:
-        return lissaman_brown_per_rho(canopy.geometry)
-    return (np.array(published) / SEA_LEVEL_RHO_KGPM3,
-            np.array(canopy.mass.apparent_inertia_sea_level_kgm2) / SEA_LEVEL_RHO_KGPM3)
+    canopy_mass_kg: float
+    canopy_centre_from_payload_m: np.ndarray
+    canopy_inertia_kgm2: np.ndarray
+    apparent_mass_per_rho_m3: np.ndarray
+    apparent_inertia_per_rho_m5: np.ndarray
+    enclosed_air_mass_per_rho_m3: np.ndarray
+    enclosed_air_inertia_per_rho_m5: np.ndarray
+    rigging_angle_rad: float
 
 
 def body_to_canopy(rigging_angle_rad):
@@ -93,40 +100,39 @@ def body_to_canopy(rigging_angle_rad):
     return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
 
 
-def enclosed_air_per_rho(geometry, volume_m3):
+def enclosed_air_per_rho(span_m, chord_m, thickness_m, volume_m3):
     """Mass [m^3] and inertia about the canopy centre [m^5] of the enclosed air, per unit density.
 
     The mass acts equally along every axis; the inertia is that of a uniform cuboid span x chord x
     thickness of that mass (the inflated cells fill the canopy's planform to its thickness).
     """
-    b, c, t = geometry.span_m, geometry.chord_m, geometry.thickness_m
+    b, c, t = span_m, chord_m, thickness_m
     return (np.full(3, float(volume_m3)),
             volume_m3 / 12.0 * np.array([b * b + t * t, c * c + t * t, b * b + c * c]))
 
 
 def system_mass_properties(canopy, payload_mass_kg, payload_inertia_kgm2=None):
-    """Combine the canopy file's canopy with a payload of the scenario's mass.
+    """Combine a canopy (CanopyMass) with a payload of the scenario's mass.
 
-    The payload is a rigid body at the origin of the canopy file's rigging vector (its inertia
-    about its own c.g. defaults to zero, a point mass); the canopy is a rigid body of the file's
-    inertia at ``canopy_centre_from_payload_m``. Parallel-axis theorem to the joint c.g.
+    The payload is a rigid body at the origin of the canopy's rigging vector (its inertia about its
+    own c.g. defaults to zero, a point mass); the canopy is a rigid body of its inertia at
+    ``canopy_centre_from_payload_m``. Parallel-axis theorem to the joint c.g.
     """
     if not (math.isfinite(payload_mass_kg) and payload_mass_kg > 0):
         raise ValueError(f"payload_mass_kg must be a finite number > 0, got {payload_mass_kg}")
-    m_canopy = canopy.mass.canopy_mass_kg
-    r_canopy_from_payload = np.array(canopy.mass.canopy_centre_from_payload_m)
+    m_canopy = canopy.canopy_mass_kg
+    r_canopy_from_payload = np.array(canopy.canopy_centre_from_payload_m)
     mass_kg = m_canopy + payload_mass_kg
     r_cg_from_payload = (m_canopy / mass_kg) * r_canopy_from_payload
     r_canopy = r_canopy_from_payload - r_cg_from_payload
     r_payload = -r_cg_from_payload
     payload_inertia = np.zeros((3, 3)) if payload_inertia_kgm2 is None else np.asarray(payload_inertia_kgm2, float)
-    inertia = (np.array(canopy.mass.canopy_inertia_kgm2) + point_mass_inertia(m_canopy, r_canopy)
+    inertia = (np.array(canopy.canopy_inertia_kgm2) + point_mass_inertia(m_canopy, r_canopy)
                + payload_inertia + point_mass_inertia(payload_mass_kg, r_payload))
     # Lissaman & Brown's values and the enclosed air's cuboid are diagonal in canopy axes; in body
     # axes they are T^T diag T (as set B's own simulation rotates them, with its -12 deg rigging).
-    apparent_mass, apparent_inertia = apparent_mass_per_rho(canopy)
-    enclosed_air = round_canopy.enclosed_air_per_rho if canopy.canopy_type == "round" else enclosed_air_per_rho
-    air_mass, air_inertia = enclosed_air(canopy.geometry, canopy.mass.enclosed_air_volume_m3)
-    t = body_to_canopy(canopy.geometry.rigging_angle_rad)
-    return MassProperties(mass_kg, inertia, r_canopy, r_payload, t.T @ np.diag(apparent_mass + air_mass) @ t,
-                          t.T @ np.diag(apparent_inertia + air_inertia) @ t)
+    t = body_to_canopy(canopy.rigging_angle_rad)
+    fluid_mass = canopy.apparent_mass_per_rho_m3 + canopy.enclosed_air_mass_per_rho_m3
+    fluid_inertia = canopy.apparent_inertia_per_rho_m5 + canopy.enclosed_air_inertia_per_rho_m5
+    return MassProperties(mass_kg, inertia, r_canopy, r_payload, t.T @ np.diag(fluid_mass) @ t,
+                          t.T @ np.diag(fluid_inertia) @ t)

@@ -43,18 +43,18 @@ from .aerodynamics import MIN_AIRSPEED_MPS
 from .rotation import add, cross, scale, sub
 
 
-def apparent_mass_per_rho(geometry):
+def apparent_mass_per_rho(projected_diameter_m):
     """(A, B, C) [m^3], (I_A, I_B, I_C) [m^5] per unit density, body axes (module docstring)."""
-    radius = 0.5 * geometry.projected_diameter_m
+    radius = 0.5 * projected_diameter_m
     across = math.pi / 3.0 * radius ** 3
     rotation = 16.0 / 45.0 * radius ** 5
     return np.array([across, across, 8.0 / 3.0 * radius ** 3]), np.array([rotation, rotation, 0.0])
 
 
-def enclosed_air_per_rho(geometry, volume_m3):
+def enclosed_air_per_rho(projected_diameter_m, volume_m3):
     """Mass [m^3] and inertia about the canopy centre [m^5] of the air inside, per unit density:
     a solid hemisphere of radius Dp / 2 about its centroid (83/320 V R^2 across, 2/5 V R^2 axial)."""
-    radius = 0.5 * geometry.projected_diameter_m
+    radius = 0.5 * projected_diameter_m
     across = 83.0 / 320.0 * volume_m3 * radius ** 2
     return np.full(3, float(volume_m3)), np.array([across, across, 0.4 * volume_m3 * radius ** 2])
 
