@@ -1,6 +1,7 @@
 """The node and its stations under abuse: a hostile peer on the DDS domain, allowed parameter values
 at their limits, damaged and foreign files in bag_dir. Each test is one way of abuse, against the real
 node in its own process where ROS is involved."""
+import collections
 import contextlib
 import io
 import math
@@ -26,13 +27,17 @@ from sensor_msgs.msg import Joy
 from std_msgs.msg import String
 
 import ros_harness as rh
-from conftest import REPO, free_port
+from conftest import CONFIG, REPO, free_port
 from parafoil_sim_ros.bags.bag_files import mcap_file
 from parafoil_sim_ros.bags.bag_reading import messages_of
 from parafoil_sim_ros.bags.recovery import recover
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
-from parafoil_sim_ros.core.inputs import StepInputCap
+from parafoil_sim_ros.core.commands import MAX_TOGGLE_AXES, MAX_TOGGLE_BUTTONS, MAX_TOGGLE_FRAME_ID_CHARS
+from parafoil_sim_ros.core.inputs import StepInputCap, Toggles
+from parafoil_sim_ros.core.session import Session
+from parafoil_sim_ros.model import load_scenario
+from parafoil_sim_ros.node.live_view import MAX_TOGGLE_CDR_BYTES
 from parafoil_sim_ros.node.log_limits import CauseLog
 from terminal import Terminal
 
@@ -57,15 +62,15 @@ def test_cause_log_writes_one_line_a_period_per_cause_and_says_how_many_it_held_
     assert lines[-1] == "rejected toggle message (999 more like it in the last 1 s)"
 
 
-def test_step_input_cap_records_a_few_a_step_and_always_the_steps_last_valid_one():
+def test_step_input_cap_records_a_few_a_step_and_always_the_steps_last_one():
     cap = StepInputCap(per_step=4)
     recorded = []
-    for i in range(100):  # one 10 ms step of a 10,000 message/s flood; valid every fourth
-        recorded += cap.offer(10, i, valid=i % 4 == 3)
-    recorded += cap.offer(20, "next step", valid=True)
+    for i in range(100):  # one 10 ms step of a 10,000 message/s flood
+        recorded += cap.offer(10, i)
+    recorded += cap.offer(20, "next step")
     assert recorded == [(10, 0), (10, 1), (10, 2), (10, 3), (10, 99), (20, "next step")]
     assert cap.not_recorded == 100 - 5
-    assert cap.due() == [] and cap.offer(20, "bad", valid=False) == [(20, "bad")]
+    assert cap.due() == [] and cap.offer(20, "second") == [(20, "second")]
 
 
 # -- a flood of toggles (findings 3 and 4) -------------------------------------------------------
@@ -99,6 +104,64 @@ def test_a_flood_of_refused_and_valid_toggles_keeps_the_node_stepping_steering_a
     assert max(per_step.values()) <= 5 and len(toggles) + int(values["toggles_not_recorded"]) <= sent
     steps, diverged_at, detail = resimulate(bag)
     assert diverged_at is None and steps > 300, detail
+
+
+def flood_toggles(*args):
+    """Run test/helpers/flood_toggles.py with args; how many messages it sent."""
+    flood = subprocess.run([sys.executable, str(FLOOD), "/toggles", *map(str, args)], cwd=REPO,
+                           env={**os.environ, **rh.ROS_ENV}, capture_output=True, text=True, timeout=120)
+    assert flood.returncode == 0, flood.stderr
+    return int(flood.stdout.split()[-1])
+
+
+@pytest.mark.timed
+@pytest.mark.slow
+def test_padded_toggles_are_refused_unrecorded_and_a_devices_largest_recorded_within_the_bound_over_dds(
+        tmp_path, visualiser):
+    """A peer pads its toggle messages with 100,000 axes (400 kB each, 100 a second for 4 s): every one
+    is refused and none reaches the bag (they grew it by about 70 MB a second before). Then the largest
+    message a device could send (64 axes, 128 buttons, a 64-character frame id) at 2,000 a second for 3 s:
+    it steers, and the bag holds at most five a step, each within MAX_TOGGLE_CDR_BYTES, which bounds
+    what toggles can add to 5 x 100 x that a sim second; the bag re-simulates bit for bit."""
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    visualiser.subscribe(Joy, "/toggles/applied")
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
+    with rh.running_node(params={"record": "true", "bag_dir": tmp_path}):
+        visualiser.wait_for("/clock", 10)
+        padded = flood_toggles(100, 4, 0.8, 100_000, 0, 0)
+        time.sleep(1.2)  # a diagnostics message after the padded flood
+        rejected = {kv.key: kv.value for kv in visualiser.get("/diagnostics")[-1][1].status[0].values}
+        largest = flood_toggles(2000, 3, 0.8, MAX_TOGGLE_AXES - 2, MAX_TOGGLE_BUTTONS, MAX_TOGGLE_FRAME_ID_CHARS)
+    assert padded > 200 and largest > 3000
+    assert int(rejected["commands_rejected"]) >= padded * 0.9 and int(rejected["commands_received"]) >= padded * 0.9
+    assert max(m.axes[1] for _, m in visualiser.get("/toggles/applied")) > 0.75  # the largest valid ones steer
+    clock = [(t, m.clock.sec + m.clock.nanosec * 1e-9) for t, m in visualiser.get("/clock")]
+    assert (clock[-1][1] - clock[0][1]) > 0.5 * (clock[-1][0] - clock[0][0])
+    (bag,) = [p for p in tmp_path.iterdir() if p.is_dir()]
+    with open(mcap_file(bag), "rb") as stream:  # the mcap library's reader, not ours
+        toggles = [(message.log_time, len(message.data))
+                   for _, _, message in make_reader(stream).iter_messages(topics=["/toggles"])]
+    per_step = collections.Counter(t for t, _ in toggles)
+    assert toggles and max(size for _, size in toggles) <= MAX_TOGGLE_CDR_BYTES and max(per_step.values()) <= 5
+    assert mcap_file(bag).stat().st_size < 30e6
+    steps, diverged_at, detail = resimulate(bag)
+    assert diverged_at is None and steps > 300, detail
+
+
+def test_a_devices_largest_toggle_message_is_max_toggle_cdr_bytes_in_rclpys_encoding():
+    from rclpy.serialization import serialize_message
+    largest = Joy(axes=[0.0] * MAX_TOGGLE_AXES, buttons=[0] * MAX_TOGGLE_BUTTONS)
+    largest.header.frame_id = "j" * MAX_TOGGLE_FRAME_ID_CHARS
+    assert len(serialize_message(largest)) == MAX_TOGGLE_CDR_BYTES
+    session = Session(load_scenario(CONFIG / "scenarios" / "default.yaml"))
+    session.start()
+    assert session.take(Toggles.of_message(largest)).taken
+    for more in (dict(axes=[0.0] * (MAX_TOGGLE_AXES + 1)), dict(buttons=[0] * (MAX_TOGGLE_BUTTONS + 1))):
+        taken = session.take(Toggles.of_message(Joy(**more)))
+        assert not taken.taken and "a device reports" in taken.detail and taken.to_record == ()
+    long_frame = Joy(axes=[0.0, 0.0])
+    long_frame.header.frame_id = "j" * (MAX_TOGGLE_FRAME_ID_CHARS + 1)
+    assert "frame_id" in session.take(Toggles.of_message(long_frame)).detail
 
 
 # -- allowed values that locked the node (finding 2) ---------------------------------------------

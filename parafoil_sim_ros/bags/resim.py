@@ -48,7 +48,7 @@ def resimulate(bag):
             twist = m.decode(TwistStamped)
             twists[stamp_ns(twist.header.stamp)] = twist
         elif m.topic.endswith("/toggles"):
-            inputs.append((m.log_time_ns, Toggles(m.decode(Joy).axes)))
+            inputs.append((m.log_time_ns, Toggles.of_message(m.decode(Joy), keep=False)))
         elif m.topic.endswith("/landing"):
             try:
                 landing = LandingReport.from_json(m.decode(String).data)

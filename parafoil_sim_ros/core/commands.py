@@ -17,6 +17,14 @@ class BadToggleMessage(ValueError):
 # The live parameters a CommandSettings is made of (node/parameters.py declares them)
 COMMAND_PARAMETERS = ("toggle_axes", "toggle_input_range", "command_timeout_s")
 
+# What a toggle message may carry: more than any console or game controller reports (Linux's input
+# layer has 64 absolute axes, ABS_CNT in linux/input-event-codes.h; a gamepad reports 6-8 and 11-17
+# buttons, a flight stick and throttle about 30), so a larger message is no device's. It is refused
+# before it is used or recorded: a peer padding its messages cannot fill the disk.
+MAX_TOGGLE_AXES = 64
+MAX_TOGGLE_BUTTONS = 128
+MAX_TOGGLE_FRAME_ID_CHARS = 64
+
 
 @dataclass(frozen=True)
 class CommandSettings:
@@ -50,6 +58,14 @@ class CommandSettings:
         """From the node's parameter values (a mapping with at least COMMAND_PARAMETERS)."""
         return cls(tuple(parameters["toggle_axes"]), tuple(parameters["toggle_input_range"]),
                    parameters["command_timeout_s"])
+
+
+def check_toggle_message(axes, buttons_count, frame_id):
+    """BadToggleMessage if a message carries more than a device would (MAX_TOGGLE_*)."""
+    for what, count, limit in (("axes", len(axes), MAX_TOGGLE_AXES), ("buttons", buttons_count, MAX_TOGGLE_BUTTONS),
+                               ("frame_id characters", len(frame_id), MAX_TOGGLE_FRAME_ID_CHARS)):
+        if count > limit:
+            raise BadToggleMessage(f"toggle message has {count} {what}, more than the {limit} a device reports")
 
 
 def toggles_from_axes(axes, settings):
@@ -93,12 +109,14 @@ class ToggleCommands:
         self.counters = CommandCounters()
         self.reset()
 
-    def accept(self, axes, clock_ns):
-        """Take a console's axes received at sim time clock_ns; True if clamped.
+    def accept(self, axes, clock_ns, buttons_count=0, frame_id=""):
+        """Take a console's message received at sim time clock_ns (its axes, how many buttons and its
+        header's frame id); True if clamped.
 
         Raises BadToggleMessage if the message is unusable (the last command holds)."""
         self.counters.received += 1
         try:
+            check_toggle_message(axes, buttons_count, frame_id)
             left, right, clamped = toggles_from_axes(axes, self.settings)
         except BadToggleMessage:
             self.counters.rejected += 1

@@ -13,10 +13,19 @@ from dataclasses import dataclass, field
 
 @dataclass(frozen=True)
 class Toggles:
-    """A console's axis values (commands.toggles_from_axes maps them to toggles)."""
+    """A console's message: its axis values (commands.toggles_from_axes maps them to toggles), how
+    many buttons it carries and its header's frame id (commands.check_toggle_message bounds both)."""
 
     axes: tuple
+    buttons_count: int = 0
+    frame_id: str = ""
     message: object = field(default=None, compare=False)
+
+    @classmethod
+    def of_message(cls, joy, keep=True):
+        """The record of a sensor_msgs/Joy (anything with its axes, buttons and header), carrying the
+        message unless keep is False."""
+        return cls(joy.axes, len(joy.buttons), joy.header.frame_id, joy if keep else None)
 
 
 @dataclass(frozen=True)
@@ -49,30 +58,30 @@ class StepInputCap:
     """Which toggle records go on record: at most ``per_step`` in one sim step, so a flood cannot
     grow the bag without bound, and always the step's last valid one, which alone decides the
     command (commands.ToggleCommands: the latest valid message holds, stamped with the step's clock),
-    so re-simulation stays exact. A valid record beyond the cap waits as the step's last; ``due``
-    hands it over once the clock has moved on. ``not_recorded`` counts those left out."""
+    so re-simulation stays exact. A record beyond the cap waits as the step's last; ``due`` hands it
+    over once the clock has moved on. ``not_recorded`` counts those left out. The session offers
+    only valid records (a refused one changes nothing and is only counted), so what a flood records
+    is bounded by per_step + 1 messages of commands.MAX_TOGGLE_* a step."""
 
     def __init__(self, per_step):
         self.per_step = per_step
         self.not_recorded = 0
         self._clock_ns = None
         self._taken = 0
-        self._waiting = None         # (clock_ns, record): the step's last valid record beyond the cap
+        self._waiting = None         # (clock_ns, record): the step's last record beyond the cap
 
-    def offer(self, clock_ns, record, valid):
-        """The records to write now for one received at clock_ns (a list of (clock_ns, record))."""
+    def offer(self, clock_ns, record):
+        """The records to write now for a valid one received at clock_ns (a list of (clock_ns, record))."""
         out = self.due(clock_ns)
         if clock_ns != self._clock_ns:
             self._clock_ns, self._taken = clock_ns, 0
         if self._taken < self.per_step:
             self._taken += 1
             out.append((clock_ns, record))
-        elif valid:
+        else:
             if self._waiting is not None:
                 self.not_recorded += 1
             self._waiting = (clock_ns, record)
-        else:
-            self.not_recorded += 1
         return out
 
     def due(self, clock_ns=None):

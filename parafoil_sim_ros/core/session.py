@@ -110,17 +110,17 @@ class Session:
     def take(self, record):
         """Apply one input record now, between steps; a Taken says what it did and what to record.
 
-        A toggle message that cannot be used is counted and dropped (the last command holds); one
-        outside toggle_input_range is clamped. A ParameterChange the node would have refused raises
+        A toggle message that cannot be used is counted and dropped, not recorded (the last command
+        holds); one outside toggle_input_range is clamped. A ParameterChange the node would have refused raises
         ValueError (or KeyError, TypeError) and changes nothing.
         """
         if isinstance(record, Toggles):
             try:
-                clamped = self.commands.accept(record.axes, self.clock_ns)
-                taken, detail = True, "toggle value outside toggle_input_range: clamped" if clamped else ""
-            except BadToggleMessage as error:
-                taken, detail = False, str(error)
-            return Taken(taken, detail, tuple(self.toggles_on_record.offer(self.clock_ns, record, taken)))
+                clamped = self.commands.accept(record.axes, self.clock_ns, record.buttons_count, record.frame_id)
+            except BadToggleMessage as error:  # changes nothing, so it is counted, never recorded
+                return Taken(False, str(error), tuple(self.toggles_on_record.due(self.clock_ns)))
+            detail = "toggle value outside toggle_input_range: clamped" if clamped else ""
+            return Taken(True, detail, tuple(self.toggles_on_record.offer(self.clock_ns, record)))
         due = self.toggles_on_record.due(self.clock_ns)
         if isinstance(record, JumpAction):
             taken, detail = self._act(record.action)

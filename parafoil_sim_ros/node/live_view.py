@@ -25,6 +25,7 @@ from sensor_msgs.msg import Joy
 from std_srvs.srv import Trigger
 
 from ..bags.schema import schema_text, service_texts, type_name
+from ..core.commands import MAX_TOGGLE_AXES, MAX_TOGGLE_BUTTONS, MAX_TOGGLE_FRAME_ID_CHARS
 from .origin_gate import OriginGate
 
 SCHEMA_ENCODING = "ros2msg"
@@ -36,6 +37,12 @@ VIEWER_INTERVAL_SHARE = 0.9
 TRIGGER = "std_srvs/srv/Trigger"
 CALL_ANSWER_S = 2.0      # a call the node has not taken by then (paused executor, a stall) is failed
 MAX_WAITING_CALLS = 8    # beyond these a viewer's calls are refused at once: a flood queues nothing
+# The longest CDR of a toggle message a device could send (commands.MAX_TOGGLE_*): encapsulation,
+# the header's stamp and frame id (length, characters, NUL, padding to 4), then the axes' and the
+# buttons' lengths and values, 4 bytes each. A longer one is refused before it is decoded; the run
+# core checks the counts themselves.
+MAX_TOGGLE_CDR_BYTES = (4 + 8 + 4 + MAX_TOGGLE_FRAME_ID_CHARS + 1 + 3 + 4 + 4 * MAX_TOGGLE_AXES
+                        + 4 + 4 * MAX_TOGGLE_BUTTONS)
 
 
 class ViewerCall:
@@ -74,6 +81,7 @@ class LiveView:
         self._resend = collections.deque()  # latched channel ids a viewer has just subscribed to
         self._client_toggles = set()   # (client id, client channel id) of the accepted Joy channels
         self.received_toggles = collections.deque(maxlen=64)
+        self.refused_toggles = 0       # viewers' toggle messages too long to be a device's, or not CDR of Joy
         # Each channel (and the server time) at no more than max_rate_hz of wall time: a display
         # draws at its refresh rate, and each message costs the node a WebSocket send. Whole frames
         # fall due, at least 1 / max_rate_hz apart, so the channels published every step go out
@@ -207,7 +215,10 @@ class LiveView:
 
     def on_message_data(self, client, client_channel_id, data):
         if self.client_publish and (client.id, client_channel_id) in self._client_toggles:
+            if len(data) > MAX_TOGGLE_CDR_BYTES:
+                self.refused_toggles += 1
+                return
             try:
                 self.received_toggles.append(deserialize_message(data, Joy))
             except Exception:  # a malformed message from a browser is dropped, not raised into the SDK
-                pass
+                self.refused_toggles += 1

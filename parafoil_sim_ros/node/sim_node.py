@@ -296,7 +296,7 @@ class ParafoilSimNode(Node):
         """Taken by the run core, then recorded as received with the sim time of receipt, as far as
         it says (core/inputs.py); a refused or clamped message costs microseconds, its log line at
         most one a second."""
-        taken = self.session.take(Toggles(msg.axes, msg))
+        taken = self.session.take(Toggles.of_message(msg))
         if not taken.taken:
             self._log_input("rejected", lambda detail=taken.detail: f"rejected toggle message: {detail} "
                                         f"({self.session.commands.counters.rejected} rejected so far)")
@@ -440,6 +440,8 @@ class ParafoilSimNode(Node):
         pacing = {k: f"{v:.3f}" for k, v in self.pacer.stats.summary().items()}
         pacing.update(steps=self.pacer.stats.steps, overruns=self.pacer.stats.overruns, **self._rate_figures(),
                       real_time_factor_asked=self.pacer.real_time_factor)
+        if self.live_view is not None:
+            pacing["view_toggles_refused"] = self.live_view.refused_toggles
         level, message, values = simulator_status(self.session.status(), self.recordings.status(), pacing)
         status = DiagnosticStatus(level=LEVELS[level], name=f"{self.get_fully_qualified_name()}: simulator",
                                   hardware_id=self.session.scenario.canopy.name, message=message,

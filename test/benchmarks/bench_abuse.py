@@ -24,6 +24,7 @@ from common import write_results  # noqa: E402
 import ros_harness as rh  # noqa: E402
 
 import numpy as np  # noqa: E402
+import psutil  # noqa: E402
 import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
@@ -39,9 +40,10 @@ def bag_bytes(bag_dir):
     return sum(f.stat().st_size for f in Path(bag_dir).rglob("*") if f.is_file())
 
 
-def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=False):
+def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=False, padding=()):
     """One node (this code, or the checkout's) for duration_s under the given abuse (through_view:
-    the flood comes from a live-view client allowed to publish, test/helpers/flood_view.py)."""
+    the flood comes from a live-view client allowed to publish, test/helpers/flood_view.py; padding:
+    the flood's extra axes, buttons and frame id characters, flood_toggles.py)."""
     visualiser = rh.Visualiser("bench_abuse")
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
@@ -53,12 +55,14 @@ def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=F
             visualiser.wait_for("/clock", 10, timeout_s=120)
             time.sleep(2.0)
             flooder = [str(FLOOD_VIEW), str(port)] if through_view else [str(FLOOD), "/toggles"]
-            flood = (subprocess.Popen([sys.executable, *flooder, str(flood_rate), str(duration_s), "0.5"],
+            flood = (subprocess.Popen([sys.executable, *flooder, str(flood_rate), str(duration_s), "0.5",
+                                       *map(str, padding)],
                                       env={**os.environ, **rh.ROS_ENV}, stdout=subprocess.PIPE, text=True)
                      if flood_rate else None)
             time.sleep(0.5 if flood else 0.0)  # the flood's discovery
             visualiser.clear()
             bytes0, cpu0, wall0 = bag_bytes(bag_dir), cpu_seconds(node.pid), time.monotonic()
+            rss0 = psutil.Process(node.pid).memory_info().rss
             answers_ms = []  # how long each reset takes to answer: what it holds the node's thread for
             while time.monotonic() - wall0 < duration_s:
                 if resets_per_s:
@@ -69,6 +73,7 @@ def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=F
                 else:
                     time.sleep(0.1)
             cpu1, wall1 = cpu_seconds(node.pid), time.monotonic()
+            rss_growth_mb = (psutil.Process(node.pid).memory_info().rss - rss0) / 1e6
             sent = int(flood.communicate(timeout=60)[0].split()[-1]) if flood else 0
             time.sleep(1.2)
             diagnostics = visualiser.get("/diagnostics")
@@ -83,6 +88,7 @@ def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=F
             "period_p99_ms": float(values.get("period_p99_ms", "nan")),
             "tick_cost_p99_ms": float(values.get("tick_cost_p99_ms", "nan")),
             "flood_sent_per_s": sent / duration_s, "bag_growth_mb_per_s": grown / 1e6 / duration_s,
+            "node_rss_growth_mb": rss_growth_mb,
             **({"resets": len(answers_ms), "reset_answer_ms_p50": float(np.percentile(answers_ms, 50)),
                 "reset_answer_ms_p99": float(np.percentile(answers_ms, 99))} if answers_ms else {})}
 
@@ -98,7 +104,11 @@ def main():
     cases = {"no flood": {}, "flood 2000/s": {"flood_rate": 2000}, "flood 10000/s": {"flood_rate": 10000},
              "resets 5/s": {"resets_per_s": 5.0},
              "view flood 2000/s": {"flood_rate": 2000, "through_view": True},
-             "view flood 10000/s": {"flood_rate": 10000, "through_view": True}}
+             "view flood 10000/s": {"flood_rate": 10000, "through_view": True},
+             # 100,000 axes a message (400 kB), and a device's largest message (commands.MAX_TOGGLE_*)
+             "padded flood 200/s": {"flood_rate": 200, "padding": (100_000, 0, 0)},
+             "largest valid 2000/s": {"flood_rate": 2000, "padding": (62, 128, 64)},
+             "view padded flood 200/s": {"flood_rate": 200, "through_view": True, "padding": (100_000, 0, 0)}}
     figures = {}
     cases = {case: abuse for case, abuse in cases.items() if not args.cases or case in args.cases}
     for case, abuse in cases.items():  # the releases in turn within each case: drifting load falls on both
