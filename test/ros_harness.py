@@ -62,7 +62,9 @@ def start_node(*ros_args, namespace=None, params=None, log=None, preexec_fn=None
     if namespace:
         args += ["-r", f"__ns:={namespace}"]
     args += list(ros_args)
-    return subprocess.Popen(args, cwd=REPO, env={**os.environ, **ROS_ENV, **(env or {})}, stdout=log or subprocess.PIPE,
+    # an earlier release runs in its checkout: `python -c` puts the working directory first on the path
+    return subprocess.Popen(args, cwd=checkout or REPO, env={**os.environ, **ROS_ENV, **(env or {})},
+                            stdout=log or subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, preexec_fn=preexec_fn)
 
 

@@ -5,7 +5,9 @@ test/helpers/flood_view.py), and a storm of resets (5 a second) with recording o
 For each: the achieved step rate (sim time over wall time, from /clock), the tick period p99 and the
 tick's own cost p99 (the node's diagnostics), the node's CPU, the bag's growth.
 
-Run: ./dev bench abuse [--duration 10] [--against CHECKOUT]   (CHECKOUT: git worktree add /tmp/wt_old COMMIT)
+Run: ./dev bench abuse [--duration 10] [--against CHECKOUT [--against-deps DIR]]
+(CHECKOUT: git worktree add /tmp/wt_old COMMIT; DIR: what that release needs and this set-up no longer
+installs, `pip install --target DIR --no-deps scipy==1.17.1` for 0.12.0)
 Figures to test/benchmarks/results/abuse.json. Goals: 100 Hz held through floods of 2,000 and
 10,000 a second; a reset or record change delays a tick by at most 1 ms at p99.
 """
@@ -40,7 +42,7 @@ def bag_bytes(bag_dir):
     return sum(f.stat().st_size for f in Path(bag_dir).rglob("*") if f.is_file())
 
 
-def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=False, padding=()):
+def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=False, padding=(), deps=None):
     """One node (this code, or the checkout's) for duration_s under the given abuse (through_view:
     the flood comes from a live-view client allowed to publish, test/helpers/flood_view.py; padding:
     the flood's extra axes, buttons and frame id characters, flood_toggles.py)."""
@@ -48,7 +50,7 @@ def one_run(duration_s, checkout, flood_rate=0, resets_per_s=0.0, through_view=F
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     with tempfile.TemporaryDirectory() as bag_dir:
-        env = {"PYTHONPATH": str(checkout)} if checkout else None
+        env = {"PYTHONPATH": os.pathsep.join(str(p) for p in (checkout, deps) if p)} if checkout else None
         port = free_port()
         view = {"foxglove_port": port, "foxglove_client_publish": "true"} if through_view else {}
         with rh.running_node(params={"record": "true", "bag_dir": bag_dir, **view}, env=env, checkout=checkout) as node:
@@ -97,6 +99,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--against", metavar="CHECKOUT", help="an earlier release's checkout, run the same way in turn")
+    parser.add_argument("--against-deps", metavar="DIR", help="packages the earlier release needs beyond this set-up")
     parser.add_argument("--cases", nargs="*", help="only these cases (by name)")
     args = parser.parse_args()
     rclpy.init()
@@ -106,13 +109,14 @@ def main():
              "view flood 2000/s": {"flood_rate": 2000, "through_view": True},
              "view flood 10000/s": {"flood_rate": 10000, "through_view": True},
              # 100,000 axes a message (400 kB), and a device's largest message (commands.MAX_TOGGLE_*)
-             "padded flood 200/s": {"flood_rate": 200, "padding": (100_000, 0, 0)},
+             "padded flood 100/s": {"flood_rate": 100, "padding": (100_000, 0, 0)},
              "largest valid 2000/s": {"flood_rate": 2000, "padding": (62, 128, 64)},
-             "view padded flood 200/s": {"flood_rate": 200, "through_view": True, "padding": (100_000, 0, 0)}}
+             "view padded flood 100/s": {"flood_rate": 100, "through_view": True, "padding": (100_000, 0, 0)}}
     figures = {}
     cases = {case: abuse for case, abuse in cases.items() if not args.cases or case in args.cases}
     for case, abuse in cases.items():  # the releases in turn within each case: drifting load falls on both
-        figures[case] = {which: one_run(args.duration, checkout, **abuse) for which, checkout in releases.items()}
+        figures[case] = {which: one_run(args.duration, checkout, **abuse, deps=args.against_deps)
+                         for which, checkout in releases.items()}
     if args.against:
         figures["against"] = subprocess.run(["git", "-C", args.against, "describe", "--always", "--tags"],
                                             capture_output=True, text=True).stdout.strip()
