@@ -141,6 +141,61 @@ def test_stop_resets_into_a_paused_run_and_reset_simulation_starts_a_new_one(vis
         assert np.all(np.diff(clocks) > 0)  # sim time never goes back on a reset
 
 
+def test_every_change_of_state_or_run_while_a_goal_steps_ends_the_goal_with_its_result(visualiser):
+    """A simulate_steps goal steps only while paused in the run it started in: PLAYING, STOPPED, a
+    reset_simulation, the node's reset and its pause service each end it with INCORRECT_STATE and the
+    reason; PAUSED (already so) and a refused reset scope leave it stepping. After STOPPED nothing steps."""
+    from std_srvs.srv import SetBool, Trigger
+    visualiser.subscribe(PoseStamped, "/pose")
+    changes = [  # (the reason the goal is told, the change)
+        ("play resumed", lambda: set_state(visualiser, SimulationState.STATE_PLAYING)),
+        ("stopped", lambda: set_state(visualiser, SimulationState.STATE_STOPPED)),
+        ("reset", lambda: visualiser.call(ResetSimulation, "/reset_simulation", ResetSimulation.Request())),
+        ("reset", lambda: visualiser.call(Trigger, "/reset", Trigger.Request())),  # the node's own service
+        ("play resumed", lambda: visualiser.call(SetBool, "/pause", SetBool.Request(data=False))),
+    ]
+    with rh.running_node():
+        visualiser.wait_for("/pose", 20)
+        client = ActionClient(visualiser.node, SimulateSteps, "/simulate_steps")
+        assert client.wait_for_server(timeout_sec=10.0)
+
+        def running_goal():
+            if state(visualiser) != SimulationState.STATE_PAUSED:
+                assert set_state(visualiser, SimulationState.STATE_PAUSED).result == OK
+            sent = client.send_goal_async(SimulateSteps.Goal(steps=100000))
+            wait_until(sent.done)
+            assert sent.result().accepted
+            outcome = sent.result().get_result_async()
+            time.sleep(0.3)
+            assert not outcome.done()
+            return sent.result(), outcome
+
+        for reason, change in changes:
+            _, outcome = running_goal()
+            change()
+            wait_until(outcome.done)
+            ended = outcome.result().result.result
+            assert ended.result == Result.RESULT_INCORRECT_STATE and ended.error_message.startswith(reason)
+            if reason == "stopped":
+                assert state(visualiser) == SimulationState.STATE_STOPPED
+                time.sleep(0.2)
+                visualiser.clear()
+                time.sleep(0.5)
+                assert visualiser.get("/pose") == []  # the goal's stepping ended with it
+        handle, outcome = running_goal()
+        assert set_state(visualiser, SimulationState.STATE_PAUSED).result == \
+            SetSimulationState.Response.ALREADY_IN_TARGET_STATE
+        for scope in (ResetSimulation.Request.SCOPE_TIME, 3, ResetSimulation.Request.SCOPE_ALL):
+            refused = visualiser.call(ResetSimulation, "/reset_simulation", ResetSimulation.Request(scope=scope))
+            assert refused.result.result == Result.RESULT_FEATURE_UNSUPPORTED and "SCOPE_TIME" in \
+                refused.result.error_message
+        time.sleep(0.3)
+        assert not outcome.done()  # still stepping
+        cancel = handle.cancel_goal_async()
+        wait_until(cancel.done)
+        wait_until(outcome.done)
+
+
 def test_the_jumper_and_the_canopy_are_entities_on_the_rigid_body_through_the_cg(visualiser):
     # Rigid-body kinematics: the c.g. (base_link, /pose) lies on the line from the jumper to the
     # canopy centre, which is |r_canopy - r_payload| long and above the jumper; each entity moves at
@@ -155,6 +210,14 @@ def test_the_jumper_and_the_canopy_are_entities_on_the_rigid_body_through_the_cg
         time.sleep(0.3)
         names = visualiser.call(GetEntities, "/get_entities", GetEntities.Request()).entities
         assert sorted(names) == ["jumper", "main"]
+        for pattern, expected in ((".*", ["jumper", "main"]), ("^ma", ["main"]), ("j(u|x)mp[a-z]+$", ["jumper"]),
+                                  ("reserve", [])):  # a POSIX extended regular expression, as the interface says
+            request = GetEntities.Request()
+            request.filters.filter = pattern
+            assert sorted(visualiser.call(GetEntities, "/get_entities", request).entities) == expected, pattern
+        request.filters.filter = "(unclosed"
+        invalid = visualiser.call(GetEntities, "/get_entities", request).result
+        assert invalid.result == Result.RESULT_OPERATION_FAILED and "regular expression" in invalid.error_message
         states = {name: visualiser.call(GetEntityState, "/get_entity_state", GetEntityState.Request(entity=name))
                   for name in names}
         missing = visualiser.call(GetEntityState, "/get_entity_state", GetEntityState.Request(entity="nobody"))

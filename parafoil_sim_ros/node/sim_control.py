@@ -8,14 +8,16 @@ Served under the node's namespace, as Isaac Sim names them: ``get_simulator_feat
 States: PLAYING (the timer steps), PAUSED, and STOPPED, which is, as the interface defines it, a reset
 into a paused run: the next PLAYING or PAUSED starts it. Resetting starts a new run from the scenario's
 initial state (the node's ``reset`` service does the same); the sim clock is not set back, so
-recorders and transform buffers never see time run backwards (SCOPE_TIME is not offered). QUITTING is
-not offered: the node ends on SIGINT or SIGTERM. Each step taken through these interfaces is published
-and recorded as the timer's are.
+recorders and transform buffers never see time run backwards: a reset scope that asks for the time
+(SCOPE_TIME, SCOPE_ALL) is refused. QUITTING is not offered: the node ends on SIGINT or SIGTERM. Each
+step taken through these interfaces is published and recorded as the timer's are; a simulate_steps goal
+runs only while paused in the run it started in, so play, STOPPED and any reset end it with its result.
 
 Entities: ``jumper`` (the payload) and the canopy overhead (``main`` or ``reserve``; none in freefall),
 poses in ``map`` (REP-103), their velocities the rigid body's at each point, v + omega x r, in ``map``
 (the acceleration is left at zero).
 """
+import re
 from typing import Protocol
 
 import numpy as np
@@ -34,7 +36,10 @@ FEATURES = (SimulatorFeatures.SIMULATION_RESET, SimulatorFeatures.SIMULATION_RES
             SimulatorFeatures.SIMULATION_STATE_PAUSE, SimulatorFeatures.STEP_SIMULATION_SINGLE,
             SimulatorFeatures.STEP_SIMULATION_MULTIPLE, SimulatorFeatures.STEP_SIMULATION_ACTION,
             SimulatorFeatures.ENTITY_STATE_GETTING)
-RESETS = (ResetSimulation.Request.SCOPE_DEFAULT, ResetSimulation.Request.SCOPE_ALL)
+# The reset scopes served: the state (poses, velocities: a new run); spawned entities have nothing to
+# de-spawn. SCOPE_DEFAULT, which the interface calls the same as SCOPE_ALL, is this simulator's reset.
+SERVED_SCOPES = ResetSimulation.Request.SCOPE_STATE | ResetSimulation.Request.SCOPE_SPAWNED
+MAX_FILTER_CHARS = 256  # get_entities' regular expression: the names it matches are a few characters
 # step_simulation steps inside the call, so the node answers nothing else meanwhile: at most 10 s of
 # sim time (about half a second of work); longer runs go through simulate_steps, at the node's pace.
 MAX_SERVICE_STEPS = 1000
@@ -104,6 +109,7 @@ class SimulationControl:
         if target == self.state:
             response.result = result(SetSimulationState.Response.ALREADY_IN_TARGET_STATE, "already in that state")
         elif target == SimulationState.STATE_STOPPED:
+            self.abort_stepping("stopped")
             self.run.set_paused(True)
             self.run.start_new_run()
             self.stopped = True
@@ -119,12 +125,15 @@ class SimulationControl:
         return response
 
     def _on_reset(self, request, response):
-        if request.scope in RESETS or request.scope & ResetSimulation.Request.SCOPE_STATE:
-            self.run.start_new_run()
-            response.result = result()
-        else:
+        scope = request.scope
+        if scope != ResetSimulation.Request.SCOPE_DEFAULT and scope & ~SERVED_SCOPES:
             response.result = result(Result.RESULT_FEATURE_UNSUPPORTED,
-                                     f"scope {request.scope}: only the state resets (the sim clock runs on)")
+                                     f"scope {scope}: only the state resets (SCOPE_STATE; the sim clock runs on, "
+                                     "so SCOPE_TIME and SCOPE_ALL are refused)")
+            return response
+        if scope == ResetSimulation.Request.SCOPE_DEFAULT or scope & ResetSimulation.Request.SCOPE_STATE:
+            self.run.start_new_run()  # ends a running goal (abort_stepping)
+        response.result = result()  # SCOPE_SPAWNED alone: nothing was spawned
         return response
 
     # -- stepping (paused only) ------------------------------------------------------------------
@@ -179,7 +188,8 @@ class SimulationControl:
         return steps
 
     def abort_stepping(self, reason):
-        """End a running simulate_steps goal (play resumed: stepping is only while paused)."""
+        """End a running simulate_steps goal: play resumed (stepping is only while paused), or its run
+        ended (stopped, a reset)."""
         if self._goal is not None:
             goal_handle, left, _ = self._goal
             goal_handle.abort()
@@ -193,8 +203,17 @@ class SimulationControl:
 
     # -- entities --------------------------------------------------------------------------------
     def _on_get_entities(self, request, response):
-        names = list(self.run.entity_parts())
-        response.entities = [name for name in names if request.filters.filter in name]
+        """The entities whose names the filter, a regular expression, finds (POSIX extended syntax as the
+        interface says, read by Python's re, which accepts it: brackets, alternation, anchors, repeats)."""
+        pattern = request.filters.filter
+        try:
+            if len(pattern) > MAX_FILTER_CHARS:
+                raise re.error(f"longer than {MAX_FILTER_CHARS} characters")
+            matcher = re.compile(pattern)
+        except re.error as error:
+            response.result = result(Result.RESULT_OPERATION_FAILED, f"filter is not a regular expression: {error}")
+            return response
+        response.entities = [name for name in self.run.entity_parts() if matcher.search(name)]
         response.result = result()
         return response
 

@@ -324,7 +324,9 @@ class ParafoilSimNode(Node):
 
     # -- the run as simulation_interfaces drive it (sim_control.ControlledRun), and reset ----------
     def start_new_run(self):
-        """A new run from the scenario's initial state, in a new bag (reset, reset_simulation)."""
+        """A new run from the scenario's initial state, in a new bag (reset, reset_simulation); a running
+        simulate_steps goal ends with it."""
+        self.simulation_control.abort_stepping("reset")
         self._record(self.session.records_due())  # the old run's last toggles, in its own bag
         self.recordings.finish()
         frame = self.session.reset()
