@@ -6,15 +6,17 @@ import contextlib
 import io
 import math
 import os
+import re
 import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from mcap.reader import make_reader
-from mcap.records import Message
+from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import Writer
 from nav_msgs.msg import Odometry
@@ -162,6 +164,40 @@ def test_a_devices_largest_toggle_message_is_max_toggle_cdr_bytes_in_rclpys_enco
     long_frame = Joy(axes=[0.0, 0.0])
     long_frame.header.frame_id = "j" * (MAX_TOGGLE_FRAME_ID_CHARS + 1)
     assert "frame_id" in session.take(Toggles.of_message(long_frame)).detail
+
+
+@pytest.mark.slow
+def test_the_trainers_page_server_holds_few_threads_under_half_sent_requests_and_is_never_framed():
+    """200 connections each sending half a request (the attack held 2,002 threads before): the server
+    keeps at most MAX_CONNECTIONS threads, closes every one of them within REQUEST_TIMEOUT_S, and then
+    serves the page with headers that forbid drawing it inside another site's page."""
+    import socket
+    import urllib.request
+    from parafoil_sim_ros.stations.trainer_server import MAX_CONNECTIONS, REQUEST_TIMEOUT_S
+    server = subprocess.Popen([rh.command("parafoil-trainer"), "--port", "0"], cwd=REPO, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True)
+    try:
+        url = re.search(r"open (http://\S+?)/\?", server.stdout.readline())[1]
+        host, port = url.removeprefix("http://").split(":")
+        held = []
+        for _ in range(200):
+            connection = socket.create_connection((host, int(port)), timeout=5)
+            connection.sendall(b"GET / HTTP/1.1\r\nHost: trainer\r\n")  # and never the blank line
+            held.append(connection)
+        time.sleep(0.5)
+        assert len(os.listdir(f"/proc/{server.pid}/task")) <= MAX_CONNECTIONS + 3  # main, serving, spare
+        time.sleep(REQUEST_TIMEOUT_S + 1.0)
+        for connection in held:
+            connection.settimeout(1.0)
+            assert connection.recv(1) == b""  # closed by the server: refused at once, or timed out
+            connection.close()
+        with urllib.request.urlopen(url + "/", timeout=10) as page:
+            assert page.status == 200
+            assert page.headers["X-Frame-Options"] == "DENY"
+            assert "frame-ancestors 'none'" in page.headers["Content-Security-Policy"]
+    finally:
+        server.terminate()
+        server.wait(10)
 
 
 # -- allowed values that locked the node (finding 2) ---------------------------------------------

@@ -22,6 +22,15 @@ THREE_BUILD = Path(__file__).resolve().parents[2] / "web" / "trainer" / "node_mo
 DEFAULT_PORT = 8080
 DEFAULT_VIEW_PORT = 8765  # the node's foxglove_port default
 CONTENT_TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8"}
+# A page load takes five files over a browser's six connections: the server keeps at most
+# MAX_CONNECTIONS threads, closes a connection idle for REQUEST_TIMEOUT_S, and refuses the rest at
+# once, so a peer holding connections half-sent ties up a few threads for seconds, never the machine.
+MAX_CONNECTIONS = 16
+REQUEST_TIMEOUT_S = 5.0
+LISTEN_BACKLOG = 64
+# Never drawn inside another site's page (clickjacking: a frame over the trainee's toggles)
+NOT_FRAMED = {"X-Frame-Options": "DENY", "Content-Security-Policy": "frame-ancestors 'none'",
+              "X-Content-Type-Options": "nosniff"}
 
 
 def page_files():
@@ -35,11 +44,15 @@ def page_files():
 
 class PageServer(http.server.ThreadingHTTPServer):
     daemon_threads = True
+    request_queue_size = LISTEN_BACKLOG
 
     def __init__(self, address, port):
         files = page_files()
+        self._slots = threading.BoundedSemaphore(MAX_CONNECTIONS)
 
         class Handler(http.server.BaseHTTPRequestHandler):
+            timeout = REQUEST_TIMEOUT_S  # on the connection's socket: an idle or half-sent request ends
+
             def do_GET(self):  # noqa: N802 - http.server's name
                 path = files.get(self.path.split("?")[0])
                 if path is None:
@@ -50,6 +63,8 @@ class PageServer(http.server.ThreadingHTTPServer):
                 self.send_header("Content-Type", CONTENT_TYPES[path.suffix])
                 self.send_header("Content-Length", str(len(data)))
                 self.send_header("Cache-Control", "no-cache")
+                for name, value in NOT_FRAMED.items():
+                    self.send_header(name, value)
                 self.end_headers()
                 self.wfile.write(data)
 
@@ -58,8 +73,20 @@ class PageServer(http.server.ThreadingHTTPServer):
 
         super().__init__((address, port), Handler)
 
+    def process_request(self, request, client_address):
+        if not self._slots.acquire(blocking=False):
+            self.shutdown_request(request)  # every thread busy: closed at once, a browser retries
+            return
+        super().process_request(request, client_address)
+
+    def process_request_thread(self, request, client_address):
+        try:
+            super().process_request_thread(request, client_address)
+        finally:
+            self._slots.release()
+
     def handle_error(self, request, client_address):
-        pass  # a browser dropping a connection it no longer needs (a reload)
+        pass  # a browser dropping a connection it no longer needs (a reload), or one timed out
 
 
 def missing_files():
