@@ -247,6 +247,26 @@ def test_resimulation_reports_the_first_diverging_step(tmp_path):
     assert diverged_at == 0, detail  # the trimmed initial glide already differs
 
 
+def test_a_bag_dir_that_cannot_hold_recordings_is_refused_at_start_and_when_record_is_switched_on(
+        tmp_path, visualiser):
+    """Refused with the reason, never accepted and then failing: a path below a file, and one in /proc."""
+    blocked = tmp_path / "a_file"
+    blocked.write_text("")
+    for bag_dir in (blocked / "bags", Path("/proc/parafoil_sim_bags")):
+        result = subprocess.run([rh.command("parafoil-sim"), "--ros-args", "-p", "record:=true", "-p",
+                                 f"bag_dir:={bag_dir}", "-p", "foxglove_port:=0"], cwd=REPO,
+                                env={**os.environ, **rh.ROS_ENV}, capture_output=True, text=True, timeout=120)
+        assert result.returncode == 2 and "Traceback" not in result.stderr + result.stdout
+        assert "cannot start" in result.stderr and f"bag_dir {bag_dir} cannot hold recordings" in result.stderr
+    visualiser.subscribe(PoseStamped, "/pose")
+    with rh.running_node(params={"record": "false", "bag_dir": blocked / "bags"}):
+        visualiser.wait_for("/pose", 10)
+        switched = visualiser.call(SetParameters, "/parafoil_sim/set_parameters", SetParameters.Request(
+            parameters=[Parameter("record", value=True).to_parameter_msg()])).results[0]
+        assert not switched.successful and "cannot hold recordings" in switched.reason
+    assert blocked.read_text() == ""
+
+
 def test_a_full_disk_stops_recording_with_a_diagnostic_while_the_node_keeps_stepping(tmp_path, visualiser):
     visualiser.subscribe(PoseStamped, "/pose")
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
@@ -384,11 +404,13 @@ def test_bag_dir_max_mb_removes_only_this_nodes_oldest_finished_runs_in_its_own_
         assert {p.name for p in bags.iterdir()} == {"older", "newest", running.name} | untouchable  # oldest went
         refused = set_parameter("bag_dir_max_mb", 0.001)  # a peer lowering the limit: refused, nothing goes
         assert not refused.successful and "only be raised" in refused.reason
-        assert set_parameter("bag_dir", str(elsewhere)).successful  # the next bags go there
+        moved = set_parameter("bag_dir", str(elsewhere))  # a peer moving the recordings: refused
+        assert not moved.successful and "cannot change while running" in moved.reason
         time.sleep(2.0)  # run 0's bag grows past the limit's slack
         visualiser.call(Trigger, "/reset", Trigger.Request())  # run 0's bag finishes; the oldest of ours goes
         assert wait_until(lambda: not (bags / "older").exists())
-        assert {p.name for p in bags.iterdir()} == {"newest", running.name} | untouchable
-        assert (elsewhere / "other_root").exists() and len(list(elsewhere.iterdir())) == 2  # and run 1's bag
+        ours = {p.name for p in bags.iterdir()} - untouchable
+        assert {"newest", running.name} < ours and len(ours) == 3  # and run 1's bag, here
+        assert [p.name for p in elsewhere.iterdir()] == ["other_root"]
         assert set_parameter("bag_dir_max_mb", 100.0 * sample_mb).successful  # raising applies live
     assert (bags / "foreign" / f"{SAMPLE.name}.mcap").exists() and (bags / "annotated" / "notes.txt").exists()

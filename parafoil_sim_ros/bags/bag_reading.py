@@ -101,8 +101,9 @@ def _contents_scanned(path, topics):
     scan = read_records(path)
     if scan.lost_inside:
         raise BagDamaged(
-            f"{path}: damaged: {scan.lost_inside} record(s) inside the file fail their CRC, do not decompress or "
-            f"are cut ({scan.lost_bytes} bytes); parafoil-bag-recover keeps every intact chunk")
+            f"{path}: damaged: {scan.lost_inside} record(s) inside the file fail their CRC, do not decompress, "
+            f"are cut or state a false length ({scan.lost_bytes} bytes lost); parafoil-bag-recover keeps every "
+            f"intact chunk")
     schemas = {r.id: r for r in scan.records if isinstance(r, Schema)}
     channels = {r.id: r for r in scan.records if isinstance(r, Channel)}
     messages = []

@@ -8,7 +8,7 @@ from mcap.records import Attachment, Channel, Message, Metadata, Schema
 
 from .bag_files import (METADATA_FILE, ROSBAG2_METADATA, BagSummary, TopicCount, add_rosbag2_metadata, bag_metadata,
                         mcap_file, open_writer, write_metadata_yaml)
-from .mcap_records import read_records
+from .mcap_records import scan_records
 
 # Beside a bag's NAME.mcap while recovery rewrites it, and the original it keeps afterwards.
 RECOVERING_SUFFIX, DAMAGED_SUFFIX = ".mcap.recovering", ".mcap.damaged"
@@ -38,12 +38,13 @@ class Recovery:
 def recover(bag, library="parafoil-bag-recover"):
     """Rewrite a bag's MCAP file with every readable message, from every intact chunk, into a
     valid, indexed one, and write its metadata.yaml. The original is kept beside it as
-    NAME.mcap.damaged; nothing is overwritten without that copy."""
+    NAME.mcap.damaged; nothing is overwritten without that copy. The file is streamed, a chunk at a
+    time (mcap_records.scan_records)."""
     path = mcap_file(bag)
-    scan = read_records(path)
     tmp = path.with_suffix(RECOVERING_SUFFIX)
     try:
-        kept, summary = _rewrite(scan.records, tmp, library, path.name)
+        with scan_records(path) as (scan, records):
+            kept, summary = _rewrite(records, tmp, library, path.name)
     except BaseException:
         tmp.unlink(missing_ok=True)  # nothing half-written is left behind
         raise
@@ -57,33 +58,52 @@ def recover(bag, library="parafoil-bag-recover"):
 
 def _rewrite(records, tmp, library, mcap_name):
     """Write records' messages (with their schemas and channels), metadata and attachments to tmp,
-    indexed; (messages written, their BagSummary)."""
-    schemas = {r.id: r for r in records if isinstance(r, Schema)}
-    channels = {r.id: r for r in records if isinstance(r, Channel)}
+    indexed, in one pass; (messages written, their BagSummary). An MCAP writer puts a channel's
+    records before its first message, so a message waits only when they come later (a damaged first
+    chunk, whose channels a finished file's summary repeats at its end)."""
+    schemas, channels = {}, {}
     stream, writer = open_writer(tmp, library)
     schema_ids, channel_ids = {}, {}
     summary = BagSummary()
+    waiting = []  # messages whose channel or schema has not been read yet
     kept = 0
+
+    def known(message):
+        return message.channel_id in channels and channels[message.channel_id].schema_id in schemas
+
+    def write(message):
+        channel = channels[message.channel_id]
+        if channel.id not in channel_ids:
+            schema = schemas[channel.schema_id]
+            if schema.id not in schema_ids:
+                schema_ids[schema.id] = writer.register_schema(schema.name, schema.encoding, schema.data)
+            topic = summary.topics[channel.topic] = TopicCount.of_channel(schema.name, channel.metadata)
+            channel_ids[channel.id] = writer.register_channel(
+                channel.topic, channel.message_encoding, schema_ids[schema.id],
+                {**channel.metadata, "topic_type_hash": topic.type_hash})
+        writer.add_message(channel_ids[channel.id], message.log_time, message.data, message.publish_time,
+                           message.sequence)
+        summary.add(channel.topic, message.log_time)
+
     for record in records:
-        if isinstance(record, Message) and record.channel_id in channels \
-                and channels[record.channel_id].schema_id in schemas:
-            channel = channels[record.channel_id]
-            if channel.id not in channel_ids:
-                schema = schemas[channel.schema_id]
-                if schema.id not in schema_ids:
-                    schema_ids[schema.id] = writer.register_schema(schema.name, schema.encoding, schema.data)
-                topic = summary.topics[channel.topic] = TopicCount.of_channel(schema.name, channel.metadata)
-                channel_ids[channel.id] = writer.register_channel(
-                    channel.topic, channel.message_encoding, schema_ids[schema.id],
-                    {**channel.metadata, "topic_type_hash": topic.type_hash})
-            writer.add_message(channel_ids[channel.id], record.log_time, record.data, record.publish_time,
-                               record.sequence)
-            summary.add(channel.topic, record.log_time)
-            kept += 1
+        if isinstance(record, Schema):
+            schemas[record.id] = record
+        elif isinstance(record, Channel):
+            channels[record.id] = record
+        elif isinstance(record, Message):
+            if known(record):
+                write(record)
+                kept += 1
+            else:
+                waiting.append(record)
         elif isinstance(record, Metadata) and record.name != ROSBAG2_METADATA:
             writer.add_metadata(record.name, record.metadata)
         elif isinstance(record, Attachment):
             writer.add_attachment(record.create_time, record.log_time, record.name, record.media_type, record.data)
+    for message in waiting:
+        if known(message):
+            write(message)
+            kept += 1
     add_rosbag2_metadata(writer, bag_metadata(mcap_name, summary))
     writer.finish()
     stream.close()

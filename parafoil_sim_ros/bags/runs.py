@@ -2,14 +2,17 @@
 in the background, recovery of bags an earlier process left unfinished, and retention: with a
 size limit, the oldest finished bags go first, never the one being written or finished.
 
-Retention removes only what this project wrote: a directory in the bag root the node started with
-that carries the recorder's marker file and holds nothing but the files a bag has. A live
-``bag_dir`` change moves where the next bags go, never what retention may remove, and the limit
-can only be raised while running (parameters.py): a DDS peer cannot make the node delete runs."""
+Retention removes only what this project wrote: a directory in bag_dir that carries the recorder's
+marker file and holds nothing but the files a bag has. bag_dir is fixed while running and the limit
+can only be raised (parameters.py): a DDS peer can neither make the node delete runs nor move them
+out of retention's and recovery's reach."""
 import itertools
 import json
+import os
 import re
 import shutil
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -17,13 +20,16 @@ from pathlib import Path
 from .. import __version__
 from .bag_files import METADATA_FILE
 from .recorder import BAG_MARKER, BagRecorder, BagWriter
-from .recovery import DAMAGED_SUFFIX, RECOVERING_SUFFIX, is_unfinished, recover
+from .recovery import DAMAGED_SUFFIX, RECOVERING_SUFFIX, is_unfinished
+
+
+# Recovery's processes yield the cores to the node's steps
+RECOVERY_NICENESS = 10
 
 
 class RunRecordings:
     def __init__(self, bag_dir, namespace, logger, max_mb=0.0):
         self.bag_dir = Path(bag_dir)
-        self.retention_root = self.bag_dir  # retention keeps to the bag root the node started with
         self._names = set()  # bag names this process has used
         self.label = re.sub(r"\W+", "-", namespace).strip("-") or "root"
         self.logger = logger
@@ -31,31 +37,60 @@ class RunRecordings:
         self.recorder = None
         self.state = "off"
         self._bag_writer = BagWriter()  # every bag's disk work, and retention after each finishes
-        self._retention = threading.Lock()  # one sweep at a time (the node's at start-up, the writer's)
+        self._retention = threading.Lock()  # one sweep at a time (recovery's at start-up, the writer's)
+        self._recovery = None  # [done, of] once recover_unfinished has started
+        self._recovering = None  # the process recovering a bag, while one does
+        self._closing = False
 
     @property
     def active(self):
         return self.recorder is not None
 
     def recover_unfinished(self):
-        """Rewrite every unfinished bag of this project in bag_dir (a crash or power loss of an
-        earlier run), keeping its original beside it. Anything else, or a bag that cannot be
-        recovered, is left as it is with a warning: start-up goes on whatever bag_dir holds."""
-        for bag in sorted(self.bag_dir.glob("*")) if self.bag_dir.is_dir() else []:
-            if not is_unfinished(bag):
-                continue
+        """Rewrite every unfinished bag of this project in bag_dir now (a crash or power loss of an
+        earlier run), keeping its original beside it, then apply retention, in the background: the
+        node steps meanwhile, and status() says how far it is. Each bag is recovered by
+        parafoil-bag-recover in a process of its own at a lower priority, since in a thread of the
+        node its parsing would hold the interpreter's lock and starve the steps. Anything else, or a
+        bag that cannot be recovered, is left as it is with a warning. Call it before the first bag
+        opens: the bags to recover are those unfinished then. One interrupted (the node stopped) is
+        recovered at the next start."""
+        unfinished = [bag for bag in sorted(self.bag_dir.glob("*")) if is_unfinished(bag)] \
+            if self.bag_dir.is_dir() else []
+        self._recovery = [0, len(unfinished)]  # (recovered or given up, of)
+        threading.Thread(target=self._recover, args=(unfinished,), name="bag recovery", daemon=True).start()
+
+    def _recover(self, unfinished):
+        for bag in unfinished:
             if not (bag / BAG_MARKER).is_file():
                 self.logger.warning(f"{bag}: an unfinished bag this recorder did not write; left as it is "
                                     f"(parafoil-bag-recover {bag} rewrites it)")
-                continue
-            try:
-                self.logger.warning(f"recovered unfinished bag {bag}: {recover(bag).summary()}")
-            except Exception as error:  # noqa: BLE001 - a damaged file must not stop the node starting
-                self.logger.error(f"cannot recover {bag}, left as it is: {type(error).__name__}: {error}")
+            elif not self._closing:
+                self._recovering = subprocess.Popen(
+                    [sys.executable, "-m", "parafoil_sim_ros.bags.recover", str(bag)], stdout=subprocess.PIPE,
+                    stderr=subprocess.PIPE, text=True, preexec_fn=lambda: os.nice(RECOVERY_NICENESS))
+                out, err = self._recovering.communicate()
+                if self._recovering.returncode == 0:
+                    self.logger.warning(f"recovered unfinished bag {out.strip()}")
+                elif not self._closing:
+                    reason = (err.strip().splitlines() or ["no reason given"])[-1]
+                    self.logger.error(f"cannot recover {bag}, left as it is: "
+                                      f"{reason.removeprefix('parafoil-bag-recover: ')}")
+            self._recovery[0] += 1
+        self.retain()
 
-    def set_bag_dir(self, bag_dir):
-        """Where the next bag goes (the one being written stays where it is)."""
-        self.bag_dir = Path(bag_dir)
+    def cannot_record(self):
+        """Why no bag could be written in bag_dir (it cannot be made, or a file cannot be created in
+        it), or None: asked before recording is switched on, so it is refused with the reason rather
+        than accepted and then failing."""
+        try:
+            self.bag_dir.mkdir(parents=True, exist_ok=True)
+            probe = self.bag_dir / f".parafoil_sim_probe_{os.getpid()}"
+            probe.write_bytes(b"")
+            probe.unlink()
+        except OSError as error:
+            return f"bag_dir {self.bag_dir} cannot hold recordings: {error.strerror or error}"
+        return None
 
     def start(self, run_index, scenario, params, first_stamp_ns, run_start_ns, node_name):
         """Open the bag of a run, storing everything needed to reproduce it. A bag whose first
@@ -97,10 +132,10 @@ class RunRecordings:
         """Delete the oldest finished bags of this project in the bag root while its bags hold more
         than max_mb. A bag still being written or finished has no metadata.yaml yet and is never a
         candidate; a directory without the marker, or with any file a bag does not have, never is."""
-        if not self.max_mb or not self.retention_root.is_dir():
+        if not self.max_mb or not self.bag_dir.is_dir():
             return
         with self._retention:
-            bags = [(path, _size_bytes(path)) for path in self.retention_root.iterdir() if is_own_bag(path)]
+            bags = [(path, _size_bytes(path)) for path in self.bag_dir.iterdir() if is_own_bag(path)]
             total = sum(size for _, size in bags)
             finished = sorted(((path, size) for path, size in bags if (path / METADATA_FILE).exists()),
                               key=lambda bag: (_finished_at(bag[0]), bag[0].name))
@@ -117,7 +152,11 @@ class RunRecordings:
                                  f"({size / 1e6:.1f} MB)")
 
     def close(self):
-        """At shutdown: write everything queued and leave indexed files."""
+        """At shutdown: write everything queued and leave indexed files; a recovery under way is
+        stopped (it leaves the bag as it was, to be recovered at the next start)."""
+        self._closing = True
+        if self._recovering is not None and self._recovering.poll() is None:
+            self._recovering.terminate()
         if self.recorder is not None:
             self.recorder.finish_later()
             self.recorder = None
@@ -134,8 +173,13 @@ class RunRecordings:
     def status(self):
         """Diagnostics key-values."""
         r = self.recorder
-        return {"recorder": r.state if r else self.state, "bag": r.bag_path.name if r else "",
-                "recorded_messages": r.written if r else 0, "recorder_dropped": r.dropped if r else 0}
+        values = {"recorder": r.state if r else self.state, "bag": r.bag_path.name if r else "",
+                  "recorded_messages": r.written if r else 0, "recorder_dropped": r.dropped if r else 0}
+        if self._recovery is not None:
+            done, of = self._recovery
+            values["recovery"] = (f"recovering unfinished bags: {done} of {of} done" if done < of
+                                  else f"done: {of} unfinished bag(s) at start-up")
+        return values
 
 
 def is_own_bag(path):

@@ -47,9 +47,10 @@ PARAMETERS = [
     Parameter("toggle_input_range", [0.0, 1.0],
               "Joy axis values at [hands up, full brake]; [1.0, -1.0] for a gamepad trigger"),
     Parameter("record", True, "record every run to MCAP (false finishes the current bag; true starts one)"),
-    Parameter("bag_dir", "bags", "directory for recorded runs (a change applies from the next bag; retention "
-              "keeps to the bag_dir the node started with)"),
-    Parameter("bag_dir_max_mb", 0.0, "most MB (1e6 bytes) of this node's bags in the bag_dir it started with: the "
+    Parameter("bag_dir", "bags", "directory for recorded runs (made if missing; it must be writable to record)",
+              fixed_because="any DDS peer could otherwise move the recordings out of retention's and start-up "
+                            "recovery's reach; restart the node with -p bag_dir:=DIR"),
+    Parameter("bag_dir_max_mb", 0.0, "most MB (1e6 bytes) of this node's bags in bag_dir: the "
               "oldest finished runs are removed first, never the one being recorded, never a directory the recorder "
               "did not write; 0 = no limit; only raised while running", _float_range(0, 1e9)),
     Parameter("publish_clock", True, "publish /clock (turn off on all but one instance sharing a graph)",
@@ -107,8 +108,6 @@ def refusal(name, value, current):
     if name == "real_time_factor" and value == 0 and current["realtime_priority"] > 0:
         return ("real_time_factor 0 is refused with realtime_priority > 0: an unpaced loop at SCHED_FIFO "
                 "would starve the machine")
-    if name == "bag_dir" and not str(value).strip():
-        return "bag_dir must name a directory"
     if name == "bag_dir_max_mb" and value and (not current[name] or value < current[name]):
         return (f"bag_dir_max_mb can only be raised while running ({current[name]:g}, 0 = no limit): a lower "
                 f"limit removes finished runs at once; restart the node with the lower limit")

@@ -66,8 +66,8 @@ RESET = "reset"  # the service that starts a new run (also offered to viewers th
 # change is in self.params. The run's own parameters (the toggle mapping, the watchdog, the conditions)
 # are the session's (Session.take); any other parameter is fixed_because (parameters.py).
 NODE_PARAMETER_EFFECTS = {"real_time_factor": "_retime", "rate_hz": "_retime", "max_catch_up_steps": "_set_catch_up",
-                          "foxglove_client_publish": "_set_client_publish", "bag_dir": "_set_bag_dir",
-                          "bag_dir_max_mb": "_set_bag_dir_max_mb", "record": "_set_record"}
+                          "foxglove_client_publish": "_set_client_publish", "bag_dir_max_mb": "_set_bag_dir_max_mb",
+                          "record": "_set_record"}
 
 
 def offered(qos):
@@ -111,6 +111,9 @@ class ParafoilSimNode(Node):
             raise StartupError(str(error)) from None
         if (reason := refusal("real_time_factor", p["real_time_factor"], p)) is not None:
             raise StartupError(reason)  # the same rule as a live change
+        self.recordings = RunRecordings(p["bag_dir"], self.get_namespace(), self.log, p["bag_dir_max_mb"])
+        if p["record"] and (reason := self.recordings.cannot_record()) is not None:
+            raise StartupError(f"{reason} (or start with -p record:=false)")
         if p["realtime_priority"] > 0:
             self._use_realtime_priority(p["realtime_priority"])
         self._rate_sample = None  # (wall time, steps) at the last diagnostics, for achieved rates
@@ -152,10 +155,8 @@ class ParafoilSimNode(Node):
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
 
-        self.recordings = RunRecordings(p["bag_dir"], self.get_namespace(), self.log, p["bag_dir_max_mb"])
         if p["record"]:
-            self.recordings.recover_unfinished()
-            self.recordings.retain()
+            self.recordings.recover_unfinished()  # in the background, retention after it
         frame = self.session.start()
         if p["record"]:
             self._start_recording(frame)
@@ -392,6 +393,8 @@ class ParafoilSimNode(Node):
         current = dict(self.params)
         for parameter in parameters:
             reason = refusal(parameter.name, parameter.value, current)
+            if reason is None and parameter.name == "record" and parameter.value and not current["record"]:
+                reason = self.recordings.cannot_record()
             if reason is None and parameter.name in CONDITION_PARAMETERS:
                 reason = self.session.conditions_refusal(Conditions.from_parameters({**current, parameter.name:
                                                                                      parameter.value}))
@@ -413,9 +416,6 @@ class ParafoilSimNode(Node):
     def _set_client_publish(self):
         if self.live_view is not None:
             self.live_view.client_publish = self.params["foxglove_client_publish"]
-
-    def _set_bag_dir(self):
-        self.recordings.set_bag_dir(self.params["bag_dir"])
 
     def _set_bag_dir_max_mb(self):
         self.recordings.set_max_mb(self.params["bag_dir_max_mb"])
