@@ -16,7 +16,7 @@ import pytest
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from mcap.reader import make_reader
-from mcap.records import Channel, Message, Schema
+from mcap.records import Message
 from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import Writer
 from nav_msgs.msg import Odometry
@@ -33,7 +33,6 @@ from conftest import CONFIG, REPO, free_port
 from msg_adapters.state import stamp_ns
 from parafoil_sim_ros.bags.bag_files import mcap_file
 from parafoil_sim_ros.bags.bag_reading import messages_of
-from parafoil_sim_ros.bags.mcap_records import read_records
 from parafoil_sim_ros.bags.recovery import recover
 from parafoil_sim_ros.bags.recorder import BAG_MARKER, BAG_MARKER_TEXT
 from parafoil_sim_ros.bags.resim import resimulate
@@ -44,6 +43,9 @@ from parafoil_sim_ros.model import load_scenario
 from parafoil_sim_ros.node.live_view import MAX_TOGGLE_CDR_BYTES
 from parafoil_sim_ros.node.log_limits import CauseLog
 from terminal import Terminal
+
+sys.path.insert(0, str(REPO / "test" / "helpers"))
+from unfinished_bags import sample_copies_unfinished  # noqa: E402
 
 SAMPLE = REPO / "bags" / "sample_toggles"
 FLOOD = REPO / "test" / "helpers" / "flood_toggles.py"
@@ -382,36 +384,12 @@ def diagnostic(array, key):
     return {kv.key: kv.value for kv in array.status[0].values}.get(key, "")
 
 
-def large_unfinished_bag(path, copies):
-    """Ours (the marker), never finished: the sample bag's messages written copies times over, a
-    second of sim time apart, in chunks, and the file cut off after the last chunk."""
-    scan = read_records(mcap_file(SAMPLE))
-    schemas = {r.id: r for r in scan.records if isinstance(r, Schema)}
-    channels = {r.id: r for r in scan.records if isinstance(r, Channel)}
-    messages = [r for r in scan.records if isinstance(r, Message)]
-    span_ns = max(m.log_time for m in messages) - min(m.log_time for m in messages) + 1_000_000_000
-    path.mkdir()
-    (path / BAG_MARKER).write_text(BAG_MARKER_TEXT)
-    with open(path / f"{path.name}.mcap", "wb") as stream:
-        writer = Writer(stream)
-        writer.start(profile="ros2")
-        schema_ids = {i: writer.register_schema(r.name, r.encoding, r.data) for i, r in schemas.items()}
-        channel_ids = {i: writer.register_channel(r.topic, r.message_encoding, schema_ids[r.schema_id], r.metadata)
-                       for i, r in channels.items()}
-        for copy in range(copies):
-            for m in messages:
-                writer.add_message(channel_ids[m.channel_id], m.log_time + copy * span_ns, m.data,
-                                   m.publish_time + copy * span_ns)
-        stream.flush()  # the chunks written so far; the last one and the summary never are
-    return len(messages) * copies
-
-
 @pytest.mark.slow
 def test_the_node_steps_while_it_recovers_a_large_unfinished_bag_of_its_own_in_the_background(tmp_path, visualiser):
     """A 26 MB unfinished bag of this recorder in bag_dir: the node's first steps do not wait for its
     recovery (it took a minute for 86 MB before), a diagnostic says it is under way, and it ends with
     the bag finished and every message of its written chunks kept."""
-    written = large_unfinished_bag(tmp_path / "crashed", 60)
+    written = sample_copies_unfinished(tmp_path / "crashed", SAMPLE, 60)
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     with rh.running_node(params={"record": "true", "bag_dir": tmp_path}):

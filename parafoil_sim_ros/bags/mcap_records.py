@@ -2,7 +2,6 @@
 of a damaged or unfinished bag fall back on (the MCAP specification's records and chunks)."""
 import contextlib
 import io
-import mmap
 import os
 from dataclasses import dataclass
 
@@ -12,6 +11,7 @@ from mcap.stream_reader import StreamReader, breakup_chunk
 MAGIC = b"\x89MCAP0\r\n"
 OPCODES = range(0x01, 0x10)  # Header .. DataEnd (the MCAP specification's record types)
 CHUNK_OPCODE = 0x06
+FIND_WINDOW_BYTES = 1 << 20  # how much of the file a search for the next chunk reads at once
 
 
 @dataclass
@@ -89,14 +89,41 @@ def scan_records(path):
     and the reading goes on from there, so a false length never hides the chunks after it; a
     truncated file ends quietly.
 
-    The file is mapped, not read into memory, and each byte is looked at once: the time a scan takes
-    grows linearly with the file (docs/reliability.md gives the figures)."""
+    The file is read by offset, a record at a time, and each byte is looked at once: the time a scan
+    takes grows linearly with the file and its memory with its largest record (docs/reliability.md
+    gives the figures)."""
     with open(path, "rb") as stream:
-        if os.fstat(stream.fileno()).st_size < len(MAGIC) or stream.read(len(MAGIC)) != MAGIC:
+        data = _FileBytes(stream.fileno())
+        if data[:len(MAGIC)] != MAGIC:
             raise ValueError(f"{path}: not an MCAP file (no MCAP magic at its start)")
-        with mmap.mmap(stream.fileno(), 0, access=mmap.ACCESS_READ) as data:
-            scan = RecordScan([])
-            yield scan, _records(data, scan)
+        scan = RecordScan([])
+        yield scan, _records(data, scan)
+
+
+class _FileBytes:
+    """An open file's bytes as the scan reads them (a length, a byte, a slice, a search), each read
+    from the file when asked (os.pread), so the scan holds a record at a time, never the file."""
+
+    def __init__(self, fd):
+        self.fd, self.size = fd, os.fstat(fd).st_size
+
+    def __len__(self):
+        return self.size
+
+    def __getitem__(self, key):
+        if isinstance(key, slice):
+            start, stop = key.start or 0, self.size if key.stop is None else min(key.stop, self.size)
+            return os.pread(self.fd, max(0, stop - start), start)
+        return os.pread(self.fd, 1, key)[0]
+
+    def find(self, needle, start):
+        """The offset of the first byte equal to needle (one byte) from start on, or -1."""
+        while start < self.size:
+            window = os.pread(self.fd, FIND_WINDOW_BYTES, start)
+            if (at := window.find(needle)) != -1:
+                return start + at
+            start += len(window)
+        return -1
 
 
 def _records(data, scan):
