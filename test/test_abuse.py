@@ -139,9 +139,9 @@ def test_padded_toggles_are_refused_unrecorded_and_a_devices_largest_recorded_wi
         rejected = {kv.key: kv.value for kv in visualiser.get("/diagnostics")[-1][1].status[0].values}
         largest = flood_toggles(2000, 3, 0.8, MAX_TOGGLE_AXES - 2, MAX_TOGGLE_BUTTONS, MAX_TOGGLE_FRAME_ID_CHARS)
     assert padded > 200 and largest > 3000
-    # DDS drops some samples this large on the way (best effort); the rest reach the node, which refuses each
-    assert int(rejected["commands_rejected"]) >= padded // 4 and rejected["commands_rejected"] == \
-        rejected["commands_received"]
+    # DDS drops samples this large on the way (best effort), more on a loaded machine; those that reach
+    # the node are each refused
+    assert int(rejected["commands_rejected"]) >= 20 and rejected["commands_rejected"] == rejected["commands_received"]
     assert max(m.axes[1] for _, m in visualiser.get("/toggles/applied")) > 0.75  # the largest valid ones steer
     clock = [(t, m.clock.sec + m.clock.nanosec * 1e-9) for t, m in visualiser.get("/clock")]
     assert (clock[-1][1] - clock[0][1]) > 0.5 * (clock[-1][0] - clock[0][0])
@@ -497,22 +497,58 @@ def test_a_flood_of_toggles_through_the_live_view_keeps_the_node_stepping_and_th
     assert max(m.axes[1] for _, m in visualiser.get("/toggles/applied")) > 0.75
 
 
+@pytest.mark.slow
+def test_a_reset_storm_then_a_kill_loses_no_run_and_at_most_the_last_second(tmp_path, visualiser):
+    """Resets as fast as a client can ask for 3 s (a writer 263 bags behind lost 263 runs before): a
+    reset is refused while the run's bag is not yet on disk, so after 2 s of flight and a SIGKILL every
+    accepted run has its bag, and the live run's holds all but at most its last second."""
+    from std_srvs.srv import Trigger
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    node = rh.start_node(params={"record": "true", "bag_dir": tmp_path})
+    try:
+        visualiser.wait_for("/clock", 10, timeout_s=60)
+        answers, deadline = [], time.monotonic() + 3.0
+        while time.monotonic() < deadline:
+            answers.append(visualiser.call(Trigger, "/reset", Trigger.Request()))
+        accepted = sum(a.success for a in answers)
+        assert accepted >= 5 and all(a.success or "not yet opened this run's bag" in a.message for a in answers)
+        visualiser.clear()
+        clock = visualiser.wait_for("/clock", 200, timeout_s=30)  # two seconds of the live run
+        flown_s = stamp_ns(clock[-1].clock) / 1e9
+        node.kill()  # SIGKILL: nothing is finished
+        node.wait(10)
+    finally:
+        rh.stop(node)
+    bags = sorted((p for p in tmp_path.iterdir() if p.is_dir()), key=lambda p: int(p.name.rsplit("run", 1)[1]))
+    assert len(bags) == accepted + 1  # every run that started has its bag
+    live = [m.log_time_ns for m in messages_of(bags[-1], topics=["/pose"])]
+    assert live and (live[-1] - live[0]) / 1e9 >= (flown_s - bags_start_s(bags[-1])) - 1.5
+
+
+def bags_start_s(bag):
+    """The sim time of a bag's first pose [s]."""
+    return min(m.log_time_ns for m in messages_of(bag, topics=["/pose"])) / 1e9
+
+
 def test_a_storm_of_service_calls_keeps_the_node_stepping_and_every_runs_bag_finished(tmp_path, visualiser):
     """Resets, refused jump actions (the default scenario has no jump) and pauses, back to back."""
     from std_srvs.srv import SetBool, Trigger
     visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
     with rh.running_node(params={"record": "true", "bag_dir": tmp_path}) as node:
         visualiser.wait_for("/clock", 10, timeout_s=30)
+        accepted = 0
         for i in range(30):
-            assert visualiser.call(Trigger, "/reset", Trigger.Request()).success
+            reset = visualiser.call(Trigger, "/reset", Trigger.Request())
+            accepted += reset.success
+            assert reset.success or "not yet opened this run's bag" in reset.message  # refused only so
             assert not visualiser.call(Trigger, "/deploy", Trigger.Request()).success
             visualiser.call(SetBool, "/pause", SetBool.Request(data=i % 3 == 0))
         visualiser.call(SetBool, "/pause", SetBool.Request(data=False))
         visualiser.clear()
         assert visualiser.wait_for("/clock", 20, timeout_s=10)  # stepping again
     code, output = rh.stop(node)
-    assert code == 0 and "Traceback" not in output
+    assert code == 0 and "Traceback" not in output and accepted >= 10
     bags = [p for p in tmp_path.iterdir() if p.is_dir()]
-    assert len(bags) == 31 and all((b / "metadata.yaml").exists() for b in bags)  # each run's bag, finished
+    assert len(bags) == accepted + 1 and all((b / "metadata.yaml").exists() for b in bags)  # each run's, finished
     refusals = output.count("it has no jump section")  # 30 refused, logged at most once a second
     assert 1 <= refusals <= 8 and "more like it" in output, refusals

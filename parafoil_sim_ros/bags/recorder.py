@@ -111,6 +111,7 @@ class BagRecorder:
         self._own_writer = writer is None
         self._bag_writer = BagWriter() if writer is None else writer
         self._finished = threading.Event()
+        self.on_disk = threading.Event()  # set once the bag's directory and set-up are on disk (or cannot be)
         self.state = "recording"
         self._bag_writer.later(lambda: self._open(setup, attachments, library, on_open))
 
@@ -156,6 +157,8 @@ class BagRecorder:
         except OSError as error:
             self._stop(f"stopped: cannot start: {error.strerror or error}", disk_ok=False)
             return
+        finally:
+            self.on_disk.set()
         self._bag_writer.opened(self)
         if on_open is not None:
             on_open()

@@ -116,6 +116,15 @@ class RunRecordings:
                                     writer=self._bag_writer,
                                     on_open=lambda: self.logger.info(f"recording run {run_index} to {bag_path}"))
 
+    def new_run_refusal(self):
+        """Why a new run cannot start now, or None: while this run's bag is not yet on disk (the writer
+        opens bags in order, behind every message queued before), a reset would queue another bag,
+        and a storm of resets left the writer hundreds of bags behind with their runs only in memory."""
+        if self.recorder is not None and not self.recorder.on_disk.is_set():
+            return (f"the recorder has not yet opened this run's bag ({self._bag_writer.backlog} writes queued): "
+                    "a new run waits for it, so a crash never loses more than the last second")
+        return None
+
     def record(self, topic, msg_class, cdr, log_time_ns, qos):
         if self.recorder is not None:
             self.recorder.record(topic, msg_class, cdr, log_time_ns, qos)
@@ -174,7 +183,8 @@ class RunRecordings:
         """Diagnostics key-values."""
         r = self.recorder
         values = {"recorder": r.state if r else self.state, "bag": r.bag_path.name if r else "",
-                  "recorded_messages": r.written if r else 0, "recorder_dropped": r.dropped if r else 0}
+                  "recorded_messages": r.written if r else 0, "recorder_dropped": r.dropped if r else 0,
+                  "recorder_backlog": self._bag_writer.backlog}
         if self._recovery is not None:
             done, of = self._recovery
             values["recovery"] = (f"recovering unfinished bags: {done} of {of} done" if done < of

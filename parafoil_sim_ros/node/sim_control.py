@@ -56,6 +56,7 @@ class ControlledRun(Protocol):
     @property
     def paused(self) -> bool: ...
     def set_paused(self, paused): ...
+    def new_run_refusal(self): ...        # why a new run cannot start now (its bag not on disk), or None
     def start_new_run(self): ...
     def step_once(self): ...              # one step, published and recorded as the timer's are
     def restart_pacing(self): ...         # the pace counts from now (a simulate_steps goal starts)
@@ -108,6 +109,8 @@ class SimulationControl:
         target = request.state.state
         if target == self.state:
             response.result = result(SetSimulationState.Response.ALREADY_IN_TARGET_STATE, "already in that state")
+        elif target == SimulationState.STATE_STOPPED and (reason := self.run.new_run_refusal()) is not None:
+            response.result = result(Result.RESULT_OPERATION_FAILED, reason)
         elif target == SimulationState.STATE_STOPPED:
             self.abort_stepping("stopped")
             self.run.set_paused(True)
@@ -132,6 +135,9 @@ class SimulationControl:
                                      "so SCOPE_TIME and SCOPE_ALL are refused)")
             return response
         if scope == ResetSimulation.Request.SCOPE_DEFAULT or scope & ResetSimulation.Request.SCOPE_STATE:
+            if (reason := self.run.new_run_refusal()) is not None:
+                response.result = result(Result.RESULT_OPERATION_FAILED, reason)
+                return response
             self.run.start_new_run()  # ends a running goal (abort_stepping)
         response.result = result()  # SCOPE_SPAWNED alone: nothing was spawned
         return response

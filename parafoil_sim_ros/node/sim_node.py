@@ -318,12 +318,19 @@ class ParafoilSimNode(Node):
                                        offered(PARAMETER_EVENTS_QOS))
 
     def _on_reset(self, _request, response):
+        if (reason := self.new_run_refusal()) is not None:
+            response.success, response.message = False, reason
+            return response
         frame = self.start_new_run()
         response.success = True
         response.message = f"run {frame.run_index} started from the scenario's initial state"
         return response
 
     # -- the run as simulation_interfaces drive it (sim_control.ControlledRun), and reset ----------
+    def new_run_refusal(self):
+        """Why start_new_run would be refused now (runs.RunRecordings.new_run_refusal), or None."""
+        return self.recordings.new_run_refusal()
+
     def start_new_run(self):
         """A new run from the scenario's initial state, in a new bag (reset, reset_simulation); a running
         simulate_steps goal ends with it."""
