@@ -1,6 +1,7 @@
 """The node and its stations under abuse: a hostile peer on the DDS domain, allowed parameter values
 at their limits, damaged and foreign files in bag_dir. Each test is one way of abuse, against the real
 node in its own process where ROS is involved."""
+import asyncio
 import collections
 import contextlib
 import io
@@ -495,6 +496,31 @@ def test_a_flood_of_toggles_through_the_live_view_keeps_the_node_stepping_and_th
     clock = [(t, m.clock.sec + m.clock.nanosec * 1e-9) for t, m in visualiser.get("/clock")]
     assert (clock[-1][1] - clock[0][1]) > 0.5 * (clock[-1][0] - clock[0][0])
     assert max(m.axes[1] for _, m in visualiser.get("/toggles/applied")) > 0.75
+
+
+def test_a_viewer_sending_invalid_frames_costs_the_log_a_line_a_second(visualiser):
+    """2,000 frames the live view cannot parse, as fast as a socket takes them: the SDK's own line for
+    each (8,319 lines in 10 s before) goes through the node's rate-limited log."""
+    port = free_port()
+    visualiser.subscribe(Clock, "/clock", rh.BEST_EFFORT)
+    with rh.running_node(params={"foxglove_port": port}) as node:
+        visualiser.wait_for("/clock", 10, timeout_s=30)
+
+        async def garbage():
+            from websockets.asyncio.client import connect
+            async with connect(f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"]) as websocket:
+                for _ in range(2):  # two bursts, more than the log's second apart
+                    for _ in range(500):
+                        await websocket.send(b"\x07not a frame")
+                        await websocket.send("{not json")
+                    await asyncio.sleep(1.2)
+
+        asyncio.run(garbage())
+        visualiser.clear()
+        assert visualiser.wait_for("/clock", 20, timeout_s=10)  # stepping all along
+    _, output = rh.stop(node)
+    lines = [line for line in output.splitlines() if "Invalid message" in line]
+    assert 2 <= len(lines) <= 8 and any("more like it" in line for line in lines), len(lines)
 
 
 @pytest.mark.slow

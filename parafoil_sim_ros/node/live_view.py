@@ -13,6 +13,7 @@ drains on its own thread, so the run core is only ever touched by one thread (a 
 sent once the node has taken it, within a tick).
 """
 import collections
+import logging
 import math
 import threading
 import time
@@ -26,6 +27,7 @@ from std_srvs.srv import Trigger
 
 from ..bags.schema import schema_text, service_texts, type_name
 from ..core.commands import MAX_TOGGLE_AXES, MAX_TOGGLE_BUTTONS, MAX_TOGGLE_FRAME_ID_CHARS
+from .log_limits import CauseLog
 from .origin_gate import OriginGate
 
 SCHEMA_ENCODING = "ros2msg"
@@ -61,6 +63,23 @@ class ViewerCall:
         return self._done.wait(seconds)
 
 
+class SdkLog(logging.Handler):
+    """The SDK's own log lines (Python logging, under "foxglove") written through a CauseLog: at most
+    one a second of each kind, since a viewer sending invalid frames makes a line of each (8,319
+    lines in 10 s), on the server's thread."""
+
+    def __init__(self, write):
+        super().__init__(logging.INFO)
+        self._log = CauseLog(write)
+        self._lock = threading.Lock()  # the server's threads log concurrently
+
+    def emit(self, record):
+        message = record.getMessage()
+        kind = message.split(" from ", 1)[0].split(":", 1)[0]  # "Invalid message from 127.0.0.1:38120: ..."
+        with self._lock:
+            self._log(f"{record.name}: {kind}", f"live view: {message}")
+
+
 class LiveViewError(RuntimeError):
     """The server could not start (the port is taken, the address is not this host's)."""
 
@@ -69,8 +88,15 @@ class LiveView:
     """Foxglove WebSocket server for one node; ``offer`` each topic once, ``publish`` each message."""
 
     def __init__(self, address, port, toggles_topic, client_publish=False, name="parafoil_sim", max_rate_hz=0.0,
-                 allowed_origins=(), services=()):
-        """services: {name a viewer calls: the node's action} (deploy, cutaway, deploy_reserve, reset)."""
+                 allowed_origins=(), services=(), log=None):
+        """services: {name a viewer calls: the node's action} (deploy, cutaway, deploy_reserve, reset);
+        log: where the SDK's own lines go (a logger's warning), rate-limited by SdkLog."""
+        self._sdk_log = None
+        if log is not None:
+            self._sdk_log = SdkLog(log)
+            sdk_logger = logging.getLogger("foxglove")
+            sdk_logger.addHandler(self._sdk_log)
+            sdk_logger.propagate = False
         capabilities = [Capability.Time, Capability.ClientPublish, Capability.Services]
         self._toggles_topic = toggles_topic
         self.client_publish = client_publish  # live (foxglove_client_publish): read on the server's thread
@@ -112,6 +138,8 @@ class LiveView:
         except Exception as error:  # the SDK raises its own RuntimeError subclasses; the gate OSError
             if server is not None:
                 server.stop()
+            if self._sdk_log is not None:
+                logging.getLogger("foxglove").removeHandler(self._sdk_log)
             raise LiveViewError(f"Foxglove server on {address}:{port} could not start: {error}") from None
         self.server = server
 
@@ -196,6 +224,8 @@ class LiveView:
     def close(self):
         self.gate.close()
         self.server.stop()
+        if self._sdk_log is not None:
+            logging.getLogger("foxglove").removeHandler(self._sdk_log)
 
     # -- ServerListener (the server's thread) ----------------------------------------------------
     def on_subscribe(self, client, channel):

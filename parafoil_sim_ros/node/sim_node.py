@@ -201,7 +201,8 @@ class ParafoilSimNode(Node):
             view = LiveView(p["foxglove_address"], p["foxglove_port"], self.sub_toggles.topic_name,
                             p["foxglove_client_publish"], name=self.get_fully_qualified_name(),
                             max_rate_hz=p["foxglove_max_rate_hz"], allowed_origins=p["foxglove_allowed_origins"],
-                            services={self.resolve_service_name(action): action for action in (*JUMP_ACTIONS, RESET)})
+                            services={self.resolve_service_name(action): action for action in (*JUMP_ACTIONS, RESET)},
+                            log=self.log.warning)
         except LiveViewError as error:
             self.log.warning(f"{error}; running without the live view")
             return None
