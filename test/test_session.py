@@ -91,6 +91,12 @@ def test_inputs_go_on_record_as_taken_a_flood_capped_and_toggles_before_the_para
     assert session.take(last).to_record == ()  # still beyond the step's four: held as its last valid one
     session.step()
     assert session.records_due() == ((clock_ns, last),) and session.records_due() == ()
+    held_at_ns = session.clock_ns
+    for toggles in flood[:5]:  # the fifth is held back
+        session.take(toggles)
+    session.step()  # and not asked for: a parameter change must not lose it
+    change = ParameterChange({"command_timeout_s": 2.0})
+    assert session.take(change).to_record == ((held_at_ns, flood[4]), (session.clock_ns, change))
 
 
 def test_live_settings_remap_the_next_messages(default_scenario):

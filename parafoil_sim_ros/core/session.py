@@ -111,8 +111,8 @@ class Session:
         """Apply one input record now, between steps; a Taken says what it did and what to record.
 
         A toggle message that cannot be used is counted and dropped, not recorded (the last command
-        holds); one outside toggle_input_range is clamped. A ParameterChange the node would have refused raises
-        ValueError (or KeyError, TypeError) and changes nothing.
+        holds); one outside toggle_input_range is clamped. A ParameterChange the node would have
+        refused raises ValueError (or KeyError, TypeError) and changes nothing.
         """
         if isinstance(record, Toggles):
             try:
@@ -121,12 +121,12 @@ class Session:
                 return Taken(False, str(error), tuple(self.toggles_on_record.due(self.clock_ns)))
             detail = "toggle value outside toggle_input_range: clamped" if clamped else ""
             return Taken(True, detail, tuple(self.toggles_on_record.offer(self.clock_ns, record)))
-        due = self.toggles_on_record.due(self.clock_ns)
         if isinstance(record, JumpAction):
+            due = self.toggles_on_record.due(self.clock_ns)
             taken, detail = self._act(record.action)
         elif isinstance(record, ParameterChange):
             self._change_parameters(record.values)
-            due = self.records_due()  # toggles taken under the old settings go on record first
+            due = self.records_due()  # every toggle held back, taken under the old settings, goes first
             taken, detail = True, ""
         else:
             raise TypeError(f"not an input record: {record!r}")
