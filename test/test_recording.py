@@ -138,10 +138,13 @@ def test_kill_9_loses_at_most_a_second_and_the_bag_is_recovered(tmp_path, visual
     messages, _ = rosbags_read(bag)
     last_recorded_ns = max(stamp_ns(m.header.stamp) for _, m in messages["/pose"])
     assert last_seen_ns - last_recorded_ns <= 1_000_000_000 + 150_000_000  # <= 1 s (+ delivery slack)
-    # the node itself recovers an unfinished bag it finds at start-up
+    # the node itself recovers an unfinished bag it finds at start-up, in the background as it steps
     visualiser.clear()
+    visualiser.subscribe(DiagnosticArray, "/diagnostics")
     with rh.running_node(params={"record": "true", "bag_dir": spare}):
         visualiser.wait_for("/pose", 20)
+        visualiser.wait_for("/diagnostics", timeout_s=60, predicate=lambda m: {
+            kv.key: kv.value for kv in m.status[0].values}.get("recovery") == "done: 1 unfinished bag(s) at start-up")
     assert (spare / bag.name / "metadata.yaml").exists()
 
 
@@ -400,7 +403,8 @@ def test_bag_dir_max_mb_removes_only_this_nodes_oldest_finished_runs_in_its_own_
         SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])).results[0]
     with rh.running_node(params={"record": "true", "bag_dir": bags, "bag_dir_max_mb": 2.05 * sample_mb}):
         visualiser.wait_for("/pose", 10)
-        (running,) = [p for p in bags.iterdir() if p.name not in {"oldest", "older", "newest"} | untouchable]
+        assert wait_until(lambda: not (bags / "oldest").exists())  # retention at start-up, after recovery
+        (running,) = [p for p in bags.iterdir() if p.name not in {"older", "newest"} | untouchable]
         assert {p.name for p in bags.iterdir()} == {"older", "newest", running.name} | untouchable  # oldest went
         refused = set_parameter("bag_dir_max_mb", 0.001)  # a peer lowering the limit: refused, nothing goes
         assert not refused.successful and "only be raised" in refused.reason
