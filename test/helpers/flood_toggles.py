@@ -1,9 +1,9 @@
 """A hostile peer for tests and benchmarks: floods sensor_msgs/Joy on TOPIC at RATE messages a
 second for SECONDS, cycling through refused, clamped and valid messages (NaN, too few axes, a left
 toggle out of range, then both in range), the right toggle at VALUE in the last two, and prints
-how many it sent. Each message is padded with EXTRA_AXES random axes (random, so a bag's compression
-cannot shrink them), BUTTONS buttons and a header frame id of FRAME_ID_CHARS characters (default
-none): a device's largest message, or more.
+how many it sent. Each message with axes is padded with EXTRA_AXES random axes (random, so a bag's
+compression cannot shrink them), and each carries BUTTONS buttons and a header frame id of
+FRAME_ID_CHARS characters (default none): a device's largest message, or more.
 
 usage: flood_toggles.py TOPIC RATE SECONDS VALUE [EXTRA_AXES BUTTONS FRAME_ID_CHARS]
 """
@@ -23,7 +23,8 @@ def flood_messages(value, extra_axes=0, buttons=0, frame_id_chars=0):
     """The mix's Joy messages, the right toggle at value, padded as the module docstring says."""
     messages, noise = [], random.Random(0)
     for axes in MIX:
-        padding = [noise.uniform(-1.0, 1.0) for _ in range(extra_axes)]
+        # the message with no axes stays refused for too few: padded, its random first two would steer
+        padding = [noise.uniform(-1.0, 1.0) for _ in range(extra_axes)] if axes else []
         message = Joy(axes=array.array("f", [value if a is None else a for a in axes] + padding),
                       buttons=array.array("i", [0] * buttons))
         message.header.frame_id = "j" * frame_id_chars
