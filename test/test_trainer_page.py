@@ -56,13 +56,19 @@ def against_node(visualiser, params, ready, script):
             return asyncio.run(script(url))
 
 
-async def hold(browser, key, seconds):
-    """A key held down for seconds, as a trainee holds it (one keydown, one keyup)."""
+async def hold(browser, key, seconds=None, until=None, timeout_s=60):
+    """A key held down, as a trainee holds it (one keydown, one keyup): for seconds, or until the
+    expression until is true on the page (its value, or None at timeout_s)."""
     fields = {"key": key, "code": key if len(key) > 1 else f"Key{key.upper()}",
               "windowsVirtualKeyCode": KEY_CODES[key]}
     await browser.send("Input.dispatchKeyEvent", type="keyDown", **fields)
-    await asyncio.sleep(seconds)
+    if until is None:
+        await asyncio.sleep(seconds)
+        reached = None
+    else:
+        reached = await browser.wait_for(until, timeout_s)
     await browser.send("Input.dispatchKeyEvent", type="keyUp", **fields)
+    return reached
 
 
 async def drawing(browser, frames=20, timeout_s=60):
@@ -177,7 +183,8 @@ def test_a_whole_jump_is_flown_from_the_page_exit_pull_turn_flare_and_landing(vi
     # page's deploy opens the canopy; the brakes released, a right turn, both toggles down near the
     # ground; the node's landing report shown on the page. The node runs at 3x to keep the canopy
     # ride (the RA-1 sinks 1.9 m/s) near half a minute; the flare begins at 20 m, over 3 s of wall
-    # time before contact, so the keys (a full travel a wall second) have the toggles down in time.
+    # time before contact, so the keys (a full travel a wall second) have the toggles down in time,
+    # and is held to touchdown.
     for topic in ("/phase", "/landing"):
         visualiser.subscribe(String, topic, rh.LATCHED)
     visualiser.subscribe(Joy, "/toggles/applied")
@@ -201,8 +208,9 @@ def test_a_whole_jump_is_flown_from_the_page_exit_pull_turn_flare_and_landing(vi
             await hands_up(browser)
             low = f"Number(({hud}.match(/altitude (-?\\d+) m/) || [])[1]) < 20"
             assert await browser.wait_for(low, 120), await browser.evaluate(hud)
-            await hold(browser, "g", 2.5)  # the flare: both toggles down
-            landed = await browser.wait_for(f"{hud}.match(/landed: .*/)?.[0]", 60)
+            # the flare: both toggles down and held to touchdown, as a trainee holds it, however fast
+            # the node runs on a loaded machine
+            landed = await hold(browser, "g", until=f"{hud}.match(/landed: .*/)?.[0]")
             await drawing(browser, frames=5)
             on_ground = await browser.screenshot(ARTIFACTS / "trainer_landed.png")
             return landed, on_ground, browser.errors
