@@ -6,12 +6,17 @@ attitude; ``lines`` two risers up from the payload's shoulders and the lines fro
 the canopy's leading and trailing edges on its side (a round canopy's skirt); ``payload`` a box at
 the payload (a jumper, or a cargo cube of the payload's drag area), the point the state's pose
 gives; ``trail`` its path over the last minute (a point every half second, and the present);
-``ground`` the field around the start, at the ground; ``target`` the scenario's landing target, a
+``ground`` the field at the ground, centred under the jumper on a GROUND_CELL_M grid (so it never
+ends in view and never moves with each step); ``target`` the scenario's landing target, a
 disc on the ground, when it has one; ``wind`` an arrow of the wind at the canopy, 1 m per m/s;
 ``pattern`` the planned landing pattern (core/pattern.py), a line from the downwind checkpoint through
 the base and final checkpoints, each at its height, to the target, when the run has one.
-Everything is in ``map`` with each part's own pose, so a viewer needs no transform tree to draw them.
-The canopy's shape is fixed, so its vertices are formed once, in its own FLU axes.
+The parts that move with the jumper (canopy, lines, payload, wind) are in ``base_link`` and frame-locked:
+a viewer places them through /tf at the time it draws, which goes out every step, where the markers go
+out at 10 Hz (RViz's and Foxglove's ``frame_locked``); placed in ``map`` at their own stamp, a viewer
+following base_link would draw the body up to a marker period behind it, 5 m in freefall. The rest
+(trail, ground, target, pattern) stay in ``map``. The canopy's vertices are formed once, in its own
+FLU axes, and scaled only while it opens.
 """
 import collections
 import math
@@ -22,12 +27,13 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from .state import WORLD_FRAME, rotate, stamp
+from .state import BODY_FRAME, WORLD_FRAME, rotate, stamp
 
 MARKER_PERIOD_S = 0.1          # 10 Hz of sim time
 TRAIL_S = 60.0
 TRAIL_PERIOD_S = 0.5           # a trail point every half second: 120 points, a few kB a message
-GROUND_HALF_SIZE_M = 1000.0
+GROUND_HALF_SIZE_M = 5000.0    # the 3D views' far plane (the shipped layout's 5000 m): ground to the horizon drawn
+GROUND_CELL_M = 1000.0
 SPAN_SEGMENTS = 16
 CANOPY_RGBA = (0.95, 0.35, 0.1, 0.95)
 LINE_RGBA = (0.85, 0.85, 0.85, 1.0)
@@ -108,14 +114,20 @@ class CanopyShape:
 
     def __init__(self, canopy, r_canopy_flu, payload_size_m):
         self.r_canopy_flu = np.asarray(r_canopy_flu, dtype=float)
-        triangles, self._attachments = canopy_shape_flu(canopy)
-        self.triangles = [_point(p) for p in triangles]
+        self._triangles, self._attachments = canopy_shape_flu(canopy)
+        self.triangles = self.triangles_at(1.0)
         _, width_m, height_m = payload_size_m
         shoulders = [np.array((0.0, side * 0.4 * width_m, 0.5 * height_m - SHOULDER_BELOW_TOP_M))
                      for side in (1.0, -1.0)]
         self.riser_tops_flu = [shoulder + (0.0, 0.0, RISER_LENGTH_M) for shoulder in shoulders]
         self._risers = [_point(p) for shoulder, top in zip(shoulders, self.riser_tops_flu) for p in (shoulder, top)]
         self.line_points = self.lines_at(1.0)
+
+    def triangles_at(self, size):
+        """The wing's triangles about its centre, drawn at size: the points themselves scaled, as Foxglove
+        draws a triangle list without its marker's scale (Studio 1.48: a canopy opening from a point
+        drawn full size from line stretch), where RViz would apply it."""
+        return [_point(size * p) for p in self._triangles]
 
     def lines_at(self, size):
         """The risers, then the lines from each riser's top to the attachment points on its side
@@ -145,16 +157,15 @@ class SceneMarkers:
         self.trail.clear()
         self._last_trail_ns = None
 
-    def markers(self, enu, clock_ns, ground_centre_enu_m, target=None, canopy="main", inflated_share=1.0,
+    def markers(self, enu, clock_ns, target=None, canopy="main", inflated_share=1.0,
                 pattern=None):
         """MarkerArray for EnuState enu (frames.enu_state) at sim time clock_ns under ``canopy`` (a
         name of the constructor's canopies, or none); target, if given, is (east_m, north_m,
         radius_m) in the map frame; pattern, if given, the planned pattern's points (east_m, north_m,
         up_m) in the map frame, in the order flown. With no canopy (freefall) the canopy and its lines are deleted
         (the same parts, so a viewer's list keeps its order). While
-        it opens, the canopy is drawn at the square root of its inflated share of the area (its
-        marker's scale, which RViz and Foxglove apply to a triangle list's points), its lines
-        meeting it there."""
+        it opens, the canopy is drawn at the square root of its inflated share of the area about its
+        centre (its points scaled), its lines meeting it there."""
         canopy_out = canopy in self.shapes
         shape = self.shapes.get(canopy, self.shapes["main"])
         position, q = enu.position_enu_m, enu.q_flu2enu
@@ -164,29 +175,30 @@ class SceneMarkers:
         trail = list(self.trail) + [_point(position)]  # up to the present
         header_stamp = stamp(clock_ns)
 
-        def marker(ns, kind, pose, scale, rgba, **fields):
+        def marker(ns, kind, pose, scale, rgba, frame=WORLD_FRAME, **fields):
             m = Marker(ns=ns, id=0, type=kind, action=Marker.ADD, pose=pose,
                        scale=Vector3(x=float(scale[0]), y=float(scale[1]), z=float(scale[2])),
-                       color=_colour(rgba), lifetime=Duration(sec=0), frame_locked=False, **fields)
-            m.header.frame_id = WORLD_FRAME
+                       color=_colour(rgba), lifetime=Duration(sec=0), frame_locked=frame == BODY_FRAME, **fields)
+            m.header.frame_id = frame
             m.header.stamp = header_stamp
             return m
 
-        wind = enu.wind_enu_mps
+        wind_flu = rotate((q[0], -q[1], -q[2], -q[3]), enu.wind_enu_mps)  # the body's FLU axes
         size = math.sqrt(min(1.0, max(0.0, inflated_share)))
-        canopy_position = position + rotate(q, shape.r_canopy_flu)
+        canopy_flu = shape.r_canopy_flu
+        ground_east, ground_north = (GROUND_CELL_M * round(v / GROUND_CELL_M) for v in position[:2])
         parts = [
-            marker("canopy", Marker.TRIANGLE_LIST, _pose(canopy_position, q), (size,) * 3, CANOPY_RGBA,
-                   points=shape.triangles),
-            marker("lines", Marker.LINE_LIST, _pose(position, q), (0.03, 0.0, 0.0), LINE_RGBA,
+            marker("canopy", Marker.TRIANGLE_LIST, _pose(canopy_flu), (1.0, 1.0, 1.0), CANOPY_RGBA, BODY_FRAME,
+                   points=shape.triangles if size == 1.0 else shape.triangles_at(size)),
+            marker("lines", Marker.LINE_LIST, _pose((0.0, 0.0, 0.0)), (0.03, 0.0, 0.0), LINE_RGBA, BODY_FRAME,
                    points=shape.line_points if size == 1.0 else shape.lines_at(size)),
-            marker("payload", Marker.CUBE, _pose(position, q), self.payload_size_m, PAYLOAD_RGBA),
+            marker("payload", Marker.CUBE, _pose((0.0, 0.0, 0.0)), self.payload_size_m, PAYLOAD_RGBA, BODY_FRAME),
             marker("trail", Marker.LINE_STRIP, _pose((0.0, 0.0, 0.0)), (0.15, 0.0, 0.0), TRAIL_RGBA,
                    points=trail),
-            marker("ground", Marker.CUBE, _pose((ground_centre_enu_m[0], ground_centre_enu_m[1], -0.05)),
+            marker("ground", Marker.CUBE, _pose((ground_east, ground_north, -0.05)),
                    (2 * GROUND_HALF_SIZE_M, 2 * GROUND_HALF_SIZE_M, 0.1), GROUND_RGBA),
-            marker("wind", Marker.ARROW, _pose((0.0, 0.0, 0.0)), (0.2, 0.4, 0.4), WIND_RGBA,
-                   points=[_point(canopy_position), _point(canopy_position + wind)]),
+            marker("wind", Marker.ARROW, _pose((0.0, 0.0, 0.0)), (0.2, 0.4, 0.4), WIND_RGBA, BODY_FRAME,
+                   points=[_point(canopy_flu), _point(canopy_flu + wind_flu)]),
         ]
         if not canopy_out:  # in its bag: the same parts, the canopy's and its lines' deleted
             for part in parts[:2]:

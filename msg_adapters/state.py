@@ -1,7 +1,7 @@
 """The simulator's state as ROS 2 messages, in REP-103 frames.
 
 Frames follow REP-103/105: world ``map`` is ENU with its origin on the ground at the scenario's
-initial east/north, body ``base_link`` is FLU at the system c.g. Every stamp is sim time. The caller
+initial east/north, body ``base_link`` is FLU at the jumper (the payload's c.g.). Every stamp is sim time. The caller
 hands the state already in these frames (parafoil_sim_ros/core/frames.py converts the model's).
 """
 import math

@@ -48,27 +48,37 @@ def test_markers_show_the_canopy_lines_payload_trail_ground_and_wind_where_the_s
             continue
         parts = {m.ns: m for m in array.markers}
         assert set(parts) == PARTS
-        assert all(m.header.frame_id == "map" for m in array.markers)
-        pose = odom[t].pose.pose
+        # what moves with the jumper is in base_link, placed by a viewer through /tf when it draws
+        body = {"canopy", "lines", "payload", "wind"}
+        assert all((m.header.frame_id, m.frame_locked) == (("base_link", True) if m.ns in body else ("map", False))
+                   for m in array.markers)
+        pose = odom[t].pose.pose  # /tf's map -> base_link at the markers' stamp is odom's pose
         position, q = xyz(pose.position), quaternion(pose.orientation)
+
+        def in_map(p, position=position, q=q):
+            return position + rotate(q, xyz(p))
         canopy_at = position + rotate(q, r_canopy_flu)
-        np.testing.assert_allclose(xyz(parts["canopy"].pose.position), canopy_at, atol=1e-9)
-        np.testing.assert_allclose(quaternion(parts["canopy"].pose.orientation), q, atol=1e-12)
-        np.testing.assert_allclose(xyz(parts["payload"].pose.position), position, atol=1e-9)
-        assert xyz(parts["canopy"].pose.position)[2] - xyz(parts["payload"].pose.position)[2] > 5.0  # canopy above
+        np.testing.assert_allclose(in_map(parts["canopy"].pose.position), canopy_at, atol=1e-9)
+        np.testing.assert_allclose(quaternion(parts["canopy"].pose.orientation), [1, 0, 0, 0], atol=1e-12)
+        np.testing.assert_allclose(in_map(parts["payload"].pose.position), position, atol=1e-9)
+        assert canopy_at[2] - position[2] > 5.0  # canopy above
         wing_y = [p.y for p in parts["canopy"].points]
         assert max(wing_y) - min(wing_y) == pytest.approx(ra1.geometry.span_m, rel=1e-9)  # sized from the file
-        lines = [position + rotate(q, xyz(p)) for p in parts["lines"].points]  # the jumper's FLU axes
+        lines = [in_map(p) for p in parts["lines"].points]  # the jumper's FLU axes
         assert len(lines) == 28  # two risers; twelve lines, from them to both edges at six stations
-        payload_top = xyz(parts["payload"].pose.position)[2] + 0.5 * parts["payload"].scale.z
+        payload_top = position[2] + 0.5 * parts["payload"].scale.z
         riser_tops = lines[1], lines[3]
         assert all(top[2] > payload_top for top in riser_tops)  # the lines meet the risers above the head
         assert all(any(np.allclose(start, top) for top in riser_tops) for start in lines[4::2])
         np.testing.assert_allclose(xyz(parts["trail"].points[-1]), position, atol=1e-9)
-        arrow = [xyz(p) for p in parts["wind"].points]
+        arrow = [in_map(p) for p in parts["wind"].points]
         np.testing.assert_allclose(arrow[0], canopy_at, atol=1e-9)
         np.testing.assert_allclose(arrow[1] - arrow[0], xyz(wind[t].vector), atol=1e-9)
-        assert parts["ground"].pose.position.z < 0.0 < position[2]
+        # the ground under the jumper, reaching 4.5 km or more from it on every side
+        ground = parts["ground"]
+        assert ground.pose.position.z < 0.0 < position[2]
+        reach = 0.5 * xyz(ground.scale)[:2] - abs(position[:2] - xyz(ground.pose.position)[:2])
+        assert min(reach) >= 4500.0, reach
         # the default scenario's target (500, 500) with radius 5, in the map frame below the exit
         np.testing.assert_allclose(xyz(parts["target"].pose.position)[:2], [500.0, 500.0], atol=1e-9)
         assert parts["target"].scale.x == parts["target"].scale.y == pytest.approx(10.0)
@@ -95,11 +105,14 @@ def test_an_opening_canopy_is_drawn_at_the_root_of_its_inflated_share_with_its_l
     simulator = build_simulator(scenario)
     scene = SceneMarkers({"main": (scenario.canopy, canopy_offset_flu(simulator.mass_props))})
     enu = enu_state(simulator.observation)
-    full, quarter = (scene.markers(enu, 0, (0.0, 0.0), inflated_share=share) for share in (1.0, 0.25))
+    full, quarter = (scene.markers(enu, 0, inflated_share=share) for share in (1.0, 0.25))
     parts = {m.ns: m for m in full.markers}
     opening = {m.ns: m for m in quarter.markers}
-    assert (parts["canopy"].scale.x, opening["canopy"].scale.x) == (1.0, 0.5)
-    assert opening["canopy"].points == parts["canopy"].points and opening["canopy"].pose == parts["canopy"].pose
+    # the points themselves scaled (Foxglove draws a triangle list without its marker's scale)
+    assert (parts["canopy"].scale.x, opening["canopy"].scale.x) == (1.0, 1.0)
+    np.testing.assert_allclose([xyz(p) for p in opening["canopy"].points],
+                               [0.5 * xyz(p) for p in parts["canopy"].points], atol=1e-12)
+    assert opening["canopy"].pose == parts["canopy"].pose
     shape = scene.shapes["main"]
     for full_end, opening_end in zip(parts["lines"].points[5::2], opening["lines"].points[5::2]):
         full_xyz = np.array([full_end.x, full_end.y, full_end.z]) - shape.r_canopy_flu

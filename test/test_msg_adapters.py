@@ -35,13 +35,14 @@ m = StateMessages(enu, air, 1_500_000_001)
 canopy = SimpleNamespace(canopy_type="ram_air", payload=None,
                          geometry=SimpleNamespace(span_m=6.0, chord_m=2.5, arc_height_m=1.0))
 scene = SceneMarkers({"main": (canopy, (0.0, 0.0, 7.0))})
-parts = {p.ns: p for p in scene.markers(enu, 1_500_000_001, (0.0, 0.0)).markers}
+parts = {p.ns: p for p in scene.markers(enu, 1_500_000_001).markers}
 pose_back = deserialize_message(to_cdr(m.pose), PoseStamped)
 print(json.dumps({
     "loaded": sorted(name for name in sys.modules if name.split(".")[0] in ("parafoil_sim_ros", "numba")),
     "stamp": [m.pose.header.stamp.sec, m.pose.header.stamp.nanosec, stamp_ns(stamp(1_500_000_001))],
     "frames": [m.pose.header.frame_id, m.twist.header.frame_id, m.odom.child_frame_id, m.wind.header.frame_id,
-               m.transform.child_frame_id, parts["canopy"].header.frame_id],
+               m.transform.child_frame_id, parts["canopy"].header.frame_id, parts["ground"].header.frame_id],
+    "frame_locked": {ns: p.frame_locked for ns, p in parts.items()},
     "ground_velocity_enu": list(ground_velocity_enu(m.odom)),
     "heading_deg": compass_heading_deg(math.pi / 2),
     "temperature_c": m.temperature.temperature, "toggles": list(m.toggles.axes),
@@ -76,7 +77,10 @@ def test_the_adapters_build_every_message_without_the_model_loaded(adapters_run)
     out = adapters_run
     assert out["loaded"] == []  # neither the package nor numba (which only the model compiles with)
     assert out["stamp"] == [1, 500_000_001, 1_500_000_001]
-    assert out["frames"] == ["map", "base_link", "base_link", "map", "base_link", "map"]
+    assert out["frames"] == ["map", "base_link", "base_link", "map", "base_link", "base_link", "map"]
+    # what moves with the jumper is placed through /tf when drawn; the rest stays in the map
+    assert out["frame_locked"] == {"canopy": True, "lines": True, "payload": True, "wind": True,
+                                   "trail": False, "ground": False}
     assert out["cdr_pose"] == [1200.0, "map"]  # the one-time CDR bytes read back by rclpy's deserializer
 
 
@@ -86,6 +90,6 @@ def test_the_adapters_rotate_by_the_closed_form_of_a_quarter_turn_about_up(adapt
     assert all(abs(a - b) < 1e-12 for a, b in zip(out["rotate_x"], [0.0, 1.0, 0.0]))
     assert all(abs(a - b) < 1e-12 for a, b in zip(out["ground_velocity_enu"], [0.0, 10.0, -2.0]))
     assert out["heading_deg"] == 0.0
-    assert all(abs(a - b) < 1e-12 for a, b in zip(out["canopy_at"], [5.0, -3.0, 1207.0]))
+    assert out["canopy_at"] == [0.0, 0.0, 7.0]  # in base_link: the offset the canopy's shape was given
     assert out["temperature_c"] == 280.0 - 273.15 and out["toggles"] == [0.25, 0.5]
     assert out["line_points"] == 28  # 4 riser points and 24 line points, as for a model canopy

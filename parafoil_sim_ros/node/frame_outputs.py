@@ -58,7 +58,7 @@ class FrameOutputs:
         if run_started or frame.clock_ns >= self._markers_due_ns:
             if run_started:
                 self.scene.reset()
-            out.append(("markers", self.scene.markers(m.enu, frame.clock_ns, (0.0, 0.0), self.target_in_map,
+            out.append(("markers", self.scene.markers(m.enu, frame.clock_ns, self.target_in_map,
                                                       observation.canopy, observation.inflated_share,
                                                       self._pattern_in_map)))
             self._markers_due_ns = frame.clock_ns + round(MARKER_PERIOD_S * 1e9)

@@ -140,10 +140,9 @@ function onMarkers(array) {
   const origin = vector(parts.payload.pose.position);
   const inverse = quaternion(parts.payload.pose.orientation).invert();
   const local = (marker) => vector(marker.pose.position).sub(origin).applyQuaternion(inverse);
-  if (canopyOut) {  // drawn at its marker's scale: smaller while it inflates (markers.py)
-    if (canopyMesh.userData.count !== parts.canopy.points.length) setPoints(canopyMesh, parts.canopy.points);
+  if (canopyOut) {  // its points as sent: smaller while it inflates (markers.py)
+    setPoints(canopyMesh, parts.canopy.points);
     canopyMesh.position.copy(local(parts.canopy));
-    canopyMesh.scale.set(parts.canopy.scale.x, parts.canopy.scale.y, parts.canopy.scale.z);
     setPoints(lines, parts.lines.points);
   }
   canopyMesh.visible = lines.visible = canopyOut;
@@ -172,7 +171,6 @@ function setPoints(object, points) {
   object.geometry.setAttribute("position", new THREE.BufferAttribute(flat, 3));
   object.geometry.computeVertexNormals();
   object.geometry.computeBoundingSphere();
-  object.userData.count = points.length;
 }
 
 function onMessage(topic, message, stampNs) {
