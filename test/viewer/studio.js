@@ -28,14 +28,14 @@ async function main() {
   const data = await (await fetch("/layout.json")).json();
   const layout = { id: layoutName, name: layoutName, permission: "CREATOR_WRITE",
                    baseline: { data, savedAt: new Date().toISOString() }, working: undefined, syncInfo: undefined };
-  const dataSources = [new self.FoxgloveWebSocketDataSourceFactory(), new self.McapRemoteDataSourceFactory()];
+  const dataSources = [new self.FoxgloveWebSocketDataSourceFactory(), new self.RemoteDataSourceFactory()];
+  await self.initI18n();
   ReactDOM.render(React.createElement(self.App, {
     deepLinks: [window.location.href],
     dataSources,
     appConfiguration: new MemoryAppConfiguration(),
     layoutStorage: new MemoryLayoutStorage([layout]),
     extensionLoaders: [],
-    consoleApi: new self.ConsoleApi(window.location.origin),  // the data platform: never signed in here
   }), document.getElementById("root"));
 }
 main();
