@@ -50,6 +50,9 @@ STUDIO_SHOWN_S = """(() => { const text = document.querySelector('[data-testid=P
   const clock = text.match(/(\\d+):(\\d+):([0-9.]+) (AM|PM)/);
   return clock ? (+clock[1] % 12 + (clock[4] == 'PM' ? 12 : 0)) * 3600 + 60 * +clock[2] + parseFloat(clock[3])
                : parseFloat(text); })()"""
+# the diagnostics panel lists the node's status (not "Waiting for /diagnostics messages")
+DIAGNOSTICS_SHOWN = """document.body.innerText.includes('/parafoil_sim: simulator')
+  && !document.body.innerText.includes('Waiting for /diagnostics messages')"""
 PROBLEMS = """(() => { [...document.querySelectorAll('[role=tab]')].find(t => t.innerText.trim() == 'Problems').click();
   return true; })()"""
 
@@ -277,6 +280,7 @@ def test_foxglove_studio_draws_the_live_view_of_a_whole_jump_with_the_body_at_ba
                 await asyncio.sleep(0.5 if phase == "landed" else 0.0)
             (ARTIFACTS / "foxglove_studio_live_landed.png").write_bytes(shots[-1][2])
             text = await browser.evaluate("document.body.innerText")
+            assert await browser.evaluate(DIAGNOSTICS_SHOWN)
             canvases = await browser.evaluate(CANVASES)
             await browser.evaluate(PROBLEMS)
             problems = await browser.wait_for("document.body.innerText.includes('No problems found') ? 'none' : ''", 10)
@@ -354,6 +358,7 @@ def test_foxglove_studio_draws_the_live_view_of_a_whole_jump_with_the_body_at_ba
                 shot = await browser.screenshot(str(ARTIFACTS / f"foxglove_studio_bag_{name}.png"))
                 box = max(await browser.evaluate(CANVASES), key=lambda box: box[2] * box[3])
                 drawn[name] = scene_of(shot, box)
+                drawn[name]["diagnostics"] = await browser.evaluate(DIAGNOSTICS_SHOWN)
             return drawn, list(browser.errors)
 
     with studio_browser.serve_viewer(LAYOUT, bag) as base:
@@ -362,6 +367,7 @@ def test_foxglove_studio_draws_the_live_view_of_a_whole_jump_with_the_body_at_ba
     for name, replayed in drawn.items():  # the same scene, the same camera: the bag's panel is shorter by its
         seen = live[name]                 # playback bar, and the view's vertical field is fixed
         assert body_at_base_link(replayed) and replayed["ground"] > 0.05, (name, replayed)
+        assert replayed["diagnostics"], name  # the diagnostics panel shows the node's status
         assert (replayed["canopy_n"] == 0) == (seen["canopy_n"] == 0), (name, seen, replayed)
         if seen["canopy_n"]:
             for size, power in (("canopy_n", 2), ("canopy_span", 1)):
