@@ -276,6 +276,35 @@ def test_the_live_view_sends_each_channel_at_no_more_than_foxglove_max_rate_hz_a
     assert (len(markers_s) - 1) / (markers_s[-1] - markers_s[0]) == pytest.approx(10.0, rel=0.15)  # under the cap
 
 
+@pytest.mark.ros
+def test_a_paused_run_shows_in_the_view_where_it_stands_not_the_last_frame_the_cap_let_through(visualiser):
+    """At 5 Hz a frame goes out every 20th step, so the step the run pauses after is almost never one
+    of them: the view sends the held-back newest step once the run pauses (what Studio draws, and the
+    time it shows, are then the node's)."""
+    from std_srvs.srv import SetBool
+    visualiser.subscribe(Odometry, "/odom")
+    port = free_port()
+    outcome = {}
+
+    async def script(client):
+        await client.subscribe(1, "/odom")
+        await client.subscribe(2, "/tf")
+        await client.read(2.0)
+        for attempt in range(3):  # each pause: the view's newest state against the node's over DDS
+            assert visualiser.call(SetBool, "/pause", SetBool.Request(data=True)).success
+            await client.read(1.0)
+            newest = visualiser.get("/odom")[-1][1].header.stamp
+            outcome[attempt] = (newest.sec * 10**9 + newest.nanosec, client.messages[1][-1][0],
+                                client.messages[2][-1][0], client.times[-1])
+            assert visualiser.call(SetBool, "/pause", SetBool.Request(data=False)).success
+            await client.read(1.0)
+
+    with rh.running_node(params={"foxglove_port": port, "foxglove_max_rate_hz": 5.0}):
+        asyncio.run(view(port, script, channels=("/odom", "/tf")))
+    for node_ns, odom_ns, tf_ns, time_ns in outcome.values():
+        assert odom_ns == tf_ns == time_ns == node_ns, outcome
+
+
 LAYOUT = rh.REPO / "config" / "foxglove" / "parafoil_sim.json"
 foxglove_viewer = runpy.run_path(str(rh.REPO / "test" / "helpers" / "foxglove_viewer.py"))  # the benchmark's viewer
 STUDIO_PANEL_TYPES = {"3D", "Plot", "DiagnosticSummary"}  # as Foxglove Studio 1.48's panel list names them
@@ -350,7 +379,8 @@ def test_the_shipped_layout_is_the_classic_format_and_every_series_plots_by_head
     scene = next(config for panel_id, config in panels.items() if panel_id.startswith("3D!"))
     frames = {(t.header.frame_id, t.child_frame_id) for _, m in decoded["/tf"] for t in m.transforms}
     assert ("map", scene["followTf"]) in frames
-    assert {marker.header.frame_id for _, m in decoded["/markers"] for marker in m.markers} == {"map"}
+    # every marker in a frame the 3D panel can place: map, or base_link through /tf
+    assert {marker.header.frame_id for _, m in decoded["/markers"] for marker in m.markers} == {"map", "base_link"}
 
 
 PROBE_PAGE = """<!doctype html><script>

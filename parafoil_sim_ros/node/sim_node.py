@@ -297,6 +297,8 @@ class ParafoilSimNode(Node):
         self._publish_status_if_due(now_s)
         self._release_if_silent(now_s)
         if self.session.paused:
+            if self.live_view is not None:
+                self.live_view.send_held()  # the view shows where the run stands
             start = time.monotonic()
             if self.simulation_control.stepping:  # a simulate_steps goal, at the node's pace
                 due = self.pacer.steps_due(start)
