@@ -12,7 +12,6 @@ bundle is used as published. Chromium resolves no host name but 127.0.0.1, so no
 machine. Screenshots are kept in build/test-artifacts/.
 """
 import asyncio
-import datetime
 import io
 import json
 import time
@@ -190,11 +189,6 @@ def phase_at(phases, t_s, margin_s=0.25):
         if start + margin_s <= t_s <= end - margin_s:
             return phase
     return None
-
-
-def iso_time(t_s):
-    """Studio's deep-link time for sim time t_s (the node's clock counts from the epoch)."""
-    return datetime.datetime.fromtimestamp(t_s, datetime.timezone.utc).isoformat(timespec="milliseconds")[:-6] + "Z"
 
 
 def set_real_time_factor(visualiser, factor):
