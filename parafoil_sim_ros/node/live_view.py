@@ -84,10 +84,9 @@ class LiveView:
         self._min_interval_ns = VIEWER_INTERVAL_SHARE * self._min_interval_s * 1e9
         self._frame_time_ns = None     # the server Time of the frame being gathered, if it goes out
         self._last_published = {}      # channel id -> (monotonic time, sim stamp) of its last message
-        # The newest step's messages the cap held back, and its stamp: sent by send_held when the run
-        # pauses, so a paused view shows where the run stands and not a frame up to a cap's interval old.
+        # The newest step's messages the cap held back: sent by send_held when the run pauses, so a
+        # paused view shows where the run stands and not a frame up to a cap's interval old.
         self._held = {}                # channel id -> (cdr bytes, sim stamp)
-        self._held_time_ns = None
         # What a frame sends, handed to the server's thread together by flush(): one wake-up of its
         # loop a frame (docs/ros.md, "Foxglove").
         self._outbox = []              # (channel id, payload, log time, viewer id or None)
@@ -134,7 +133,6 @@ class LiveView:
             self._next_frame_stamp_ns = stamp_ns + self._min_interval_ns
             self._frame_time_ns = stamp_ns
             self._held.clear()
-            self._held_time_ns = None
         while self._resend:  # stamped with this frame, as a transient-local publisher's late join
             viewer_id, channel_id = self._resend.popleft()
             if channel_id in self._latched:
@@ -165,17 +163,15 @@ class LiveView:
             self._held.pop(channel_id, None)
         elif of_step and self.server.subscribed(channel_id):
             self._held[channel_id] = (cdr, stamp_ns)
-            self._held_time_ns = stamp_ns
 
     def send_held(self):
         """Send the newest step's messages the rate cap held back, once, as a frame of its own: the
         node calls this while the run is paused, when sim time stands and no later frame comes."""
-        if self._held_time_ns is None:
+        if not self._held:
             return
         self._outbox.extend((channel_id, cdr, stamp_ns, None) for channel_id, (cdr, stamp_ns) in self._held.items())
-        self._frame_time_ns = self._held_time_ns
+        self._frame_time_ns = max(stamp_ns for _, stamp_ns in self._held.values())
         self._held.clear()
-        self._held_time_ns = None
         self.flush()
 
     def flush(self):
