@@ -136,17 +136,14 @@ function quaternion(q) { return new THREE.Quaternion(q.x, q.y, q.z, q.w); }
 function onMarkers(array) {
   const parts = Object.fromEntries(array.markers.map((marker) => [marker.ns, marker]));
   const canopyOut = parts.canopy !== undefined && parts.canopy.action === 0;
-  // odom's point is the jumper's, where the payload's and the lines' markers sit: offsets in FLU
-  const origin = vector(parts.payload.pose.position);
-  const inverse = quaternion(parts.payload.pose.orientation).invert();
-  const local = (marker) => vector(marker.pose.position).sub(origin).applyQuaternion(inverse);
+  // the jumper's parts are in base_link, FLU about the point odom gives: their poses are the offsets
   if (canopyOut) {  // its points as sent: smaller while it inflates (markers.py)
     setPoints(canopyMesh, parts.canopy.points);
-    canopyMesh.position.copy(local(parts.canopy));
+    canopyMesh.position.copy(vector(parts.canopy.pose.position));
     setPoints(lines, parts.lines.points);
   }
   canopyMesh.visible = lines.visible = canopyOut;
-  jumper.position.copy(local(parts.payload));
+  jumper.position.copy(vector(parts.payload.pose.position));
   jumper.scale.set(parts.payload.scale.x, parts.payload.scale.y, parts.payload.scale.z);
   head.position.copy(jumper.position).add(new THREE.Vector3(0, 0, EYE_ABOVE_PAYLOAD_M * parts.payload.scale.z));
   const drawn = parts.pattern !== undefined ? parts.pattern.points : [];
