@@ -81,7 +81,11 @@ class FoxgloveClient:
         answer = self.answers[call_id]
         return answer if isinstance(answer, str) else deserialize_message(answer[1], Trigger.Response)
 
-    async def subscribe(self, subscription_id, topic):
+    async def subscribe(self, subscription_id, topic, wait_s=5.0):
+        """Subscribe to topic once it is advertised: a server may advertise its channels over
+        several messages, the last ones after a viewer connected."""
+        if topic not in self.channels:
+            await self.read(wait_s, until=lambda: topic in self.channels)
         await self.ws.send(json.dumps({"op": "subscribe", "subscriptions": [
             {"id": subscription_id, "channelId": self.channels[topic]["id"]}]}))
 
