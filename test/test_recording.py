@@ -292,8 +292,11 @@ def test_a_full_disk_stops_recording_with_a_diagnostic_while_the_node_keeps_step
         status = stopped[-1].status[0]
         assert status.level == status.WARN and "too large" in status.message.lower()
         visualiser.clear()
-        time.sleep(1.0)
-        assert len(visualiser.get("/pose")) > 80
+        # Stepping, not its rate (the timed tests hold that): a sim second of poses after the stop.
+        poses = visualiser.wait_for("/pose", count=100, timeout_s=15)
+        stamps_s = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in poses]
+        assert all(later > earlier for earlier, later in zip(stamps_s, stamps_s[1:]))
+        assert stamps_s[-1] - stamps_s[0] >= 0.98
     log.close()
 
 
