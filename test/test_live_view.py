@@ -536,7 +536,7 @@ def test_a_viewer_whose_link_stalls_for_1_2_s_is_sent_the_newest_state_and_never
     """A viewer reading every step's messages stops reading for 1.2 s (test/helpers/stalled_viewer.py,
     a 16 kB receive buffer; within the ping's timeout): the server's queue for it holds one message a
     channel and the kernel's buffers a fraction of a second, so what arrives late after the stall
-    spans under 0.8 s of sim time (a queue kept in full would deliver all 1.2 s of it, in order),
+    spans under 0.6 s of sim time (a queue kept in full would deliver all 1.2 s of it, in order),
     then the stream skips to now, and the diagnostics count the skipped messages."""
     visualiser.subscribe(DiagnosticArray, "/diagnostics")
     port = free_port()
@@ -557,7 +557,7 @@ def test_a_viewer_whose_link_stalls_for_1_2_s_is_sent_the_newest_state_and_never
     offset = sorted(t - stamp for t, stamp in before)[len(before) // 2]
     lags = [t - stamp - offset for t, stamp in after]
     stale = [stamp for (_, stamp), lag in zip(after, lags) if lag > 0.1]
-    assert stale and max(stale) - min(stale) < 0.8  # what the buffers held when it stalled, not 1.2 s
+    assert stale and max(stale) - min(stale) < 0.6  # what the buffers held when it stalled, not 1.2 s
     assert max(b[1] - a[1] for a, b in zip(after, after[1:])) > 0.3  # then skipped to now
     assert max(lags[len(lags) // 2:]) < 0.05  # and live
     assert int(diagnostic_values(visualiser)[-1][1]["view_messages_skipped"]) > 0

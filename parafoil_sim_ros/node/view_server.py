@@ -53,11 +53,14 @@ STALLED_S = 3.0           # a viewer whose socket takes nothing for this long is
 OPEN_TIMEOUT_S = 5.0      # an upgrade request not complete by then is dropped
 MAX_FRAME_BYTES = 64 * 1024   # a toggle message is at most 860 bytes, a subscription list a few kB
 MAX_QUEUED_FRAMES = 16
-# The kernel's send buffer of a viewer's socket (Linux doubles it): what the kernel holds once a link
-# stalls is frames already given to it, which go out as they are when it recovers, so it is kept to a
-# fraction of a second at the view's rate (about 100 kB/s at 30 Hz) and well above what a link's
-# bandwidth-delay product needs for that rate (6 kB at 60 ms).
-SEND_BUFFER_BYTES = 32 * 1024
+# What a stalled link holds outside the viewer's latest-wins queue, and so delivers late when it
+# recovers: the kernel's send buffer of its socket (Linux doubles it: 32 kB) and the asyncio
+# transport's buffer, above which websockets' send waits (its write_limit, 32 kB by default). The
+# send buffer is a third of a second at the view's rate (about 100 kB/s at 30 Hz) and five times
+# what a link's bandwidth-delay product needs at that rate (6 kB at 60 ms); the transport keeps
+# about one frame, so that a newer message replaces the waiting one instead of queueing behind it.
+SEND_BUFFER_BYTES = 16 * 1024
+WRITE_LIMIT_BYTES = 4 * 1024
 MAX_WAITING_REPLIES = 64  # a viewer's replies and statuses not yet sent; beyond, statuses are dropped
 SERVICE_ANSWER_S = 2.0    # a call not answered by then fails
 TIME_KEY = "time"
@@ -225,7 +228,7 @@ class ViewServer:
             self._serve, sock=self._socket, process_request=self._check_origin, subprotocols=list(SUBPROTOCOLS),
             compression=None, ping_interval=PING_INTERVAL_S, ping_timeout=PING_TIMEOUT_S,
             close_timeout=CLOSE_TIMEOUT_S, open_timeout=OPEN_TIMEOUT_S, max_size=MAX_FRAME_BYTES,
-            max_queue=MAX_QUEUED_FRAMES, logger=self._websockets_log)
+            max_queue=MAX_QUEUED_FRAMES, write_limit=WRITE_LIMIT_BYTES, logger=self._websockets_log)
 
     async def _stop(self):
         self._watchdog.cancel()
