@@ -142,11 +142,20 @@ def test_the_page_draws_sky_ground_and_overhead_the_canopy_and_its_right_key_tur
             await drawing(browser, frames=5)
             overhead = await browser.screenshot(ARTIFACTS / "trainer_looking_up.png")
             visualiser.clear()
+            await browser.evaluate("""window.pull = {sent: [], frames: []};
+                addEventListener("trainer-sent", (event) => pull.sent.push(event.detail));
+                addEventListener("trainer-frame", (event) => pull.frames.push(event.detail.timeS)); true""")
             await hold(browser, "l", 0.8)  # the right toggle, pulled for 0.8 s at a full travel a second
             await asyncio.sleep(4.0)
-            return ahead, overhead, pattern, drawn, browser.errors
+            return ahead, overhead, pattern, drawn, await browser.evaluate("pull"), browser.errors
 
-    ahead, overhead, (pattern_points, hud), drawn, errors = against_node(visualiser, params, ("/odom", 10), script)
+    ahead, overhead, (pattern_points, hud), drawn, pull, errors = against_node(visualiser, params, ("/odom", 10),
+                                                                              script)
+    # the pull goes out as the hands are read, between the frames as well as in them (trainer.js:
+    # INPUT_PERIOD_S): a moved toggle does not wait for a software renderer's next frame
+    moving = [s for s in pull["sent"] if 0.0 < s["toggles"]["right"] < 0.79]
+    assert [s["toggles"]["right"] for s in moving] == sorted(s["toggles"]["right"] for s in moving)
+    assert any(s["timeS"] not in pull["frames"] for s in moving), (moving, pull["frames"])
     # the body is drawn behind the newest state by the link's own jitter (the 95th percentile of the
     # states' arrival gaps): within its bounds, and so the drawn time seldom passes the newest state
     # (a held, stuttering frame), which a fixed delay shorter than a loaded link's gaps does often

@@ -6,11 +6,10 @@ canopy's own response to the toggle, about a second: a flight figure, not a dela
 
 (2) is split into its parts on one clock, the machine's wall clock (the page's performance.now
 put on it by Date.now at each trial, the node's by the DDS source time of its applied toggle): the
-key to the first frame that sends the moved toggle (the page reads the hands once a frame), that
-frame to the node's publishing the toggle applied (the WebSocket, the wait for the node's tick, the
+key to the page's sending the moved toggle (it reads the hands every 10 ms and in each frame), that
+send to the node's publishing the toggle applied (the WebSocket, the wait for the node's tick, the
 step), and that to the first frame showing it (the live view's rate cap, the WebSocket, the wait
-for a frame). The page's frame interval is reported beside them: two of the three parts wait for
-a frame.
+for a frame). The page's frame interval is reported beside them: the last part waits for a frame.
 
 Each trial: hands up (space) and 2 s to settle, then `l` held 0.3 s. The key's time is when the
 benchmark sent it to the browser (1) or the page's keydown event (2, 3: the page's own clock).
@@ -38,9 +37,10 @@ import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
 from sensor_msgs.msg import Joy  # noqa: E402
 
-PROBE = """window.__probe = {keys: [], frames: []};
+PROBE = """window.__probe = {keys: [], frames: [], sent: []};
 addEventListener('keydown', e => { if (e.key === 'l') __probe.keys.push(e.timeStamp / 1000); }, true);
 addEventListener('trainer-frame', e => __probe.frames.push(e.detail));
+addEventListener('trainer-sent', e => __probe.sent.push(e.detail));
 true"""
 
 
@@ -66,7 +66,7 @@ async def trials(url, visualiser, count):
         for _ in range(count):
             await hands_up(browser)
             await asyncio.sleep(2.0)
-            await browser.evaluate("__probe.frames = []; true")
+            await browser.evaluate("__probe.frames = []; __probe.sent = []; true")
             visualiser.clear()
             pressed = time.time()
             await hold(browser, "l", 0.3)
@@ -76,8 +76,8 @@ async def trials(url, visualiser, count):
             # the node's DDS source time of each applied toggle: when it published it, on the wall clock
             applied = [t for t, m in visualiser.get("/toggles/applied") if m.axes[1] > 1e-3]
             key_s = (await browser.evaluate("__probe.keys"))[-1]
-            frames = [f for f in await browser.evaluate("__probe.frames") if f["timeS"] >= key_s]
-            add_trial(figures, key_s, pressed, frames, applied, page_to_epoch_s)
+            frames, sent = await probed_since(browser, key_s)
+            add_trial(figures, key_s, pressed, frames, sent, applied, page_to_epoch_s)
         errors = browser.errors
     return figures, errors
 
@@ -87,9 +87,15 @@ def new_figures():
                                   "node_applied_to_shown", "frame_interval", "delay", "held", "held_at_fixed")}
 
 
-def add_trial(figures, key_s, pressed, frames, applied, page_to_epoch_s):
+async def probed_since(browser, key_s):
+    """The page's frames and its sends of the toggles (trainer-frame, trainer-sent) from key_s on."""
+    frames, sent = await browser.evaluate("[__probe.frames, __probe.sent]")
+    return [f for f in frames if f["timeS"] >= key_s], [s for s in sent if s["timeS"] >= key_s]
+
+
+def add_trial(figures, key_s, pressed, frames, sent, applied, page_to_epoch_s):
     """One press's figures: key_s on the page's clock, pressed on the wall clock, the page's frames
-    from key_s on, the node's applied-toggle source times (wall clock)."""
+    and sends from key_s on, the node's applied-toggle source times (wall clock)."""
     figures["frame_interval"] += list(np.diff([f["timeS"] for f in frames]))
     figures["delay"] += [f["delayS"] for f in frames]
     figures["held"] += [bool(f["held"]) for f in frames]
@@ -97,7 +103,7 @@ def add_trial(figures, key_s, pressed, frames, applied, page_to_epoch_s):
     # older than the delay
     figures["held_at_fixed"] += [f["newestAgeS"] is not None and f["newestAgeS"] > PREVIOUS_FIXED_DELAY_S
                                  for f in frames]
-    sent_s = first(f["timeS"] for f in frames if f["toggles"]["right"] > 0)
+    sent_s = first(s["timeS"] for s in sent if s["toggles"]["right"] > 0)
     shown_s = first(f["timeS"] for f in frames if f["applied"][1] is not None and f["applied"][1] > 1e-3)
     if applied:
         figures["to_node"].append(applied[0] - pressed)
@@ -128,7 +134,7 @@ async def vr_trials(url, visualiser, count):
         for _ in range(count):
             await browser.evaluate("window.xrDevice.controllers.right.updateButtonValue('trigger', 0); true")
             await asyncio.sleep(2.0)
-            await browser.evaluate("__probe.frames = []; true")
+            await browser.evaluate("__probe.frames = []; __probe.sent = []; true")
             visualiser.clear()
             pressed = time.time()
             key_s = await browser.evaluate("(() => { xrDevice.controllers.right.updateButtonValue('trigger', 0.8);"
@@ -136,8 +142,8 @@ async def vr_trials(url, visualiser, count):
             await asyncio.sleep(2.5)
             page_now_s, page_epoch_ms = await browser.evaluate("[performance.now() / 1000, Date.now()]")
             applied = [t for t, m in visualiser.get("/toggles/applied") if m.axes[1] > 1e-3]
-            frames = [f for f in await browser.evaluate("__probe.frames") if f["timeS"] >= key_s]
-            add_trial(figures, key_s, pressed, frames, applied, page_epoch_ms / 1000 - page_now_s)
+            frames, sent = await probed_since(browser, key_s)
+            add_trial(figures, key_s, pressed, frames, sent, applied, page_epoch_ms / 1000 - page_now_s)
         errors = browser.errors
     return figures, list(np.diff(outside)), errors
 
@@ -147,8 +153,8 @@ def summary(figures, control):
     return {
         f"{control}_to_node_applied_toggle_ms": percentiles_ms(figures["to_node"]),
         f"{control}_to_page_showing_applied_toggle_ms": percentiles_ms(figures["to_shown"]),
-        "parts_ms": {f"{control}_to_frame_sending_toggle": percentiles_ms(figures["key_to_sent"]),
-                     "frame_sending_to_node_publishing_applied": percentiles_ms(figures["sent_to_node_applied"]),
+        "parts_ms": {f"{control}_to_page_sending_toggle": percentiles_ms(figures["key_to_sent"]),
+                     "page_sending_to_node_publishing_applied": percentiles_ms(figures["sent_to_node_applied"]),
                      "node_publishing_applied_to_frame_showing_it": percentiles_ms(figures["node_applied_to_shown"])},
         "page_frame_interval_ms": percentiles_ms(figures["frame_interval"]),
         "interpolation_delay_ms": percentiles_ms(figures["delay"]),
@@ -180,9 +186,9 @@ def main():
                           "page_frame_interval_before_entering_vr_ms": percentiles_ms(outside_vr)},
         "page_errors": errors + vr_errors,
         "setup": "default scenario at 100 Hz, foxglove_max_rate_hz 30 (the view's frames at most 33 ms apart), "
-                 "the page drawing at the headless browser's rate (software WebGL) and sending a change in the "
-                 "frame it is made; (1) from when the benchmark sent the key to the browser to the node's DDS "
-                 "source time"})
+                 "the page drawing at the headless browser's rate (software WebGL) and sending a change when it "
+                 "reads the hands, every 10 ms and in each frame; (1) from when the benchmark sent the key to "
+                 "the browser to the node's DDS source time"})
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ const TOPICS = ["odom", "markers", "phase", "canopy", "malfunction", "toggles/ap
                 "air_data/velocity", "landing", "sim_status"];
 const PULL_RATE_PER_S = 1.0;      // a held key moves its toggle through its whole travel in a second
 const SEND_PERIOD_S = 0.05;       // held levels repeated at 20 Hz, as the console and joy_node's autorepeat
+const INPUT_PERIOD_S = 0.01;      // the hands read at the node's 100 Hz step
 // The body is drawn this far behind the newest state, between two received ones: the 95th percentile
 // of the gaps between the last ARRIVAL_GAPS_KEPT states' arrivals (a jitter buffer's playout delay,
 // chosen from the link's own jitter), so that 19 times in 20 the next state has come before the drawn
@@ -368,18 +369,28 @@ function drawHud(state) {
   hud.textContent = lines.join("\n");
 }
 
-// -- the frame loop: the display's rate (a headset's own in VR) -------------------------------------
+// -- the hands, read and sent apart from the frames -------------------------------------------------
+// A software renderer's frames come 30-60 ms apart (docs/trainer.md): read only in the frame loop, a
+// moved toggle waited for the next frame before it went out. So the hands are read at the node's
+// step (INPUT_PERIOD_S) and in each frame as well (an immersive session's controllers update with
+// its frames); a change goes out when it is read, a level held is repeated at SEND_PERIOD_S.
 let lastSendS = 0;
 const sent = { left: NaN, right: NaN };
-const chaseOffset = new THREE.Vector3();
-renderer.setAnimationLoop(() => {
-  const nowS = performance.now() / 1000;
+function takeHands(nowS) {
   readHands(nowS);
-  // a change goes out in the frame it is made; a level held is repeated at SEND_PERIOD_S
   if (toggles.left !== sent.left || toggles.right !== sent.right || nowS - lastSendS >= SEND_PERIOD_S) {
     link.sendToggles(toggles.left, toggles.right);
     [sent.left, sent.right, lastSendS] = [toggles.left, toggles.right, nowS];
+    if (link.connected) dispatchEvent(new CustomEvent("trainer-sent", { detail: { timeS: nowS, toggles: { ...toggles } } }));
   }
+}
+setInterval(() => takeHands(performance.now() / 1000), INPUT_PERIOD_S * 1000);
+
+// -- the frame loop: the display's rate (a headset's own in VR) -------------------------------------
+const chaseOffset = new THREE.Vector3();
+renderer.setAnimationLoop(() => {
+  const nowS = performance.now() / 1000;
+  takeHands(nowS);
   const state = drawnState(nowS);
   if (state) {
     body.position.copy(state.position);
