@@ -98,11 +98,14 @@ def running_node(*ros_args, **kwargs):
 
 
 def wait_until(condition, timeout_s=10.0, poll_s=0.1):
-    """Whether condition() came true within timeout_s, asked every poll_s."""
+    """Whether condition() came true within timeout_s, asked every poll_s and never again once true
+    (a condition may act: a service call)."""
     deadline = time.monotonic() + timeout_s
-    while not condition() and time.monotonic() < deadline:
+    while not condition():
+        if time.monotonic() >= deadline:
+            return False
         time.sleep(poll_s)
-    return condition()
+    return True
 
 
 def console(*args):

@@ -685,10 +685,8 @@ def test_a_storm_of_service_calls_keeps_the_node_stepping_and_every_runs_bag_fin
             visualiser.call(SetBool, "/pause", SetBool.Request(data=i % 3 == 0))
         storm_s = time.monotonic() - started_s
         # the storm may have spent this second's calls to /pause: the node refuses more, so ask again
-        unpause_answers = []
-        assert rh.wait_until(lambda: unpause_answers.append(
-            visualiser.call(SetBool, "/pause", SetBool.Request(data=False))) or unpause_answers[-1].success,
-            timeout_s=5.0), [(a.success, a.message) for a in unpause_answers[-5:]]
+        assert rh.wait_until(lambda: visualiser.call(SetBool, "/pause", SetBool.Request(data=False)).success,
+                             timeout_s=5.0)
         visualiser.clear()
         assert visualiser.wait_for("/clock", 20, timeout_s=10)  # stepping again
     code, output = rh.stop(node)
