@@ -370,7 +370,7 @@ function drawHud(state) {
 }
 
 // -- the hands, read and sent apart from the frames -------------------------------------------------
-// A software renderer's frames come 30-60 ms apart (docs/trainer.md): read only in the frame loop, a
+// A software renderer's frames come 30-100 ms apart (docs/trainer.md): read only in the frame loop, a
 // moved toggle waited for the next frame before it went out. So the hands are read at the node's
 // step (INPUT_PERIOD_S) and in each frame as well (an immersive session's controllers update with
 // its frames); a change goes out when it is read, a level held is repeated at SEND_PERIOD_S.
@@ -379,9 +379,9 @@ const sent = { left: NaN, right: NaN };
 function takeHands(nowS) {
   readHands(nowS);
   if (toggles.left !== sent.left || toggles.right !== sent.right || nowS - lastSendS >= SEND_PERIOD_S) {
-    link.sendToggles(toggles.left, toggles.right);
+    const wentOut = link.sendToggles(toggles.left, toggles.right);
     [sent.left, sent.right, lastSendS] = [toggles.left, toggles.right, nowS];
-    if (link.connected) dispatchEvent(new CustomEvent("trainer-sent", { detail: { timeS: nowS, toggles: { ...toggles } } }));
+    if (wentOut) dispatchEvent(new CustomEvent("trainer-sent", { detail: { timeS: nowS, toggles: { ...toggles } } }));
   }
 }
 setInterval(() => takeHands(performance.now() / 1000), INPUT_PERIOD_S * 1000);

@@ -137,14 +137,16 @@ export class ViewLink {
     if (subscriptions.length) this.socket.send(JSON.stringify({ op: "subscribe", subscriptions }));
   }
 
+  // true when the toggles went out (false while not connected)
   sendToggles(left, right) {
-    if (!this.connected) return;
+    if (!this.connected) return false;
     const header = new Uint8Array([CLIENT_MESSAGE_DATA, TOGGLES_CHANNEL, 0, 0, 0]);
     const joy = encodeJoy([left, right], Date.now() / 1000);
     const frame = new Uint8Array(header.length + joy.length);
     frame.set(header);
     frame.set(joy, header.length);
     this.socket.send(frame);
+    return true;
   }
 
   // deploy, cutaway, deploy_reserve or reset: resolves to {success, message}
